@@ -1,0 +1,1 @@
+//! Criterion benchmarks of end-to-end hot paths; run with `cargo bench -p nbv-benches`.

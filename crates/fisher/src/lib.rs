@@ -1,0 +1,1 @@
+//! `fisher` (under construction).

@@ -1,0 +1,1 @@
+//! `nbv` (under construction).

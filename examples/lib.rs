@@ -1,0 +1,1 @@
+//! Examples that span the nbv crates; see the `[[example]]` targets in this package.
