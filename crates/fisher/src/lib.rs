@@ -1,1 +1,3 @@
-//! `fisher` (under construction).
+//! `fisher` (under construction): Fisher information and information gain.
+
+pub mod accumulate;

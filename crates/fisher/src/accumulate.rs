@@ -1,0 +1,1 @@
+//! Streaming accumulation of Fisher information (under construction).
