@@ -1,19 +1,103 @@
 //! SE(3) as a Lie group and Gaussian beliefs in its tangent space.
 //!
-//! (Crate docs with the full convention statement are being written; see
-//! `docs/conventions.md`.)
+//! # The convention (fixed for the whole project)
 //!
-//! Convention, fixed for the whole project: tangent vector ξ = [ρ; φ]
-//! (translation part first, then rotation), right perturbation
-//! T = T̄·Exp(ξ).
+//! A pose `T_a_b` maps b-frame coordinates to a-frame coordinates,
+//! $p = R q + t$ (with $q$ in frame b and $p$ in frame a). Its tangent
+//! vector is
+//!
+//! $$
+//! \xi = \begin{bmatrix} \rho \cr \phi \end{bmatrix} \in \mathbb{R}^6
+//! $$
+//!
+//! translation part $\rho$ **first**, then the rotation vector $\phi$
+//! (axis times angle, radians), and perturbations act on the **right**:
+//!
+//! $$
+//! T = \bar{T} \cdot \mathrm{Exp}(\xi)
+//! $$
+//!
+//! so a covariance of $\xi$ lives in the object's own (body) frame. With
+//! $\theta = \lVert \phi \rVert$ and $\phi^\wedge$ the skew-symmetric
+//! matrix of $\phi$ ([`so3::hat`]), the exponential is
+//!
+//! $$
+//! \mathrm{Exp}(\xi) = \begin{bmatrix} \mathrm{Exp}(\phi) & V(\phi) \rho \cr 0 & 1 \end{bmatrix},
+//! \quad
+//! \mathrm{Exp}(\phi) = I + \frac{\sin\theta}{\theta} \phi^\wedge + \frac{1 - \cos\theta}{\theta^2} (\phi^\wedge)^2,
+//! $$
+//!
+//! $$
+//! V(\phi) = I + \frac{1 - \cos\theta}{\theta^2} \phi^\wedge + \frac{\theta - \sin\theta}{\theta^3} (\phi^\wedge)^2
+//! $$
+//!
+//! ($V$ is the left Jacobian of SO(3)), and the adjoint, for this ordering, is
+//!
+//! $$
+//! \mathrm{Ad}(T) = \begin{bmatrix} R & t^\wedge R \cr 0 & R \end{bmatrix},
+//! \qquad T \mathrm{Exp}(\xi) T^{-1} = \mathrm{Exp}(\mathrm{Ad}(T) \xi).
+//! $$
+//!
+//! In code and plain-text docs the skew matrix is written `[v]×`.
+//!
+//! Quaternions are Hamilton with the scalar `w` first; files name the fields
+//! `w x y z`. The full table (camera axes, units, frame and Jacobian naming)
+//! is `docs/conventions.md`; the derivations are `docs/derivations/se3.md`
+//! and `docs/derivations/covariance-conversions.md`.
+//!
+//! # Contents
+//!
+//! - [`So3`], [`Se3`]: compose, inverse, act, Exp/Log (accurate near 0 and
+//!   π), hat/vee, adjoints, left/right Jacobians and inverses,
+//!   interpolation, validated conversions.
+//! - [`PoseGaussian`]: a validated Gaussian in the mean's right tangent:
+//!   sampling, Mahalanobis distance, entropy (nats), standard deviations,
+//!   the stable information update, fusion.
+//! - [`covariance`]: explicit conversions to left perturbation, GTSAM,
+//!   ROS, other reference frames and the inverse pose.
+//! - [`serde_types`]: the JSON shapes (never nalgebra's own serde).
+//!
+//! # Example
+//!
+//! ```
+//! use approx::assert_relative_eq;
+//! use pose_belief::{Matrix6, PoseGaussian, Se3, Vector6};
+//!
+//! // Right perturbation: T = T̄ · Exp(ξ), ξ = [ρ; φ].
+//! let t_world_object = Se3::exp(&Vector6::new(0.5, 0.0, 1.0, 0.0, 0.0, 0.3));
+//! let xi = Vector6::new(0.01, 0.0, 0.0, 0.0, 0.0, 0.02);
+//! let perturbed = t_world_object * Se3::exp(&xi);
+//! assert_relative_eq!((t_world_object.inverse().compose(&perturbed).log()).as_slice(), xi.as_slice(), epsilon = 1e-15);
+//!
+//! // The adjoint moves a body-frame twist to the world frame.
+//! let ad = t_world_object.adjoint();
+//! let world_side = Se3::exp(&(ad * xi)) * t_world_object;
+//! assert_relative_eq!(world_side.log().as_slice(), perturbed.log().as_slice(), epsilon = 1e-14);
+//!
+//! // A belief, and what a measurement with information J does to it.
+//! let prior = PoseGaussian::try_new(t_world_object, Matrix6::identity() * 1e-2).unwrap();
+//! let posterior = prior.information_update(&(Matrix6::identity() * 100.0)).unwrap();
+//! assert_relative_eq!(posterior.covariance()[(0, 0)], 1.0 / (100.0 + 100.0), epsilon = 1e-15);
+//! assert!(posterior.entropy_nats() < prior.entropy_nats());
+//! ```
 
+pub mod covariance;
 mod error;
+mod gaussian;
+mod linalg;
 mod se3;
+pub mod serde_types;
 pub mod so3;
 
 pub use error::PoseError;
+pub use gaussian::PoseGaussian;
+pub use linalg::{PD_PIVOT_RELATIVE_TOLERANCE, SYMMETRY_RELATIVE_TOLERANCE};
 pub use se3::Se3;
-pub use so3::So3;
+pub use so3::{
+    FILE_QUATERNION_NORM_TOLERANCE, FILE_ROTATION_MATRIX_TOLERANCE, STRICT_UNIT_TOLERANCE, So3,
+};
 
 /// Re-exported nalgebra types used in this crate's public API.
-pub use nalgebra::{Matrix3, Matrix4, Matrix6, Point3, UnitQuaternion, Vector3, Vector6};
+pub use nalgebra::{
+    Matrix3, Matrix4, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3, Vector4, Vector6,
+};

@@ -1,17 +1,114 @@
-use nalgebra::{Matrix3, Point3, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3, Vector6};
 
-use crate::so3::{SMALL_ANGLE_RAD, So3, hat};
+use crate::PoseError;
+use crate::so3::{So3, hat, jacobian_coefficients};
+
+/// Below this rotation angle (radians) the coefficients of the `Q` block of
+/// the SE(3) Jacobians use their Taylor series (truncated after θ⁴; the
+/// remainder is below 1e-15 relative here). The closed forms cancel
+/// catastrophically as θ → 0 (relative error ~60 ε/θ⁴).
+const Q_SERIES_ANGLE_RAD: f64 = 1e-2;
+
+/// How far the bottom row of a homogeneous matrix may be from `[0 0 0 1]`.
+const HOMOGENEOUS_ROW_TOLERANCE: f64 = 1e-12;
 
 /// A rigid transform `T_a_b`: maps b-frame coordinates to a-frame
 /// coordinates, `p_a = R p_b + t`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// Tangent vectors are `ξ = [ρ; φ]` (translation part first) with the right
+/// perturbation `T = T̄ · Exp(ξ)`; see the crate docs.
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use pose_belief::{Se3, Vector6};
+/// let xi = Vector6::new(0.1, -0.2, 0.3, 0.4, 0.5, -0.6);
+/// assert_relative_eq!((Se3::exp(&xi).log()).as_slice(), xi.as_slice(), epsilon = 1e-14);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(
+    try_from = "crate::serde_types::PoseJson",
+    into = "crate::serde_types::PoseJson"
+)]
 pub struct Se3 {
     rotation: So3,
     translation: Vector3<f64>,
 }
 
+/// Splits `ξ = [ρ; φ]`.
+#[inline]
+fn split(xi: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(xi[0], xi[1], xi[2]),
+        Vector3::new(xi[3], xi[4], xi[5]),
+    )
+}
+
+/// Joins `[a; b]`.
+#[inline]
+fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(a[0], a[1], a[2], b[0], b[1], b[2])
+}
+
+/// The 6x6 block matrix `[[a, b], [c, d]]`.
+#[inline]
+pub(crate) fn blocks(
+    a: &Matrix3<f64>,
+    b: &Matrix3<f64>,
+    c: &Matrix3<f64>,
+    d: &Matrix3<f64>,
+) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(b);
+    m.fixed_view_mut::<3, 3>(3, 0).copy_from(c);
+    m.fixed_view_mut::<3, 3>(3, 3).copy_from(d);
+    m
+}
+
+/// Barfoot's `Q(ρ, φ)`, the upper-right block of the SE(3) left Jacobian
+/// (Barfoot & Furgale 2014, eq. 102; the same terms as manif's
+/// `SE3_utils.h::fillQ`):
+///
+/// `Q = ½ P + a (Φ P + P Φ + Φ P Φ) + b (Φ² P + P Φ² − 3 Φ P Φ) + c (Φ P Φ² + Φ² P Φ)`
+///
+/// with `P = [ρ]×`, `Φ = [φ]×`, `a = (θ − sin θ)/θ³`,
+/// `b = (θ² + 2 cos θ − 2)/(2θ⁴)`, `c = (2θ − 3 sin θ + θ cos θ)/(2θ⁵)`.
+fn q_matrix(rho: &Vector3<f64>, phi: &Vector3<f64>) -> Matrix3<f64> {
+    let theta2 = phi.norm_squared();
+    let (a, b, c) = if theta2 < Q_SERIES_ANGLE_RAD * Q_SERIES_ANGLE_RAD {
+        let t4 = theta2 * theta2;
+        (
+            1.0 / 6.0 - theta2 / 120.0 + t4 / 5040.0,
+            1.0 / 24.0 - theta2 / 720.0 + t4 / 40320.0,
+            1.0 / 120.0 - theta2 / 2520.0 + t4 / 120960.0,
+        )
+    } else {
+        let theta = theta2.sqrt();
+        let (s, co) = theta.sin_cos();
+        (
+            (theta - s) / (theta2 * theta),
+            (theta2 + 2.0 * co - 2.0) / (2.0 * theta2 * theta2),
+            (2.0 * theta - 3.0 * s + theta * co) / (2.0 * theta2 * theta2 * theta),
+        )
+    };
+    let p = hat(rho);
+    let f = hat(phi);
+    let fp = f * p;
+    let pf = p * f;
+    let fpf = fp * f;
+    let ff = f * f;
+    p * 0.5 + (fp + pf + fpf) * a + (ff * p + pf * f - fpf * 3.0) * b + (fpf * f + ff * pf) * c
+}
+
 impl Se3 {
     /// The identity transform.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// assert_relative_eq!((Se3::identity().log()).as_slice(), (Vector6::zeros()).as_slice());
+    /// ```
+    #[inline]
     pub fn identity() -> Self {
         Self {
             rotation: So3::identity(),
@@ -19,7 +116,15 @@ impl Se3 {
         }
     }
 
-    /// Builds a transform from its rotation and translation.
+    /// Builds a transform from its rotation and translation (metres).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, So3, Vector3};
+    /// let t = Se3::from_parts(So3::identity(), Vector3::new(1.0, 2.0, 3.0));
+    /// assert_relative_eq!(t.translation().as_slice(), (Vector3::new(1.0, 2.0, 3.0)).as_slice());
+    /// ```
+    #[inline]
     pub fn from_parts(rotation: So3, translation: Vector3<f64>) -> Self {
         Self {
             rotation,
@@ -27,32 +132,212 @@ impl Se3 {
         }
     }
 
+    /// A pure translation.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Point3, Se3, Vector3};
+    /// let t = Se3::from_translation(Vector3::new(0.0, 0.0, 2.0));
+    /// assert_relative_eq!((t.transform_point(&Point3::origin())).coords.as_slice(), (Point3::new(0.0, 0.0, 2.0)).coords.as_slice());
+    /// ```
+    #[inline]
+    pub fn from_translation(translation: Vector3<f64>) -> Self {
+        Self::from_parts(So3::identity(), translation)
+    }
+
+    /// A pure rotation.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, So3, Vector3};
+    /// let t = Se3::from_rotation(So3::exp(&Vector3::new(0.0, 0.0, 0.5)));
+    /// assert_relative_eq!(t.log()[5], 0.5, epsilon = 1e-15);
+    /// ```
+    #[inline]
+    pub fn from_rotation(rotation: So3) -> Self {
+        Self::from_parts(rotation, Vector3::zeros())
+    }
+
+    /// Builds a transform from a quaternion that must be unit within
+    /// [`crate::STRICT_UNIT_TOLERANCE`] and a finite translation.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Quaternion, Se3, Vector3};
+    /// let t = Se3::try_from_quaternion_translation(
+    ///     &Quaternion::new(1.0, 0.0, 0.0, 0.0),
+    ///     &Vector3::new(1.0, 0.0, 0.0),
+    /// ).unwrap();
+    /// assert_relative_eq!(t.translation().x, 1.0);
+    /// assert!(Se3::try_from_quaternion_translation(
+    ///     &Quaternion::new(2.0, 0.0, 0.0, 0.0), &Vector3::zeros()).is_err());
+    /// ```
+    pub fn try_from_quaternion_translation(
+        quaternion: &Quaternion<f64>,
+        translation: &Vector3<f64>,
+    ) -> Result<Self, PoseError> {
+        check_finite_translation(translation)?;
+        Ok(Self::from_parts(
+            So3::try_from_quaternion(quaternion)?,
+            *translation,
+        ))
+    }
+
+    /// The rotation as a unit quaternion and the translation.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let t = Se3::exp(&Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3));
+    /// let (q, p) = t.to_quaternion_translation();
+    /// let back = Se3::try_from_quaternion_translation(q.quaternion(), &p).unwrap();
+    /// assert_relative_eq!(back.to_homogeneous().as_slice(), t.to_homogeneous().as_slice(), epsilon = 1e-15);
+    /// ```
+    #[inline]
+    pub fn to_quaternion_translation(&self) -> (UnitQuaternion<f64>, Vector3<f64>) {
+        (self.rotation.unit_quaternion(), self.translation)
+    }
+
+    /// Builds a transform from a 4x4 homogeneous matrix `[[R, t], [0, 1]]`
+    /// whose rotation block is orthonormal within
+    /// [`crate::STRICT_UNIT_TOLERANCE`] with det +1 and whose bottom row is
+    /// `[0 0 0 1]`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Matrix4, Se3};
+    /// let mut m = Matrix4::identity();
+    /// m[(0, 3)] = 2.0;
+    /// let t = Se3::try_from_homogeneous(&m).unwrap();
+    /// assert_relative_eq!(t.translation().x, 2.0);
+    /// m[(3, 0)] = 0.1;
+    /// assert!(Se3::try_from_homogeneous(&m).is_err());
+    /// ```
+    pub fn try_from_homogeneous(m: &Matrix4<f64>) -> Result<Self, PoseError> {
+        if !m.iter().all(|v| v.is_finite()) {
+            return Err(PoseError::NonFinite {
+                what: "homogeneous matrix",
+            });
+        }
+        let expected = [0.0, 0.0, 0.0, 1.0];
+        for (col, want) in expected.iter().enumerate() {
+            let got = m[(3, col)];
+            if (got - want).abs() > HOMOGENEOUS_ROW_TOLERANCE {
+                return Err(PoseError::NotHomogeneous {
+                    reason: format!("entry (3, {col}) is {got}, expected {want}"),
+                });
+            }
+        }
+        let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into_owned();
+        let t: Vector3<f64> = m.fixed_view::<3, 1>(0, 3).into_owned();
+        Ok(Self::from_parts(So3::try_from_matrix(&r)?, t))
+    }
+
+    /// The 4x4 homogeneous matrix `[[R, t], [0, 1]]`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Point3, Se3, Vector4, Vector6};
+    /// let t = Se3::exp(&Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3));
+    /// let p = Point3::new(0.5, -1.0, 2.0);
+    /// let h = t.to_homogeneous() * Vector4::new(p.x, p.y, p.z, 1.0);
+    /// assert_relative_eq!(h.xyz().as_slice(), t.transform_point(&p).coords.as_slice(), epsilon = 1e-14);
+    /// ```
+    #[inline]
+    pub fn to_homogeneous(&self) -> Matrix4<f64> {
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&self.rotation.matrix());
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.translation);
+        m
+    }
+
     /// The rotation part.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let t = Se3::exp(&Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.7));
+    /// assert_relative_eq!(t.rotation().angle(), 0.7, epsilon = 1e-15);
+    /// ```
+    #[inline]
     pub fn rotation(&self) -> &So3 {
         &self.rotation
     }
 
-    /// The translation part.
+    /// The translation part (metres).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector3};
+    /// let t = Se3::from_translation(Vector3::new(1.0, 2.0, 3.0));
+    /// assert_relative_eq!(t.translation().z, 3.0);
+    /// ```
+    #[inline]
     pub fn translation(&self) -> &Vector3<f64> {
         &self.translation
     }
 
     /// The 3x3 rotation matrix.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Matrix3, Se3};
+    /// assert_relative_eq!((Se3::identity().rotation_matrix()).as_slice(), (Matrix3::identity()).as_slice());
+    /// ```
+    #[inline]
     pub fn rotation_matrix(&self) -> Matrix3<f64> {
         self.rotation.matrix()
     }
 
-    /// Exp of ξ = [ρ; φ]: `(Exp(φ), V(φ) ρ)`.
+    /// Exp of `ξ = [ρ; φ]`: `(Exp(φ), V(φ) ρ)` with `V = J_l` of SO(3).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector3, Vector6};
+    /// // A pure translation twist gives a pure translation.
+    /// let t = Se3::exp(&Vector6::new(1.0, 2.0, 3.0, 0.0, 0.0, 0.0));
+    /// assert_relative_eq!(t.translation().as_slice(), (Vector3::new(1.0, 2.0, 3.0)).as_slice());
+    /// ```
     pub fn exp(xi: &Vector6<f64>) -> Self {
-        let rho = Vector3::new(xi[0], xi[1], xi[2]);
-        let phi = Vector3::new(xi[3], xi[4], xi[5]);
+        let (rho, phi) = split(xi);
         Self {
             rotation: So3::exp(&phi),
             translation: so3_v(&phi) * rho,
         }
     }
 
+    /// Log: `ξ = [V(φ)⁻¹ t; Log(R)]`, the inverse of [`Se3::exp`] for
+    /// rotation angles in `[0, π]`. Accurate for tiny angles, near π and at π
+    /// (where the rotation vector's sign is that of the stored quaternion).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let xi = Vector6::new(0.5, 0.0, -1.0, 0.0, std::f64::consts::PI - 1e-6, 0.0);
+    /// assert_relative_eq!((Se3::exp(&xi).log()).as_slice(), xi.as_slice(), epsilon = 1e-9);
+    /// ```
+    pub fn log(&self) -> Vector6<f64> {
+        let phi = self.rotation.log();
+        let rho = So3::left_jacobian_inverse(&phi) * self.translation;
+        join(&rho, &phi)
+    }
+
     /// Composition `self · other` (`T_a_c = T_a_b · T_b_c`).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Point3, Se3, Vector6};
+    /// let a = Se3::exp(&Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.5));
+    /// let b = Se3::exp(&Vector6::new(0.0, 2.0, 0.0, 0.3, 0.0, 0.0));
+    /// let p = Point3::new(0.1, 0.2, 0.3);
+    /// assert_relative_eq!(
+    ///     a.compose(&b).transform_point(&p).coords.as_slice(),
+    ///     a.transform_point(&b.transform_point(&p)).coords.as_slice(),
+    ///     epsilon = 1e-14
+    /// );
+    /// ```
+    #[inline]
     pub fn compose(&self, other: &Self) -> Self {
         Self {
             rotation: self.rotation.compose(&other.rotation),
@@ -61,6 +346,14 @@ impl Se3 {
     }
 
     /// The inverse transform (`T_b_a` from `T_a_b`).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let a = Se3::exp(&Vector6::new(1.0, 2.0, 3.0, 0.4, 0.5, 0.6));
+    /// assert_relative_eq!((a.compose(&a.inverse()).log()).as_slice(), (Vector6::zeros()).as_slice(), epsilon = 1e-14);
+    /// ```
+    #[inline]
     pub fn inverse(&self) -> Self {
         let r_inv = self.rotation.inverse();
         Self {
@@ -70,31 +363,211 @@ impl Se3 {
     }
 
     /// Maps a point: `p_a = R p_b + t`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Point3, Se3, So3, Vector3};
+    /// let t_world_object = Se3::from_parts(
+    ///     So3::exp(&Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2)),
+    ///     Vector3::new(1.0, 0.0, 0.0),
+    /// );
+    /// let p_world = t_world_object.transform_point(&Point3::new(1.0, 0.0, 0.0));
+    /// assert_relative_eq!(p_world.coords.as_slice(), (Point3::new(1.0, 1.0, 0.0)).coords.as_slice(), epsilon = 1e-15);
+    /// ```
+    #[inline]
     pub fn transform_point(&self, p_b: &Point3<f64>) -> Point3<f64> {
         Point3::from(self.rotation.act(&p_b.coords) + self.translation)
+    }
+
+    /// The 4x4 Lie-algebra matrix `hat(ξ) = [[ [φ]×, ρ ], [0, 0]]`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let xi = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
+    /// let h = Se3::hat(&xi);
+    /// assert_relative_eq!(h[(0, 3)], 1.0);
+    /// assert_relative_eq!(h[(2, 1)], 4.0); // φ_x sits at (2, 1)
+    /// ```
+    pub fn hat(xi: &Vector6<f64>) -> Matrix4<f64> {
+        let (rho, phi) = split(xi);
+        let mut m = Matrix4::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&hat(&phi));
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&rho);
+        m
+    }
+
+    /// The inverse of [`Se3::hat`]: `[ρ; φ]` from the translation column and
+    /// the strictly lower rotation entries (the rest is ignored).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let xi = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
+    /// assert_relative_eq!((Se3::vee(&Se3::hat(&xi))).as_slice(), xi.as_slice());
+    /// ```
+    pub fn vee(m: &Matrix4<f64>) -> Vector6<f64> {
+        Vector6::new(
+            m[(0, 3)],
+            m[(1, 3)],
+            m[(2, 3)],
+            m[(2, 1)],
+            m[(0, 2)],
+            m[(1, 0)],
+        )
+    }
+
+    /// The 6x6 adjoint for `ξ = [ρ; φ]`:
+    ///
+    /// `Ad_T = [[R, [t]× R], [0, R]]`, so that `T Exp(ξ) T⁻¹ = Exp(Ad_T ξ)`
+    /// (equivalently `T hat(ξ) T⁻¹ = hat(Ad_T ξ)`).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let t = Se3::exp(&Vector6::new(1.0, -2.0, 0.5, 0.3, 0.2, -0.4));
+    /// let xi = Vector6::new(0.01, 0.02, 0.03, -0.02, 0.01, 0.005);
+    /// let lhs = t.compose(&Se3::exp(&xi)).compose(&t.inverse());
+    /// assert_relative_eq!(lhs.log().as_slice(), (t.adjoint() * xi).as_slice(), epsilon = 1e-14);
+    /// ```
+    pub fn adjoint(&self) -> Matrix6<f64> {
+        let r = self.rotation.matrix();
+        blocks(&r, &(hat(&self.translation) * r), &Matrix3::zeros(), &r)
+    }
+
+    /// The small adjoint `ad(ξ) = [[ [φ]×, [ρ]× ], [0, [φ]×]]`, the matrix of
+    /// the Lie bracket: `ad(a) b = vee(hat(a) hat(b) − hat(b) hat(a))`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let a = Vector6::new(1.0, 2.0, 3.0, 0.4, 0.5, 0.6);
+    /// let b = Vector6::new(-1.0, 0.5, 2.0, 0.1, -0.3, 0.2);
+    /// let bracket = Se3::hat(&a) * Se3::hat(&b) - Se3::hat(&b) * Se3::hat(&a);
+    /// assert_relative_eq!((Se3::small_adjoint(&a) * b).as_slice(), (Se3::vee(&bracket)).as_slice(), epsilon = 1e-14);
+    /// ```
+    pub fn small_adjoint(xi: &Vector6<f64>) -> Matrix6<f64> {
+        let (rho, phi) = split(xi);
+        let f = hat(&phi);
+        blocks(&f, &hat(&rho), &Matrix3::zeros(), &f)
+    }
+
+    /// Left Jacobian of SE(3): `J_l(ξ) = [[J_l(φ), Q(ρ, φ)], [0, J_l(φ)]]`,
+    /// with `Exp(ξ + δ) ≈ Exp(J_l(ξ) δ) Exp(ξ)`. `Q` is Barfoot's (see
+    /// `docs/derivations/se3.md`).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let xi = Vector6::new(0.5, -0.3, 1.0, 0.4, -0.2, 0.6);
+    /// let d = Vector6::new(1e-7, 2e-7, -1e-7, 1e-7, 0.0, -2e-7);
+    /// let lhs = Se3::exp(&(xi + d));
+    /// let rhs = Se3::exp(&(Se3::left_jacobian(&xi) * d)).compose(&Se3::exp(&xi));
+    /// assert_relative_eq!(lhs.log().as_slice(), rhs.log().as_slice(), epsilon = 1e-12);
+    /// ```
+    pub fn left_jacobian(xi: &Vector6<f64>) -> Matrix6<f64> {
+        let (rho, phi) = split(xi);
+        let j = So3::left_jacobian(&phi);
+        blocks(&j, &q_matrix(&rho, &phi), &Matrix3::zeros(), &j)
+    }
+
+    /// Right Jacobian of SE(3): `J_r(ξ) = J_l(−ξ)`, with
+    /// `Exp(ξ + δ) ≈ Exp(ξ) Exp(J_r(ξ) δ)`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let xi = Vector6::new(0.5, -0.3, 1.0, 0.4, -0.2, 0.6);
+    /// let d = Vector6::new(1e-7, 2e-7, -1e-7, 1e-7, 0.0, -2e-7);
+    /// let lhs = Se3::exp(&(xi + d));
+    /// let rhs = Se3::exp(&xi).compose(&Se3::exp(&(Se3::right_jacobian(&xi) * d)));
+    /// assert_relative_eq!(lhs.log().as_slice(), rhs.log().as_slice(), epsilon = 1e-12);
+    /// ```
+    pub fn right_jacobian(xi: &Vector6<f64>) -> Matrix6<f64> {
+        Self::left_jacobian(&(-xi))
+    }
+
+    /// Inverse left Jacobian:
+    /// `J_l⁻¹(ξ) = [[J_l⁻¹(φ), −J_l⁻¹(φ) Q J_l⁻¹(φ)], [0, J_l⁻¹(φ)]]`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Matrix6, Se3, Vector6};
+    /// let xi = Vector6::new(0.5, -0.3, 1.0, 0.4, -0.2, 2.6);
+    /// let p = Se3::left_jacobian_inverse(&xi) * Se3::left_jacobian(&xi);
+    /// assert_relative_eq!(p.as_slice(), (Matrix6::identity()).as_slice(), epsilon = 1e-12);
+    /// ```
+    pub fn left_jacobian_inverse(xi: &Vector6<f64>) -> Matrix6<f64> {
+        let (rho, phi) = split(xi);
+        let j_inv = So3::left_jacobian_inverse(&phi);
+        let q = q_matrix(&rho, &phi);
+        blocks(&j_inv, &(-j_inv * q * j_inv), &Matrix3::zeros(), &j_inv)
+    }
+
+    /// Inverse right Jacobian `J_r⁻¹(ξ) = J_l⁻¹(−ξ)`; it maps a right
+    /// perturbation of `Exp(ξ)` to the change of `ξ`:
+    /// `Log(Exp(ξ) Exp(δ)) ≈ ξ + J_r⁻¹(ξ) δ`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Matrix6, Se3, Vector6};
+    /// let xi = Vector6::new(0.5, -0.3, 1.0, 0.4, -0.2, 2.6);
+    /// let p = Se3::right_jacobian_inverse(&xi) * Se3::right_jacobian(&xi);
+    /// assert_relative_eq!(p.as_slice(), (Matrix6::identity()).as_slice(), epsilon = 1e-12);
+    /// ```
+    pub fn right_jacobian_inverse(xi: &Vector6<f64>) -> Matrix6<f64> {
+        Self::left_jacobian_inverse(&(-xi))
+    }
+
+    /// Geodesic interpolation `self · Exp(s · Log(self⁻¹ · other))`; `s = 0`
+    /// gives `self` and `s = 1` gives `other` (a screw motion, not separate
+    /// rotation and translation interpolation).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Se3, Vector6};
+    /// let a = Se3::identity();
+    /// let b = Se3::exp(&Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0));
+    /// let mid = a.interpolate(&b, 0.5);
+    /// assert_relative_eq!(mid.log().as_slice(), (Vector6::new(0.5, 0.0, 0.0, 0.0, 0.0, 0.5)).as_slice(), epsilon = 1e-15);
+    /// ```
+    pub fn interpolate(&self, other: &Self, s: f64) -> Self {
+        let delta = self.inverse().compose(other).log();
+        self.compose(&Self::exp(&(delta * s)))
+    }
+}
+
+fn check_finite_translation(t: &Vector3<f64>) -> Result<(), PoseError> {
+    if t.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(PoseError::NonFinite {
+            what: "translation",
+        })
     }
 }
 
 /// The left Jacobian of SO(3), the `V` matrix of SE(3)'s Exp:
 /// `V(φ) = I + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²`.
+#[inline]
 pub(crate) fn so3_v(phi: &Vector3<f64>) -> Matrix3<f64> {
-    let theta2 = phi.norm_squared();
-    let theta = theta2.sqrt();
+    let (a, b) = jacobian_coefficients(phi.norm_squared());
     let k = hat(phi);
-    let (a, b) = if theta < SMALL_ANGLE_RAD {
-        (0.5 - theta2 / 24.0, 1.0 / 6.0 - theta2 / 120.0)
-    } else {
-        (
-            (1.0 - theta.cos()) / theta2,
-            (theta - theta.sin()) / (theta2 * theta),
-        )
-    };
     Matrix3::identity() + k * a + k * k * b
 }
 
 impl std::ops::Mul for Se3 {
     type Output = Se3;
+    #[inline]
     fn mul(self, rhs: Se3) -> Se3 {
         self.compose(&rhs)
+    }
+}
+
+impl std::ops::Mul<Point3<f64>> for Se3 {
+    type Output = Point3<f64>;
+    #[inline]
+    fn mul(self, rhs: Point3<f64>) -> Point3<f64> {
+        self.transform_point(&rhs)
     }
 }

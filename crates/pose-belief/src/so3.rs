@@ -1,9 +1,47 @@
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+//! The rotation group SO(3), stored as a unit Hamilton quaternion.
+//!
+//! Tangent vectors are rotation vectors φ (axis times angle, radians). The
+//! group's Exp/Log, hat/vee and Jacobians are derived in
+//! `docs/derivations/se3.md`.
 
-/// Below this rotation angle (radians) exp/log use Taylor expansions.
+use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
+
+use crate::PoseError;
+
+/// Below this rotation angle (radians) Exp, Log and the SO(3) Jacobians use
+/// Taylor expansions. The series are truncated after the θ⁴ term, whose
+/// neglected remainder is below 1e-24 at this angle.
 pub(crate) const SMALL_ANGLE_RAD: f64 = 1e-4;
 
+/// Tolerance of the strict constructors ([`So3::try_from_quaternion`],
+/// [`So3::try_from_matrix`]): a quaternion norm or an entry of `RᵀR − I` may
+/// differ from the ideal by at most this much. It admits accumulated rounding
+/// from a few hundred floating-point operations, nothing more; anything larger
+/// is a caller bug or a file that needs the tolerant constructors.
+pub const STRICT_UNIT_TOLERANCE: f64 = 1e-10;
+
+/// Tolerance used for quaternions read from files (the JSON scene format):
+/// `|‖q‖ − 1|` above this is an error, smaller drift (for example from
+/// printing with 7 significant digits) is normalised away.
+pub const FILE_QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+
+/// Tolerance used for rotation matrices read from files: every entry of
+/// `RᵀR − I` must be within this of zero, otherwise the matrix is rejected.
+/// Matrices within it are projected onto the nearest rotation.
+pub const FILE_ROTATION_MATRIX_TOLERANCE: f64 = 1e-6;
+
+/// A quaternion or matrix with norm (or smallest singular value) below this
+/// cannot be normalised into a rotation meaningfully.
+const DEGENERATE_NORM: f64 = 1e-12;
+
 /// A 3D rotation, stored as a unit Hamilton quaternion.
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use pose_belief::{So3, Vector3};
+/// let r = So3::exp(&Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+/// assert_relative_eq!((r.act(&Vector3::x())).as_slice(), (Vector3::y()).as_slice(), epsilon = 1e-15);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct So3 {
     q: UnitQuaternion<f64>,
@@ -17,12 +55,86 @@ pub struct So3 {
 /// let w = Vector3::new(-0.5, 0.25, 4.0);
 /// assert!((hat(&v) * w - v.cross(&w)).norm() < 1e-15);
 /// ```
+#[inline]
 pub fn hat(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
+/// The inverse of [`hat`]: reads `v` from the strictly lower entries of a
+/// skew-symmetric matrix, `v = (m₂₁, m₀₂, m₁₀)`. The upper entries are
+/// ignored (no symmetrisation is attempted).
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use pose_belief::{so3::{hat, vee}, Vector3};
+/// let v = Vector3::new(0.3, -1.2, 2.5);
+/// assert_relative_eq!((vee(&hat(&v))).as_slice(), v.as_slice());
+/// ```
+#[inline]
+pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(m[(2, 1)], m[(0, 2)], m[(1, 0)])
+}
+
+/// Coefficients `(a, b)` of `J_l(φ) = I + a [φ]× + b [φ]×²`:
+/// `a = (1 − cos θ)/θ²`, `b = (θ − sin θ)/θ³`.
+#[inline]
+pub(crate) fn jacobian_coefficients(theta2: f64) -> (f64, f64) {
+    if theta2 < SMALL_ANGLE_RAD * SMALL_ANGLE_RAD {
+        (
+            0.5 - theta2 / 24.0 + theta2 * theta2 / 720.0,
+            1.0 / 6.0 - theta2 / 120.0 + theta2 * theta2 / 5040.0,
+        )
+    } else {
+        let theta = theta2.sqrt();
+        // 1 − cos θ = 2 sin²(θ/2) avoids cancellation.
+        let s = (0.5 * theta).sin();
+        (
+            2.0 * s * s / theta2,
+            (theta - theta.sin()) / (theta2 * theta),
+        )
+    }
+}
+
+/// Coefficient `c` of `J_l⁻¹(φ) = I − ½ [φ]× + c [φ]×²`:
+/// `c = (1 − (θ/2) cot(θ/2)) / θ²`.
+#[inline]
+fn inverse_jacobian_coefficient(theta2: f64) -> f64 {
+    if theta2 < SMALL_ANGLE_RAD * SMALL_ANGLE_RAD {
+        1.0 / 12.0 + theta2 / 720.0 + theta2 * theta2 / 30240.0
+    } else {
+        let theta = theta2.sqrt();
+        let half = 0.5 * theta;
+        (1.0 - half * half.cos() / half.sin()) / theta2
+    }
+}
+
+fn check_finite_quaternion(q: &Quaternion<f64>) -> Result<(), PoseError> {
+    if q.coords.iter().all(|c| c.is_finite()) {
+        Ok(())
+    } else {
+        Err(PoseError::NonFinite { what: "quaternion" })
+    }
+}
+
+fn check_finite_matrix(m: &Matrix3<f64>) -> Result<(), PoseError> {
+    if m.iter().all(|c| c.is_finite()) {
+        Ok(())
+    } else {
+        Err(PoseError::NonFinite {
+            what: "rotation matrix",
+        })
+    }
+}
+
 impl So3 {
     /// The identity rotation.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// assert_relative_eq!((So3::identity().log()).as_slice(), (Vector3::zeros()).as_slice());
+    /// ```
+    #[inline]
     pub fn identity() -> Self {
         Self {
             q: UnitQuaternion::identity(),
@@ -30,21 +142,248 @@ impl So3 {
     }
 
     /// Wraps a nalgebra unit quaternion (already unit by construction).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, UnitQuaternion, Vector3};
+    /// let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.5);
+    /// assert_relative_eq!((So3::from_unit_quaternion(q).log()).as_slice(), (Vector3::new(0.0, 0.0, 0.5)).as_slice());
+    /// ```
+    #[inline]
     pub fn from_unit_quaternion(q: UnitQuaternion<f64>) -> Self {
         Self { q }
     }
 
+    /// Builds a rotation from a Hamilton quaternion `w + xi + yj + zk` that
+    /// must already be unit within [`STRICT_UNIT_TOLERANCE`]; anything else is
+    /// an error, never silently fixed. The tiny admitted drift is normalised.
+    ///
+    /// ```
+    /// use pose_belief::{So3, Quaternion};
+    /// assert!(So3::try_from_quaternion(&Quaternion::new(1.0, 0.0, 0.0, 0.0)).is_ok());
+    /// assert!(So3::try_from_quaternion(&Quaternion::new(1.0, 0.1, 0.0, 0.0)).is_err());
+    /// ```
+    pub fn try_from_quaternion(q: &Quaternion<f64>) -> Result<Self, PoseError> {
+        Self::try_from_quaternion_within(q, STRICT_UNIT_TOLERANCE)
+    }
+
+    /// Builds a rotation from a quaternion whose norm differs from one by at
+    /// most `tolerance` (use [`FILE_QUATERNION_NORM_TOLERANCE`] for file
+    /// input), normalising the remaining drift. Larger deviations are an error.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Quaternion, FILE_QUATERNION_NORM_TOLERANCE};
+    /// let q = Quaternion::new(0.7071068, 0.7071068, 0.0, 0.0); // 7 digits
+    /// let r = So3::try_from_quaternion_within(&q, FILE_QUATERNION_NORM_TOLERANCE).unwrap();
+    /// assert_relative_eq!(r.unit_quaternion().norm(), 1.0, epsilon = 1e-15);
+    /// let far = Quaternion::new(0.8, 0.7, 0.0, 0.0);
+    /// assert!(So3::try_from_quaternion_within(&far, FILE_QUATERNION_NORM_TOLERANCE).is_err());
+    /// ```
+    pub fn try_from_quaternion_within(
+        q: &Quaternion<f64>,
+        tolerance: f64,
+    ) -> Result<Self, PoseError> {
+        check_finite_quaternion(q)?;
+        let norm = q.norm();
+        if (norm - 1.0).abs() > tolerance {
+            return Err(PoseError::NonUnitQuaternion { norm, tolerance });
+        }
+        Ok(Self {
+            q: UnitQuaternion::new_normalize(*q),
+        })
+    }
+
+    /// Explicitly normalising constructor: accepts any finite quaternion of
+    /// non-negligible norm and divides it by its norm. Use this only where a
+    /// non-unit input is expected (for example an unnormalised optimiser
+    /// state), never to hide bad file data.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Quaternion, Vector3};
+    /// let r = So3::try_from_quaternion_normalizing(&Quaternion::new(2.0, 0.0, 0.0, 2.0)).unwrap();
+    /// assert_relative_eq!(r.log().as_slice(), (Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2)).as_slice(), epsilon = 1e-15);
+    /// assert!(So3::try_from_quaternion_normalizing(&Quaternion::new(0.0, 0.0, 0.0, 0.0)).is_err());
+    /// ```
+    pub fn try_from_quaternion_normalizing(q: &Quaternion<f64>) -> Result<Self, PoseError> {
+        check_finite_quaternion(q)?;
+        let norm = q.norm();
+        if norm < DEGENERATE_NORM {
+            return Err(PoseError::DegenerateQuaternion { norm });
+        }
+        Ok(Self {
+            q: UnitQuaternion::new_normalize(*q),
+        })
+    }
+
+    /// Builds a rotation from a matrix that must be orthonormal within
+    /// [`STRICT_UNIT_TOLERANCE`] (every entry of `RᵀR − I`) with determinant
+    /// +1. Anything else is an error.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Matrix3, Vector3};
+    /// let m = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+    /// let r = So3::try_from_matrix(&m).unwrap();
+    /// assert_relative_eq!(r.matrix().as_slice(), m.as_slice(), epsilon = 1e-15);
+    /// assert!(So3::try_from_matrix(&(m * 1.01)).is_err());
+    /// assert!(So3::try_from_matrix(&(-m)).is_err()); // determinant −1
+    /// ```
+    pub fn try_from_matrix(m: &Matrix3<f64>) -> Result<Self, PoseError> {
+        Self::try_from_matrix_within(m, STRICT_UNIT_TOLERANCE)
+    }
+
+    /// Like [`So3::try_from_matrix`] with a caller-chosen tolerance (use
+    /// [`FILE_ROTATION_MATRIX_TOLERANCE`] for file input). A matrix within the
+    /// tolerance is projected onto the nearest rotation.
+    ///
+    /// ```
+    /// use pose_belief::{So3, Matrix3, FILE_ROTATION_MATRIX_TOLERANCE};
+    /// let m = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 2e-7, 0.0, 0.0, 1.0);
+    /// assert!(So3::try_from_matrix(&m).is_err());
+    /// assert!(So3::try_from_matrix_within(&m, FILE_ROTATION_MATRIX_TOLERANCE).is_ok());
+    /// ```
+    pub fn try_from_matrix_within(m: &Matrix3<f64>, tolerance: f64) -> Result<Self, PoseError> {
+        check_finite_matrix(m)?;
+        let gram = m.transpose() * m - Matrix3::identity();
+        let mut worst = (0.0_f64, 0, 0);
+        for i in 0..3 {
+            for j in 0..3 {
+                let e = gram[(i, j)].abs();
+                if e > worst.0 {
+                    worst = (e, i, j);
+                }
+            }
+        }
+        if worst.0 > tolerance {
+            return Err(PoseError::NotARotation {
+                reason: format!(
+                    "entry ({}, {}) of RᵀR − I is {:e}, more than the tolerance {:e}",
+                    worst.1,
+                    worst.2,
+                    gram[(worst.1, worst.2)],
+                    tolerance
+                ),
+            });
+        }
+        let det = m.determinant();
+        if det <= 0.0 {
+            return Err(PoseError::NotARotation {
+                reason: format!("determinant is {det}, expected +1 (a reflection?)"),
+            });
+        }
+        // Shepperd-style conversion then normalisation; for a matrix within
+        // the tolerance this is the nearest rotation to first order.
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*m));
+        Ok(Self {
+            q: UnitQuaternion::new_normalize(q.into_inner()),
+        })
+    }
+
+    /// Explicitly normalising constructor: projects any finite matrix with
+    /// positive determinant onto the nearest rotation (in Frobenius norm),
+    /// `R = U Vᵀ` from the SVD `M = U S Vᵀ`. Reflections (det ≤ 0) and
+    /// rank-deficient matrices are errors.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Matrix3};
+    /// let r = So3::try_from_matrix_normalizing(&Matrix3::from_diagonal_element(3.0)).unwrap();
+    /// assert_relative_eq!(r.matrix().as_slice(), (Matrix3::identity()).as_slice(), epsilon = 1e-15);
+    /// assert!(So3::try_from_matrix_normalizing(&Matrix3::zeros()).is_err());
+    /// ```
+    pub fn try_from_matrix_normalizing(m: &Matrix3<f64>) -> Result<Self, PoseError> {
+        check_finite_matrix(m)?;
+        let det = m.determinant();
+        let scale = m.norm();
+        if det <= 0.0 || scale < DEGENERATE_NORM {
+            return Err(PoseError::NotARotation {
+                reason: format!("determinant is {det}; only det > 0 can be normalised"),
+            });
+        }
+        let svd = m.svd(true, true);
+        let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+            return Err(PoseError::NotARotation {
+                reason: "singular value decomposition failed".to_string(),
+            });
+        };
+        if svd.singular_values.min() < DEGENERATE_NORM * scale {
+            return Err(PoseError::NotARotation {
+                reason: "matrix is rank deficient".to_string(),
+            });
+        }
+        let mut r = u * v_t;
+        if r.determinant() < 0.0 {
+            // Cannot happen for det(M) > 0 up to rounding; fix the sign of the
+            // least significant singular direction as the textbook recipe does.
+            let mut u2 = u;
+            let last = svd
+                .singular_values
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1.total_cmp(b.1))
+                .map_or(2, |(i, _)| i);
+            u2.column_mut(last).neg_mut();
+            r = u2 * v_t;
+        }
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+        Ok(Self {
+            q: UnitQuaternion::new_normalize(q.into_inner()),
+        })
+    }
+
     /// The unit quaternion.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::So3;
+    /// assert_relative_eq!(So3::identity().unit_quaternion().w, 1.0);
+    /// ```
+    #[inline]
     pub fn unit_quaternion(&self) -> UnitQuaternion<f64> {
         self.q
     }
 
+    /// The quaternion as `[w, x, y, z]` (Hamilton, scalar first), the order
+    /// used in files.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let r = So3::exp(&Vector3::new(std::f64::consts::PI, 0.0, 0.0));
+    /// let [w, x, y, z] = r.quaternion_wxyz();
+    /// assert_relative_eq!(w, 0.0, epsilon = 1e-15);
+    /// assert_relative_eq!(x, 1.0);
+    /// assert_eq!((y, z), (0.0, 0.0));
+    /// ```
+    #[inline]
+    pub fn quaternion_wxyz(&self) -> [f64; 4] {
+        let q = self.q.quaternion();
+        [q.w, q.i, q.j, q.k]
+    }
+
     /// The 3x3 rotation matrix.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let r = So3::exp(&Vector3::new(0.1, -0.2, 0.3));
+    /// assert_relative_eq!((r.matrix() * Vector3::x()).as_slice(), (r.act(&Vector3::x())).as_slice(), epsilon = 1e-15);
+    /// ```
+    #[inline]
     pub fn matrix(&self) -> Matrix3<f64> {
         self.q.to_rotation_matrix().into_inner()
     }
 
     /// Exp: rotation vector φ (axis · angle, radians) to rotation.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let phi = Vector3::new(0.0, 1e-8, 0.0);
+    /// assert_relative_eq!((So3::exp(&phi).log()).as_slice(), phi.as_slice(), epsilon = 1e-22);
+    /// ```
     pub fn exp(phi: &Vector3<f64>) -> Self {
         let theta2 = phi.norm_squared();
         let theta = theta2.sqrt();
@@ -61,12 +400,76 @@ impl So3 {
         }
     }
 
+    /// Log: the rotation vector φ with angle `θ = ‖φ‖ ∈ [0, π]`.
+    ///
+    /// Computed from the quaternion as `φ = 2 atan2(‖v‖, w) v/‖v‖` after
+    /// flipping the quaternion to `w ≥ 0`, which stays well conditioned near
+    /// and at π (where `acos`-of-trace formulas lose half the digits). At
+    /// exactly π both `±φ` are valid; the sign follows the stored quaternion.
+    /// The same approach is taken by Sophus (`SO3::logAndTheta`).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let near_pi = Vector3::new(0.0, 0.0, std::f64::consts::PI - 1e-6);
+    /// assert_relative_eq!((So3::exp(&near_pi).log()).as_slice(), near_pi.as_slice(), epsilon = 1e-14);
+    /// ```
+    pub fn log(&self) -> Vector3<f64> {
+        let q = self.q.quaternion();
+        let (w, v) = if q.w < 0.0 {
+            (-q.w, -q.imag())
+        } else {
+            (q.w, q.imag())
+        };
+        let n2 = v.norm_squared();
+        let n = n2.sqrt();
+        // n = sin(θ/2), so n < SMALL_ANGLE_RAD/2 means θ < SMALL_ANGLE_RAD.
+        let scale = if n < 0.5 * SMALL_ANGLE_RAD {
+            // 2 atan(n/w)/n = (2/w)(1 − n²/(3w²) + …)
+            2.0 / w * (1.0 - n2 / (3.0 * w * w))
+        } else {
+            2.0 * n.atan2(w) / n
+        };
+        v * scale
+    }
+
+    /// The rotation angle `θ ∈ [0, π]` (radians).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// assert_relative_eq!(So3::exp(&Vector3::new(0.3, 0.4, 0.0)).angle(), 0.5, epsilon = 1e-15);
+    /// ```
+    pub fn angle(&self) -> f64 {
+        let q = self.q.quaternion();
+        2.0 * q.imag().norm().atan2(q.w.abs())
+    }
+
     /// Composition `self · other`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let a = So3::exp(&Vector3::new(0.0, 0.0, 0.2));
+    /// let b = So3::exp(&Vector3::new(0.0, 0.0, 0.3));
+    /// assert_relative_eq!((a.compose(&b).log()).as_slice(), (Vector3::new(0.0, 0.0, 0.5)).as_slice(), epsilon = 1e-15);
+    /// ```
+    #[inline]
     pub fn compose(&self, other: &Self) -> Self {
-        Self { q: self.q * other.q }
+        Self {
+            q: self.q * other.q,
+        }
     }
 
     /// The inverse rotation.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let a = So3::exp(&Vector3::new(0.1, 0.2, 0.3));
+    /// assert_relative_eq!((a.compose(&a.inverse()).log()).as_slice(), (Vector3::zeros()).as_slice(), epsilon = 1e-15);
+    /// ```
+    #[inline]
     pub fn inverse(&self) -> Self {
         Self {
             q: self.q.inverse(),
@@ -74,14 +477,124 @@ impl So3 {
     }
 
     /// Rotates a vector.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let r = So3::exp(&Vector3::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+    /// assert_relative_eq!((r.act(&Vector3::y())).as_slice(), (Vector3::z()).as_slice(), epsilon = 1e-15);
+    /// ```
+    #[inline]
     pub fn act(&self, v: &Vector3<f64>) -> Vector3<f64> {
         self.q * v
+    }
+
+    /// The adjoint of SO(3), which is the rotation matrix itself:
+    /// `R Exp(φ) Rᵀ = Exp(R φ)`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let r = So3::exp(&Vector3::new(0.4, -0.1, 0.9));
+    /// let phi = Vector3::new(0.01, 0.02, -0.03);
+    /// let lhs = r.compose(&So3::exp(&phi)).compose(&r.inverse());
+    /// assert_relative_eq!(lhs.log().as_slice(), (r.adjoint() * phi).as_slice(), epsilon = 1e-15);
+    /// ```
+    #[inline]
+    pub fn adjoint(&self) -> Matrix3<f64> {
+        self.matrix()
+    }
+
+    /// Geodesic interpolation `self · Exp(s · Log(self⁻¹ · other))`; `s = 0`
+    /// gives `self`, `s = 1` gives `other` (along the shorter arc).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let a = So3::identity();
+    /// let b = So3::exp(&Vector3::new(0.0, 0.0, 1.0));
+    /// assert_relative_eq!((a.interpolate(&b, 0.25).log()).as_slice(), (Vector3::new(0.0, 0.0, 0.25)).as_slice(), epsilon = 1e-15);
+    /// ```
+    pub fn interpolate(&self, other: &Self, s: f64) -> Self {
+        let delta = self.inverse().compose(other).log();
+        self.compose(&Self::exp(&(delta * s)))
+    }
+
+    /// Left Jacobian `J_l(φ) = I + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²`,
+    /// with `Exp(φ + δ) ≈ Exp(J_l(φ) δ) Exp(φ)`. It is also the `V` matrix of
+    /// SE(3)'s Exp. See `docs/derivations/se3.md`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let phi = Vector3::new(0.3, -0.5, 0.8);
+    /// let d = Vector3::new(1e-7, 0.0, 0.0);
+    /// let lhs = So3::exp(&(phi + d));
+    /// let rhs = So3::exp(&(So3::left_jacobian(&phi) * d)).compose(&So3::exp(&phi));
+    /// assert_relative_eq!(lhs.log().as_slice(), rhs.log().as_slice(), epsilon = 1e-13);
+    /// ```
+    pub fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
+        let (a, b) = jacobian_coefficients(phi.norm_squared());
+        let k = hat(phi);
+        Matrix3::identity() + k * a + k * k * b
+    }
+
+    /// Right Jacobian `J_r(φ) = J_l(−φ) = J_l(φ)ᵀ`, with
+    /// `Exp(φ + δ) ≈ Exp(φ) Exp(J_r(φ) δ)`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let phi = Vector3::new(0.3, -0.5, 0.8);
+    /// assert_relative_eq!((So3::right_jacobian(&phi)).as_slice(), (So3::left_jacobian(&phi).transpose()).as_slice(), epsilon = 1e-15);
+    /// ```
+    pub fn right_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
+        Self::left_jacobian(&(-phi))
+    }
+
+    /// Inverse left Jacobian
+    /// `J_l⁻¹(φ) = I − ½ [φ]× + (1 − (θ/2) cot(θ/2))/θ² [φ]×²`
+    /// (singular only at θ = 2π, outside Log's range).
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Matrix3, Vector3};
+    /// let phi = Vector3::new(1.0, 2.0, -0.5);
+    /// let p = So3::left_jacobian_inverse(&phi) * So3::left_jacobian(&phi);
+    /// assert_relative_eq!(p.as_slice(), (Matrix3::identity()).as_slice(), epsilon = 1e-14);
+    /// ```
+    pub fn left_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
+        let c = inverse_jacobian_coefficient(phi.norm_squared());
+        let k = hat(phi);
+        Matrix3::identity() - k * 0.5 + k * k * c
+    }
+
+    /// Inverse right Jacobian `J_r⁻¹(φ) = J_l⁻¹(−φ)`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Matrix3, Vector3};
+    /// let phi = Vector3::new(1.0, 2.0, -0.5);
+    /// let p = So3::right_jacobian_inverse(&phi) * So3::right_jacobian(&phi);
+    /// assert_relative_eq!(p.as_slice(), (Matrix3::identity()).as_slice(), epsilon = 1e-14);
+    /// ```
+    pub fn right_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
+        Self::left_jacobian_inverse(&(-phi))
     }
 }
 
 impl std::ops::Mul for So3 {
     type Output = So3;
+    #[inline]
     fn mul(self, rhs: So3) -> So3 {
         self.compose(&rhs)
+    }
+}
+
+impl std::ops::Mul<Vector3<f64>> for So3 {
+    type Output = Vector3<f64>;
+    #[inline]
+    fn mul(self, rhs: Vector3<f64>) -> Vector3<f64> {
+        self.act(&rhs)
     }
 }
