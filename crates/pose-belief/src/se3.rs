@@ -4,10 +4,10 @@ use crate::PoseError;
 use crate::so3::{So3, hat, jacobian_coefficients};
 
 /// Below this rotation angle (radians) the coefficients of the `Q` block of
-/// the SE(3) Jacobians use their Taylor series (truncated after θ⁴; the
-/// remainder is below 1e-15 relative here). The closed forms cancel
-/// catastrophically as θ → 0 (relative error ~60 ε/θ⁴).
-const Q_SERIES_ANGLE_RAD: f64 = 1e-2;
+/// the SE(3) Jacobians use their Taylor series, truncated after θ⁶ (the
+/// remainder is below 1e-14 relative here). Above it the closed forms, written
+/// with `1 − cos θ = 2 sin²(θ/2)`, have relative error below ~1e-12.
+const Q_SERIES_ANGLE_RAD: f64 = 0.1;
 
 /// How far the bottom row of a homogeneous matrix may be from `[0 0 0 1]`.
 const HOMOGENEOUS_ROW_TOLERANCE: f64 = 1e-12;
@@ -77,17 +77,20 @@ fn q_matrix(rho: &Vector3<f64>, phi: &Vector3<f64>) -> Matrix3<f64> {
     let theta2 = phi.norm_squared();
     let (a, b, c) = if theta2 < Q_SERIES_ANGLE_RAD * Q_SERIES_ANGLE_RAD {
         let t4 = theta2 * theta2;
+        let t6 = t4 * theta2;
         (
-            1.0 / 6.0 - theta2 / 120.0 + t4 / 5040.0,
-            1.0 / 24.0 - theta2 / 720.0 + t4 / 40320.0,
-            1.0 / 120.0 - theta2 / 2520.0 + t4 / 120960.0,
+            1.0 / 6.0 - theta2 / 120.0 + t4 / 5040.0 - t6 / 362_880.0,
+            1.0 / 24.0 - theta2 / 720.0 + t4 / 40320.0 - t6 / 3_628_800.0,
+            1.0 / 120.0 - theta2 / 2520.0 + t4 / 120_960.0 - t6 / 9_979_200.0,
         )
     } else {
         let theta = theta2.sqrt();
         let (s, co) = theta.sin_cos();
+        let half_sin = (0.5 * theta).sin();
+        // θ² + 2 cos θ − 2 = θ² − 4 sin²(θ/2), free of the cancellation in 2 cos θ − 2.
         (
             (theta - s) / (theta2 * theta),
-            (theta2 + 2.0 * co - 2.0) / (2.0 * theta2 * theta2),
+            (theta2 - 4.0 * half_sin * half_sin) / (2.0 * theta2 * theta2),
             (2.0 * theta - 3.0 * s + theta * co) / (2.0 * theta2 * theta2 * theta),
         )
     };
