@@ -1,0 +1,1 @@
+//! `viewpoints` (under construction).
