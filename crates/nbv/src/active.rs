@@ -1,0 +1,1 @@
+//! `active` (under construction).

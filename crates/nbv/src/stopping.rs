@@ -1,0 +1,1 @@
+//! `stopping` (under construction).
