@@ -74,6 +74,21 @@ impl PoseGaussian {
         })
     }
 
+    /// Builds a belief from its information matrix `Σ⁻¹` (finite, symmetric,
+    /// positive definite), inverting through the Cholesky factor.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// let g = PoseGaussian::try_from_information(Se3::identity(), Matrix6::identity() * 4.0).unwrap();
+    /// assert_relative_eq!(g.covariance()[(1, 1)], 0.25, epsilon = 1e-15);
+    /// ```
+    pub fn try_from_information(mean: Se3, information: Matrix6<f64>) -> Result<Self, PoseError> {
+        let information = symmetrize_checked(&information, "information")?;
+        let l = cholesky6(&information, "information")?;
+        Self::try_new(mean, inverse_from_cholesky(&l))
+    }
+
     /// The mean pose.
     ///
     /// ```
@@ -365,6 +380,30 @@ impl PoseGaussian {
         let b = solve_lower_mat(&k, &l.transpose());
         let cov = symmetrize(&(b.transpose() * b));
         Self::from_symmetric(self.mean, cov, "updated covariance")
+    }
+
+    /// The entropy reduction (nats) that adding information `J` would cause,
+    /// `H(Σ) − H((Σ⁻¹ + J)⁻¹) = ½ ln det(I + Lᵀ J L)`, computed from the
+    /// Cholesky factor of `I + Lᵀ J L` without forming the posterior. `J` is
+    /// validated as in [`PoseGaussian::information_update`]. Always `≥ 0`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// let g = PoseGaussian::try_new(Se3::identity(), Matrix6::identity()).unwrap();
+    /// let j = Matrix6::identity() * 3.0; // variance 1 -> 1/4 on every axis
+    /// let gain = g.entropy_reduction_nats(&j).unwrap();
+    /// assert_relative_eq!(gain, 3.0 * 4.0_f64.ln(), epsilon = 1e-14);
+    /// let post = g.information_update(&j).unwrap();
+    /// assert_relative_eq!(gain, g.entropy_nats() - post.entropy_nats(), epsilon = 1e-13);
+    /// ```
+    pub fn entropy_reduction_nats(&self, information: &Matrix6<f64>) -> Result<f64, PoseError> {
+        let j = symmetrize_checked(information, "information")?;
+        check_psd(&j, "information")?;
+        let l = &self.cholesky_lower;
+        let m = symmetrize(&(Matrix6::identity() + l.transpose() * j * l));
+        let k = cholesky6(&m, "I + LᵀJL")?;
+        Ok((0..6).map(|i| k[(i, i)].ln()).sum::<f64>().max(0.0))
     }
 
     /// Fuses two independent estimates of the same pose (first order).

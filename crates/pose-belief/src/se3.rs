@@ -18,6 +18,10 @@ const HOMOGENEOUS_ROW_TOLERANCE: f64 = 1e-12;
 /// Tangent vectors are `ξ = [ρ; φ]` (translation part first) with the right
 /// perturbation `T = T̄ · Exp(ξ)`; see the crate docs.
 ///
+/// `PartialEq` compares the stored representation: `q` and `−q` are the same
+/// rotation but compare unequal. Compare poses through
+/// `a.inverse().compose(&b).log()` when that matters.
+///
 /// ```
 /// use approx::assert_relative_eq;
 /// use pose_belief::{Se3, Vector6};

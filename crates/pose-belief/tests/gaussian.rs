@@ -78,6 +78,27 @@ fn validation_errors_name_the_problem() {
 }
 
 #[test]
+fn from_information_inverts() {
+    let info = brute_inverse(&cov());
+    let g = PoseGaussian::try_from_information(mean(), info).unwrap();
+    assert_close(
+        g.covariance().as_slice(),
+        cov().as_slice(),
+        1e-10,
+        "covariance",
+    );
+    let mut bad = info;
+    bad[(4, 4)] = -1.0;
+    assert!(matches!(
+        PoseGaussian::try_from_information(mean(), bad),
+        Err(PoseError::NotPositiveDefinite {
+            what: "information",
+            ..
+        })
+    ));
+}
+
+#[test]
 fn sampling_has_the_stated_covariance() {
     let g = PoseGaussian::try_new(mean(), cov()).unwrap();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
@@ -270,7 +291,20 @@ fn information_update_matches_direct_inverse() {
         );
         assert_eq!(post.mean(), g.mean());
         assert!(post.entropy_nats() < g.entropy_nats());
+        let gain = g.entropy_reduction_nats(&j).unwrap();
+        let brute = 0.5 * (cov().determinant() / direct.determinant()).ln();
+        assert!(
+            (gain - brute).abs() < 1e-9 * brute.max(1.0),
+            "gain {gain} vs {brute}"
+        );
+        let diff = g.entropy_nats() - post.entropy_nats();
+        assert!(
+            (gain - diff).abs() < 1e-9 * gain.max(1.0),
+            "rows {rows}: {gain} vs {diff}"
+        );
     }
+    assert_eq!(g.entropy_reduction_nats(&Matrix6::zeros()).unwrap(), 0.0);
+    assert!(g.entropy_reduction_nats(&(-Matrix6::identity())).is_err());
     // Zero information changes nothing; order does not matter.
     let same = g.information_update(&Matrix6::zeros()).unwrap();
     assert_close(

@@ -150,6 +150,13 @@ fn pose_error_cases() {
             "{v}: got {err:?}, expected {expected:?}"
         );
     }
+    // Out-of-range numbers and non-JSON NaN never become a pose.
+    for text in [
+        r#"{"translation": [1e400, 0, 0], "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}}"#,
+        r#"{"translation": [NaN, 0, 0], "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}}"#,
+    ] {
+        assert!(serde_json::from_str::<Se3>(text).is_err(), "{text}");
+    }
     // Within the matrix tolerance (1e-7 shear): accepted.
     assert!(
         parse_pose(json!({"translation": [0, 0, 0],
