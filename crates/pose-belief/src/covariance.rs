@@ -29,8 +29,9 @@ use crate::Se3;
 use crate::linalg::sandwich;
 use crate::se3::blocks;
 
-/// Left-perturbation covariance from right: `Σ_l = Ad_T Σ_r Ad_Tᵀ`, because
-/// `T̄ Exp(ξ) = Exp(Ad_T̄ ξ) T̄`.
+/// Left-perturbation covariance from right:
+/// $\Sigma_l = \mathrm{Ad}(\bar T) \Sigma_r \mathrm{Ad}(\bar T)^\top$, because
+/// $\bar T \mathrm{Exp}(\xi) = \mathrm{Exp}(\mathrm{Ad}(\bar T) \xi) \bar T$.
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -46,8 +47,8 @@ pub fn left_from_right(t: &Se3, cov_right: &Matrix6<f64>) -> Matrix6<f64> {
     sandwich(&t.adjoint(), cov_right)
 }
 
-/// Right-perturbation covariance from left: `Σ_r = Ad_T⁻¹ Σ_l Ad_T⁻ᵀ`
-/// (with `Ad_T⁻¹ = Ad_{T⁻¹}`).
+/// Right-perturbation covariance from left:
+/// $\Sigma_r = \mathrm{Ad}(\bar T^{-1}) \Sigma_l \mathrm{Ad}(\bar T^{-1})^\top$.
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -128,7 +129,8 @@ fn block_rotation(t: &Se3) -> Matrix6<f64> {
 /// estimators such as `robot_localization`, takes the position error in the
 /// parent (header) frame, `p = p̄ + δp`, and the orientation error as a
 /// rotation about the parent frame's axes, `R = Exp(δθ) R̄`. To first order
-/// `δp = R̄ ρ` and `δθ = R̄ φ`, so `Σ_ros = diag(R̄, R̄) Σ diag(R̄, R̄)ᵀ`.
+/// $\delta p = \bar R \rho$ and $\delta\theta = \bar R \phi$, so
+/// $\Sigma_\mathrm{ros} = D \Sigma D^\top$ with $D = \mathrm{diag}(\bar R, \bar R)$.
 /// Note that this is *not* SE(3)'s left perturbation ([`left_from_right`]),
 /// which in addition couples rotation into translation through `[t]×`.
 ///
@@ -232,8 +234,8 @@ pub fn right_in_frame(_t_other_world: &Se3, cov_right: &Matrix6<f64>) -> Matrix6
 
 /// Left-perturbation covariance after a change of reference frame
 /// `T_other_object = T_other_world · T_world_object`:
-/// `Σ_l' = Ad_{T_ow} Σ_l Ad_{T_ow}ᵀ`, because
-/// `T_ow Exp(ξ_l) T̄ = Exp(Ad_{T_ow} ξ_l) T_ow T̄`.
+/// $\Sigma_l' = \mathrm{Ad}(T_\mathrm{ow}) \Sigma_l \mathrm{Ad}(T_\mathrm{ow})^\top$, because
+/// $T_\mathrm{ow} \mathrm{Exp}(\xi_l) \bar T = \mathrm{Exp}(\mathrm{Ad}(T_\mathrm{ow}) \xi_l) T_\mathrm{ow} \bar T$.
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -250,10 +252,10 @@ pub fn left_in_frame(t_other_world: &Se3, cov_left: &Matrix6<f64>) -> Matrix6<f6
     sandwich(&t_other_world.adjoint(), cov_left)
 }
 
-/// Right-perturbation covariance of the inverse pose `T⁻¹` given that of
-/// `T` (mean `t`): `Σ_inv = Ad_t Σ Ad_tᵀ`, from
-/// `(t Exp(ξ))⁻¹ = t⁻¹ Exp(−Ad_t ξ)`. Applying it twice (with `t⁻¹` the
-/// second time) returns the input.
+/// Right-perturbation covariance of the inverse pose $T^{-1}$ given that of
+/// $T$ (mean `t`): $\Sigma_\mathrm{inv} = \mathrm{Ad}(\bar T) \Sigma \mathrm{Ad}(\bar T)^\top$, from
+/// $(\bar T \mathrm{Exp}(\xi))^{-1} = \bar T^{-1} \mathrm{Exp}(-\mathrm{Ad}(\bar T) \xi)$.
+/// Applying it twice (with `t.inverse()` the second time) returns the input.
 ///
 /// ```
 /// use approx::assert_relative_eq;

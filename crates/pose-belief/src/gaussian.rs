@@ -16,8 +16,9 @@ const DIRECTION_RANK_TOLERANCE: f64 = 1e-9;
 /// `ln(2πe)`, the per-dimension constant of Gaussian entropy.
 const LN_2_PI_E: f64 = 2.837_877_066_409_345_5;
 
-/// A Gaussian belief over a pose: `T = mean · Exp(ξ)`, `ξ ~ N(0, Σ)` with
-/// `ξ = [ρ; φ]`, so the covariance lives in the object's own (body) frame.
+/// A Gaussian belief over a pose: $T = \mu \cdot \mathrm{Exp}(\xi)$,
+/// $\xi \sim \mathcal{N}(0, \Sigma)$ with $\xi = [\rho; \phi]$, so the covariance
+/// lives in the object's own (body) frame.
 ///
 /// The covariance is validated (finite, symmetric within
 /// [`crate::SYMMETRY_RELATIVE_TOLERANCE`], positive definite with pivots above
@@ -172,7 +173,8 @@ impl PoseGaussian {
         self.mean.inverse().compose(t).log()
     }
 
-    /// Squared Mahalanobis distance `ξᵀ Σ⁻¹ ξ` with `ξ = Log(mean⁻¹ · T)`.
+    /// Squared Mahalanobis distance $\xi^\top \Sigma^{-1} \xi$ with
+    /// $\xi = \mathrm{Log}(\mu^{-1} T)$ (one triangular solve, no inverse).
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -198,7 +200,8 @@ impl PoseGaussian {
         self.mahalanobis_squared(t).sqrt()
     }
 
-    /// Differential entropy of `ξ` in nats: `½ ln((2πe)⁶ det Σ)`.
+    /// Differential entropy of $\xi$ in nats,
+    /// $\frac{1}{2} \ln((2 \pi e)^6 \det \Sigma)$, from the Cholesky diagonal.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -355,11 +358,16 @@ impl PoseGaussian {
         principal_std3(&self.covariance.fixed_view::<3, 3>(3, 3).into_owned())
     }
 
-    /// Adds information `J` (symmetric positive semidefinite, in the same
-    /// tangent) and returns the belief with `Σ' = (Σ⁻¹ + J)⁻¹` and the same
-    /// mean. Computed without inverting `Σ`: with `Σ = L Lᵀ`,
-    /// `Σ' = L (I + Lᵀ J L)⁻¹ Lᵀ`, where `I + Lᵀ J L` is symmetric positive
-    /// definite and is factored by Cholesky; the result is symmetrised. See
+    /// Adds information $J$ (symmetric positive semidefinite, in the same
+    /// tangent) and returns the belief with $\Sigma' = (\Sigma^{-1} + J)^{-1}$ and the
+    /// same mean. Computed without inverting $\Sigma$: with $\Sigma = L L^\top$,
+    ///
+    /// $$
+    /// \Sigma' = L (I + L^\top J L)^{-1} L^\top
+    /// $$
+    ///
+    /// where $I + L^\top J L$ is symmetric positive definite and is factored by
+    /// Cholesky; the result is symmetrised. See
     /// `docs/derivations/covariance-conversions.md`.
     ///
     /// ```
@@ -382,8 +390,8 @@ impl PoseGaussian {
         Self::from_symmetric(self.mean, cov, "updated covariance")
     }
 
-    /// The entropy reduction (nats) that adding information `J` would cause,
-    /// `H(Σ) − H((Σ⁻¹ + J)⁻¹) = ½ ln det(I + Lᵀ J L)`, computed from the
+    /// The entropy reduction (nats) that adding information $J$ would cause,
+    /// $H(\Sigma) - H((\Sigma^{-1} + J)^{-1}) = \frac{1}{2} \ln \det(I + L^\top J L)$, computed from the
     /// Cholesky factor of `I + Lᵀ J L` without forming the posterior. `J` is
     /// validated as in [`PoseGaussian::information_update`]. Always `≥ 0`.
     ///
@@ -444,9 +452,10 @@ impl PoseGaussian {
         Self::from_symmetric(mean, sandwich(&jr, &cov), "fused covariance")
     }
 
-    /// The belief of the inverse pose `T⁻¹`: mean `μ⁻¹` and, under right
-    /// perturbation, `Σ_inv = Ad_μ Σ Ad_μᵀ` (because
-    /// `(μ Exp(ξ))⁻¹ = μ⁻¹ Exp(−Ad_μ ξ)`).
+    /// The belief of the inverse pose $T^{-1}$: mean $\mu^{-1}$ and, under right
+    /// perturbation, $\mathrm{Ad}(\mu) \Sigma \mathrm{Ad}(\mu)^\top$, because
+    /// $(\mu \mathrm{Exp}(\xi))^{-1} = \mu^{-1} \mathrm{Exp}(-\mathrm{Ad}(\mu) \xi)$. See
+    /// `docs/derivations/covariance-conversions.md`.
     ///
     /// ```
     /// use approx::assert_relative_eq;

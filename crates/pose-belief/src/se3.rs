@@ -297,7 +297,9 @@ impl Se3 {
         self.rotation.matrix()
     }
 
-    /// Exp of `ξ = [ρ; φ]`: `(Exp(φ), V(φ) ρ)` with `V = J_l` of SO(3).
+    /// Exp of $\xi = [\rho; \phi]$: rotation $\mathrm{Exp}(\phi)$ and translation
+    /// $V(\phi) \rho$, with $V = J_l$ of SO(3) ([`So3::left_jacobian`]). See the
+    /// crate docs and `docs/derivations/se3.md`.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -314,7 +316,7 @@ impl Se3 {
         }
     }
 
-    /// Log: `ξ = [V(φ)⁻¹ t; Log(R)]`, the inverse of [`Se3::exp`] for
+    /// Log: $\phi = \mathrm{Log}(R)$, $\rho = V(\phi)^{-1} t$, the inverse of [`Se3::exp`] for
     /// rotation angles in `[0, π]`. Accurate for tiny angles, near π and at π
     /// (where the rotation vector's sign is that of the stored quaternion).
     ///
@@ -424,10 +426,15 @@ impl Se3 {
         )
     }
 
-    /// The 6x6 adjoint for `ξ = [ρ; φ]`:
+    /// The 6x6 adjoint for $\xi = [\rho; \phi]$:
     ///
-    /// `Ad_T = [[R, [t]× R], [0, R]]`, so that `T Exp(ξ) T⁻¹ = Exp(Ad_T ξ)`
-    /// (equivalently `T hat(ξ) T⁻¹ = hat(Ad_T ξ)`).
+    /// $$
+    /// \mathrm{Ad}(T) = \begin{bmatrix} R & t^\wedge R \cr 0 & R \end{bmatrix},
+    /// \qquad T \mathrm{Exp}(\xi) T^{-1} = \mathrm{Exp}(\mathrm{Ad}(T) \xi)
+    /// $$
+    ///
+    /// (equivalently $T \hat\xi T^{-1} = (\mathrm{Ad}(T) \xi)^\wedge$). Derived in
+    /// `docs/derivations/se3.md`.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -442,8 +449,12 @@ impl Se3 {
         blocks(&r, &(hat(&self.translation) * r), &Matrix3::zeros(), &r)
     }
 
-    /// The small adjoint `ad(ξ) = [[ [φ]×, [ρ]× ], [0, [φ]×]]`, the matrix of
-    /// the Lie bracket: `ad(a) b = vee(hat(a) hat(b) − hat(b) hat(a))`.
+    /// The small adjoint, the matrix of the Lie bracket
+    /// ($\mathrm{ad}(a) b = \mathrm{vee}(\hat a \hat b - \hat b \hat a)$):
+    ///
+    /// $$
+    /// \mathrm{ad}(\xi) = \begin{bmatrix} \phi^\wedge & \rho^\wedge \cr 0 & \phi^\wedge \end{bmatrix}.
+    /// $$
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -459,9 +470,15 @@ impl Se3 {
         blocks(&f, &hat(&rho), &Matrix3::zeros(), &f)
     }
 
-    /// Left Jacobian of SE(3): `J_l(ξ) = [[J_l(φ), Q(ρ, φ)], [0, J_l(φ)]]`,
-    /// with `Exp(ξ + δ) ≈ Exp(J_l(ξ) δ) Exp(ξ)`. `Q` is Barfoot's (see
-    /// `docs/derivations/se3.md`).
+    /// Left Jacobian of SE(3), with
+    /// $\mathrm{Exp}(\xi + \delta) \approx \mathrm{Exp}(J_l(\xi) \delta) \mathrm{Exp}(\xi)$:
+    ///
+    /// $$
+    /// J_l(\xi) = \begin{bmatrix} J_l(\phi) & Q(\rho, \phi) \cr 0 & J_l(\phi) \end{bmatrix}
+    /// $$
+    ///
+    /// where $Q$ is Barfoot and Furgale's (2014, eq. 102; the same terms as
+    /// manif's `fillQ`), written out in `docs/derivations/se3.md`.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -478,8 +495,8 @@ impl Se3 {
         blocks(&j, &q_matrix(&rho, &phi), &Matrix3::zeros(), &j)
     }
 
-    /// Right Jacobian of SE(3): `J_r(ξ) = J_l(−ξ)`, with
-    /// `Exp(ξ + δ) ≈ Exp(ξ) Exp(J_r(ξ) δ)`.
+    /// Right Jacobian of SE(3), $J_r(\xi) = J_l(-\xi)$, with
+    /// $\mathrm{Exp}(\xi + \delta) \approx \mathrm{Exp}(\xi) \mathrm{Exp}(J_r(\xi) \delta)$.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -495,7 +512,10 @@ impl Se3 {
     }
 
     /// Inverse left Jacobian:
-    /// `J_l⁻¹(ξ) = [[J_l⁻¹(φ), −J_l⁻¹(φ) Q J_l⁻¹(φ)], [0, J_l⁻¹(φ)]]`.
+    ///
+    /// $$
+    /// J_l^{-1}(\xi) = \begin{bmatrix} J_l^{-1}(\phi) & -J_l^{-1}(\phi) Q J_l^{-1}(\phi) \cr 0 & J_l^{-1}(\phi) \end{bmatrix}.
+    /// $$
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -511,9 +531,9 @@ impl Se3 {
         blocks(&j_inv, &(-j_inv * q * j_inv), &Matrix3::zeros(), &j_inv)
     }
 
-    /// Inverse right Jacobian `J_r⁻¹(ξ) = J_l⁻¹(−ξ)`; it maps a right
-    /// perturbation of `Exp(ξ)` to the change of `ξ`:
-    /// `Log(Exp(ξ) Exp(δ)) ≈ ξ + J_r⁻¹(ξ) δ`.
+    /// Inverse right Jacobian $J_r^{-1}(\xi) = J_l^{-1}(-\xi)$; it maps a right
+    /// perturbation of $\mathrm{Exp}(\xi)$ to the change of $\xi$:
+    /// $\mathrm{Log}(\mathrm{Exp}(\xi) \mathrm{Exp}(\delta)) \approx \xi + J_r^{-1}(\xi) \delta$.
     ///
     /// ```
     /// use approx::assert_relative_eq;

@@ -376,7 +376,11 @@ impl So3 {
         self.q.to_rotation_matrix().into_inner()
     }
 
-    /// Exp: rotation vector φ (axis · angle, radians) to rotation.
+    /// Exp: rotation vector $\phi$ (axis times angle, radians) to rotation,
+    /// $\mathrm{Exp}(\phi) = I + \frac{\sin\theta}{\theta} \phi^\wedge + \frac{1 - \cos\theta}{\theta^2} (\phi^\wedge)^2$
+    /// with $\theta = \lVert \phi \rVert$, stored as the quaternion
+    /// $(\cos\frac{\theta}{2}, \frac{\sin(\theta/2)}{\theta} \phi)$ (Taylor series below
+    /// $10^{-4}$ rad). See `docs/derivations/se3.md`.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -400,13 +404,18 @@ impl So3 {
         }
     }
 
-    /// Log: the rotation vector φ with angle `θ = ‖φ‖ ∈ [0, π]`.
+    /// Log: the rotation vector $\phi$ with angle $\theta = \lVert \phi \rVert \in [0, \pi]$.
     ///
-    /// Computed from the quaternion as `φ = 2 atan2(‖v‖, w) v/‖v‖` after
-    /// flipping the quaternion to `w ≥ 0`, which stays well conditioned near
-    /// and at π (where `acos`-of-trace formulas lose half the digits). At
-    /// exactly π both `±φ` are valid; the sign follows the stored quaternion.
-    /// The same approach is taken by Sophus (`SO3::logAndTheta`).
+    /// Computed from the quaternion $(w, v)$, flipped to $w \ge 0$, as
+    ///
+    /// $$
+    /// \phi = \frac{2 \mathrm{atan2}(\lVert v \rVert, w)}{\lVert v \rVert} v
+    /// $$
+    ///
+    /// which stays well conditioned near and at $\pi$ (where arccos-of-trace
+    /// formulas lose half the digits). At exactly $\pi$ both $\pm\phi$ are
+    /// valid; the sign follows the stored quaternion. Sophus takes the same
+    /// approach (`SO3::logAndTheta`). See `docs/derivations/se3.md`.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -490,7 +499,7 @@ impl So3 {
     }
 
     /// The adjoint of SO(3), which is the rotation matrix itself:
-    /// `R Exp(φ) Rᵀ = Exp(R φ)`.
+    /// $R \mathrm{Exp}(\phi) R^\top = \mathrm{Exp}(R \phi)$.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -520,9 +529,13 @@ impl So3 {
         self.compose(&Self::exp(&(delta * s)))
     }
 
-    /// Left Jacobian `J_l(φ) = I + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²`,
-    /// with `Exp(φ + δ) ≈ Exp(J_l(φ) δ) Exp(φ)`. It is also the `V` matrix of
-    /// SE(3)'s Exp. See `docs/derivations/se3.md`.
+    /// Left Jacobian, with $\mathrm{Exp}(\phi + \delta) \approx \mathrm{Exp}(J_l(\phi) \delta) \mathrm{Exp}(\phi)$:
+    ///
+    /// $$
+    /// J_l(\phi) = I + \frac{1 - \cos\theta}{\theta^2} \phi^\wedge + \frac{\theta - \sin\theta}{\theta^3} (\phi^\wedge)^2 .
+    /// $$
+    ///
+    /// It is also the $V$ matrix of SE(3)'s Exp. See `docs/derivations/se3.md`.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -539,8 +552,8 @@ impl So3 {
         Matrix3::identity() + k * a + k * k * b
     }
 
-    /// Right Jacobian `J_r(φ) = J_l(−φ) = J_l(φ)ᵀ`, with
-    /// `Exp(φ + δ) ≈ Exp(φ) Exp(J_r(φ) δ)`.
+    /// Right Jacobian $J_r(\phi) = J_l(-\phi) = J_l(\phi)^\top$, with
+    /// $\mathrm{Exp}(\phi + \delta) \approx \mathrm{Exp}(\phi) \mathrm{Exp}(J_r(\phi) \delta)$.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -552,9 +565,11 @@ impl So3 {
         Self::left_jacobian(&(-phi))
     }
 
-    /// Inverse left Jacobian
-    /// `J_l⁻¹(φ) = I − ½ [φ]× + (1 − (θ/2) cot(θ/2))/θ² [φ]×²`
-    /// (singular only at θ = 2π, outside Log's range).
+    /// Inverse left Jacobian (singular only at $\theta = 2\pi$, outside Log's range):
+    ///
+    /// $$
+    /// J_l^{-1}(\phi) = I - \frac{1}{2} \phi^\wedge + \frac{1}{\theta^2} \Big(1 - \frac{\theta}{2} \cot\frac{\theta}{2}\Big) (\phi^\wedge)^2 .
+    /// $$
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -569,7 +584,7 @@ impl So3 {
         Matrix3::identity() - k * 0.5 + k * k * c
     }
 
-    /// Inverse right Jacobian `J_r⁻¹(φ) = J_l⁻¹(−φ)`.
+    /// Inverse right Jacobian $J_r^{-1}(\phi) = J_l^{-1}(-\phi)$.
     ///
     /// ```
     /// use approx::assert_relative_eq;
