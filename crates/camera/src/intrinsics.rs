@@ -1,0 +1,221 @@
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+use crate::CameraError;
+
+/// Pinhole intrinsics of an OpenCV-optical camera (x right, y down, z forward).
+///
+/// A normalized image point $(x_n, y_n)$ maps to the pixel
+/// $u = f_x x_n + c_x$, $v = f_y y_n + c_y$. Pixel $(0, 0)$ is the corner of the
+/// image, so a pixel lies in the image when $0 \le u < w$ and $0 \le v < h$.
+///
+/// JSON shape: `{"fx": .., "fy": .., "cx": .., "cy": .., "width": .., "height": ..}`
+/// (unknown fields are rejected; values are validated like [`PinholeIntrinsics::try_new`]).
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use camera::PinholeIntrinsics;
+/// let k = PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+/// assert_relative_eq!(k.fy(), 510.0);
+/// assert_eq!(k.width(), 640);
+/// # Ok::<(), camera::CameraError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "IntrinsicsSpec", into = "IntrinsicsSpec")]
+pub struct PinholeIntrinsics {
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+    width: u32,
+    height: u32,
+}
+
+/// The file shape of [`PinholeIntrinsics`].
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IntrinsicsSpec {
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+    width: u32,
+    height: u32,
+}
+
+impl TryFrom<IntrinsicsSpec> for PinholeIntrinsics {
+    type Error = CameraError;
+    fn try_from(s: IntrinsicsSpec) -> Result<Self, CameraError> {
+        Self::try_new(s.fx, s.fy, s.cx, s.cy, s.width, s.height)
+    }
+}
+
+impl From<PinholeIntrinsics> for IntrinsicsSpec {
+    fn from(k: PinholeIntrinsics) -> Self {
+        Self {
+            fx: k.fx,
+            fy: k.fy,
+            cx: k.cx,
+            cy: k.cy,
+            width: k.width,
+            height: k.height,
+        }
+    }
+}
+
+pub(crate) fn check_finite(field: &'static str, value: f64) -> Result<f64, CameraError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(CameraError::NonFinite { field, value })
+    }
+}
+
+pub(crate) fn check_positive(field: &'static str, value: f64) -> Result<f64, CameraError> {
+    check_finite(field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(CameraError::NotPositive { field, value })
+    }
+}
+
+impl PinholeIntrinsics {
+    /// Validates and builds intrinsics: focal lengths (pixels) positive and
+    /// finite, principal point (pixels) finite, image size at least 1x1.
+    ///
+    /// ```
+    /// use camera::{CameraError, PinholeIntrinsics};
+    /// assert!(matches!(
+    ///     PinholeIntrinsics::try_new(-1.0, 500.0, 320.0, 240.0, 640, 480),
+    ///     Err(CameraError::NotPositive { field: "fx", .. })
+    /// ));
+    /// let k = PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?;
+    /// approx::assert_relative_eq!(k.cx(), 320.0);
+    /// # Ok::<(), CameraError>(())
+    /// ```
+    pub fn try_new(
+        fx: f64,
+        fy: f64,
+        cx: f64,
+        cy: f64,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, CameraError> {
+        check_positive("fx", fx)?;
+        check_positive("fy", fy)?;
+        check_finite("cx", cx)?;
+        check_finite("cy", cy)?;
+        if width == 0 {
+            return Err(CameraError::EmptyImage { field: "width" });
+        }
+        if height == 0 {
+            return Err(CameraError::EmptyImage { field: "height" });
+        }
+        Ok(Self {
+            fx,
+            fy,
+            cx,
+            cy,
+            width,
+            height,
+        })
+    }
+
+    /// Horizontal focal length, pixels.
+    ///
+    /// ```
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// approx::assert_relative_eq!(k.fx(), 500.0);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn fx(&self) -> f64 {
+        self.fx
+    }
+
+    /// Vertical focal length, pixels.
+    ///
+    /// ```
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// approx::assert_relative_eq!(k.fy(), 510.0);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn fy(&self) -> f64 {
+        self.fy
+    }
+
+    /// Principal point column, pixels.
+    ///
+    /// ```
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// approx::assert_relative_eq!(k.cx(), 320.0);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn cx(&self) -> f64 {
+        self.cx
+    }
+
+    /// Principal point row, pixels.
+    ///
+    /// ```
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// approx::assert_relative_eq!(k.cy(), 240.0);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn cy(&self) -> f64 {
+        self.cy
+    }
+
+    /// Image width, pixels.
+    ///
+    /// ```
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// assert_eq!(k.width(), 640);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Image height, pixels.
+    ///
+    /// ```
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// assert_eq!(k.height(), 480);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The pixel of a (distorted) normalized image point: $(f_x x + c_x, f_y y + c_y)$.
+    ///
+    /// ```
+    /// use nalgebra::Vector2;
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// let uv = k.pixel_from_normalized(&Vector2::new(0.1, -0.2));
+    /// approx::assert_relative_eq!(uv.as_slice(), Vector2::new(370.0, 138.0).as_slice());
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline]
+    pub fn pixel_from_normalized(&self, xy: &Vector2<f64>) -> Vector2<f64> {
+        Vector2::new(
+            crate::kernel::pixel(self.fx, self.cx, xy.x),
+            crate::kernel::pixel(self.fy, self.cy, xy.y),
+        )
+    }
+
+    /// Whether a pixel lies in the image, $[0, w) \times [0, h)$.
+    ///
+    /// ```
+    /// use nalgebra::Vector2;
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?;
+    /// assert!(k.contains(&Vector2::new(0.0, 479.9)));
+    /// assert!(!k.contains(&Vector2::new(640.0, 10.0)));
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline]
+    pub fn contains(&self, uv: &Vector2<f64>) -> bool {
+        crate::kernel::in_image(uv.x, uv.y, f64::from(self.width), f64::from(self.height))
+    }
+}

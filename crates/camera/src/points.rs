@@ -1,0 +1,235 @@
+use nalgebra::{Point3, Vector3};
+
+use crate::CameraError;
+
+/// How far from 1 a normal's length may be (normals are only used through the sign
+/// of a dot product, so rounding in files is harmless; a zero or garbage normal is not).
+pub const NORMAL_UNIT_TOLERANCE: f64 = 1e-3;
+
+/// Object-frame model points (metres) as a validated structure of arrays, with
+/// optional unit surface normals, for streaming through kernels.
+///
+/// Every coordinate is finite, every array has the same length and every normal has
+/// length within [`NORMAL_UNIT_TOLERANCE`] of 1.
+///
+/// ```
+/// use camera::ObjectPoints;
+/// use nalgebra::{Point3, Vector3};
+/// let points = ObjectPoints::try_new(
+///     &[Point3::new(0.0, 0.0, 0.0), Point3::new(0.1, 0.2, 0.3)],
+///     Some(&[Vector3::z(), Vector3::x()]),
+/// )?;
+/// assert_eq!(points.len(), 2);
+/// approx::assert_relative_eq!(points.ys()[1], 0.2);
+/// # Ok::<(), camera::CameraError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ObjectPoints {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
+    normals: Option<[Vec<f64>; 3]>,
+}
+
+/// Borrowed coordinate arrays of the normals of an [`ObjectPoints`] set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormalColumns<'a> {
+    /// x components.
+    pub nx: &'a [f64],
+    /// y components.
+    pub ny: &'a [f64],
+    /// z components.
+    pub nz: &'a [f64],
+}
+
+fn check_column(field: &'static str, values: &[f64], expected: usize) -> Result<(), CameraError> {
+    if values.len() != expected {
+        return Err(CameraError::LengthMismatch {
+            field,
+            expected,
+            found: values.len(),
+        });
+    }
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(CameraError::NonFinitePoint {
+            field,
+            index,
+            value: values[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+impl ObjectPoints {
+    /// Builds a set from points and optional normals (one per point).
+    ///
+    /// ```
+    /// use camera::{CameraError, ObjectPoints};
+    /// use nalgebra::{Point3, Vector3};
+    /// let bad = ObjectPoints::try_new(&[Point3::origin()], Some(&[Vector3::new(0.0, 0.0, 2.0)]));
+    /// assert!(matches!(bad, Err(CameraError::NormalNotUnit { index: 0, .. })));
+    /// let ok = ObjectPoints::try_new(&[Point3::new(1.0, 2.0, 3.0)], None)?;
+    /// approx::assert_relative_eq!(ok.point(0).unwrap_or_default().z, 3.0);
+    /// # Ok::<(), CameraError>(())
+    /// ```
+    pub fn try_new(
+        points: &[Point3<f64>],
+        normals: Option<&[Vector3<f64>]>,
+    ) -> Result<Self, CameraError> {
+        let normals = normals.map(|ns| {
+            [
+                ns.iter().map(|n| n.x).collect(),
+                ns.iter().map(|n| n.y).collect(),
+                ns.iter().map(|n| n.z).collect(),
+            ]
+        });
+        Self::from_columns(
+            points.iter().map(|p| p.x).collect(),
+            points.iter().map(|p| p.y).collect(),
+            points.iter().map(|p| p.z).collect(),
+            normals,
+        )
+    }
+
+    /// Builds a set from coordinate arrays `xs, ys, zs` and optional normal arrays
+    /// `[nx, ny, nz]`, all of the same length.
+    ///
+    /// ```
+    /// use camera::{CameraError, ObjectPoints};
+    /// let bad = ObjectPoints::from_columns(vec![0.0, 1.0], vec![0.0], vec![0.0, 0.0], None);
+    /// assert!(matches!(bad, Err(CameraError::LengthMismatch { field: "ys", .. })));
+    /// let ok = ObjectPoints::from_columns(vec![0.5], vec![0.0], vec![1.0], Some([vec![0.0], vec![0.0], vec![-1.0]]))?;
+    /// approx::assert_relative_eq!(ok.normals().map_or(0.0, |n| n.nz[0]), -1.0);
+    /// # Ok::<(), CameraError>(())
+    /// ```
+    pub fn from_columns(
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+        zs: Vec<f64>,
+        normals: Option<[Vec<f64>; 3]>,
+    ) -> Result<Self, CameraError> {
+        let m = xs.len();
+        check_column("xs", &xs, m)?;
+        check_column("ys", &ys, m)?;
+        check_column("zs", &zs, m)?;
+        if let Some([nx, ny, nz]) = &normals {
+            check_column("normals.nx", nx, m)?;
+            check_column("normals.ny", ny, m)?;
+            check_column("normals.nz", nz, m)?;
+            for index in 0..m {
+                let norm =
+                    (nx[index] * nx[index] + ny[index] * ny[index] + nz[index] * nz[index]).sqrt();
+                if (norm - 1.0).abs() > NORMAL_UNIT_TOLERANCE {
+                    return Err(CameraError::NormalNotUnit {
+                        index,
+                        norm,
+                        tolerance: NORMAL_UNIT_TOLERANCE,
+                    });
+                }
+            }
+        }
+        Ok(Self {
+            xs,
+            ys,
+            zs,
+            normals,
+        })
+    }
+
+    /// Number of points.
+    ///
+    /// ```
+    /// assert_eq!(camera::ObjectPoints::default().len(), 0);
+    /// ```
+    pub fn len(&self) -> usize {
+        self.xs.len()
+    }
+
+    /// Whether there are no points.
+    ///
+    /// ```
+    /// assert!(camera::ObjectPoints::default().is_empty());
+    /// ```
+    pub fn is_empty(&self) -> bool {
+        self.xs.is_empty()
+    }
+
+    /// x coordinates, metres.
+    ///
+    /// ```
+    /// let p = camera::ObjectPoints::from_columns(vec![1.0], vec![2.0], vec![3.0], None)?;
+    /// approx::assert_relative_eq!(p.xs()[0], 1.0);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn xs(&self) -> &[f64] {
+        &self.xs
+    }
+
+    /// y coordinates, metres.
+    ///
+    /// ```
+    /// let p = camera::ObjectPoints::from_columns(vec![1.0], vec![2.0], vec![3.0], None)?;
+    /// approx::assert_relative_eq!(p.ys()[0], 2.0);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn ys(&self) -> &[f64] {
+        &self.ys
+    }
+
+    /// z coordinates, metres.
+    ///
+    /// ```
+    /// let p = camera::ObjectPoints::from_columns(vec![1.0], vec![2.0], vec![3.0], None)?;
+    /// approx::assert_relative_eq!(p.zs()[0], 3.0);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn zs(&self) -> &[f64] {
+        &self.zs
+    }
+
+    /// The normal arrays, if the set has normals.
+    ///
+    /// ```
+    /// let p = camera::ObjectPoints::from_columns(vec![1.0], vec![2.0], vec![3.0], None)?;
+    /// assert!(p.normals().is_none());
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn normals(&self) -> Option<NormalColumns<'_>> {
+        self.normals
+            .as_ref()
+            .map(|[nx, ny, nz]| NormalColumns { nx, ny, nz })
+    }
+
+    /// Point `index`, or `None` past the end.
+    ///
+    /// ```
+    /// let p = camera::ObjectPoints::from_columns(vec![1.0], vec![2.0], vec![3.0], None)?;
+    /// approx::assert_relative_eq!(p.point(0).unwrap_or_default().coords.as_slice(), nalgebra::Point3::new(1.0, 2.0, 3.0).coords.as_slice());
+    /// assert!(p.point(1).is_none());
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn point(&self, index: usize) -> Option<Point3<f64>> {
+        Some(Point3::new(
+            *self.xs.get(index)?,
+            *self.ys.get(index)?,
+            *self.zs.get(index)?,
+        ))
+    }
+
+    /// Normal of point `index`, or `None` without normals or past the end.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let p = camera::ObjectPoints::try_new(&[nalgebra::Point3::origin()], Some(&[Vector3::y()]))?;
+    /// approx::assert_relative_eq!(p.normal(0).unwrap_or_default().as_slice(), Vector3::y().as_slice());
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn normal(&self, index: usize) -> Option<Vector3<f64>> {
+        let [nx, ny, nz] = self.normals.as_ref()?;
+        Some(Vector3::new(
+            *nx.get(index)?,
+            *ny.get(index)?,
+            *nz.get(index)?,
+        ))
+    }
+}
