@@ -1,4 +1,5 @@
 //! Projection, Jacobians and visibility of `camera::ViewProjector`.
+#![allow(clippy::unwrap_used)]
 
 mod common;
 

@@ -1,5 +1,5 @@
 //! Shared helpers for the camera integration tests.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::unwrap_used)]
 
 use camera::{BrownConrady, Camera, Distortion, PinholeIntrinsics};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
