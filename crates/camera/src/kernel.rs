@@ -11,7 +11,7 @@
 //!
 //! $$
 //! \frac{\partial (u, v)}{\partial \xi} = G \cdot \mathrm{blockdiag}(R_{co}, R_{co}), \quad
-//! G = [A, -A [q]_\times], \quad \text{row } i \text{ of } G = [a_i^\top, (q \times a_i)^\top]
+//! G = [A, -A \lbrack q \rbrack_\times], \quad \text{row } i \text{ of } G = [a_i^\top, (q \times a_i)^\top]
 //! $$
 //!
 //! so a kernel can accumulate $\sum G^\top G$ per point and apply the rotation once per

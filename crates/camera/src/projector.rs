@@ -68,8 +68,8 @@ pub struct PointJacobians {
 /// perturbation. For $p_c = T_{co} p_o$, $T_{co} = T_{wc}^{-1} T_{wo}$:
 ///
 /// $$
-/// \frac{\partial p_c}{\partial \xi_{o}} = R_{co} [I, -[p_o]_\times], \quad
-/// \frac{\partial p_c}{\partial \xi_{c}} = [-I, [p_c]_\times], \quad
+/// \frac{\partial p_c}{\partial \xi_{o}} = R_{co} [I, -\lbrack p_o \rbrack_\times], \quad
+/// \frac{\partial p_c}{\partial \xi_{c}} = [-I, \lbrack p_c \rbrack_\times], \quad
 /// \frac{\partial p_c}{\partial p_o} = R_{co}
 /// $$
 ///
@@ -370,7 +370,7 @@ impl ViewProjector {
     }
 
     /// $\partial (u, v) / \partial p_c$ (2x3) and $q = R_{co} p_o$ of an object-frame
-    /// point, the inputs of the reduced Jacobian $G = [A, -A [q]_\times]$ (see
+    /// point, the inputs of the reduced Jacobian $G = [A, -A \lbrack q \rbrack_\times]$ (see
     /// [`kernel`](crate::kernel)); `None` as for [`ViewProjector::jacobians`].
     ///
     /// ```
@@ -396,7 +396,7 @@ impl ViewProjector {
     }
 }
 
-/// $\partial (\mathrm{Exp}(\xi)^{\pm 1} p) / \partial \xi$ at $\xi = 0$: $\pm [I, -[p]_\times]$.
+/// $\partial (\mathrm{Exp}(\xi)^{\pm 1} p) / \partial \xi$ at $\xi = 0$: $\pm [I, -\lbrack p \rbrack_\times]$.
 fn d_point_d_xi(p: &Vector3<f64>, sign: f64) -> Matrix3x6<f64> {
     let mut d = Matrix3x6::zeros();
     d.fixed_view_mut::<3, 3>(0, 0)
