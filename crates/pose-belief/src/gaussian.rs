@@ -493,22 +493,31 @@ impl PoseGaussian {
     }
 }
 
-/// Fails if the symmetric matrix has an eigenvalue below
-/// `−SYMMETRY_RELATIVE_TOLERANCE · max |eigenvalue|`.
+/// Fails if the symmetric matrix has an eigenvalue below about
+/// `−SYMMETRY_RELATIVE_TOLERANCE · max |diagonal|`. Fast path: Cholesky of
+/// `M + ε I` (no allocation, ~100 flops), which succeeds exactly when no
+/// eigenvalue is below `−ε`; only on failure is an eigendecomposition run to
+/// report the offending eigenvalue.
 fn check_psd(m: &Matrix6<f64>, what: &'static str) -> Result<(), PoseError> {
     check_finite6(m, what)?;
-    let eig = SymmetricEigen::new(*m).eigenvalues;
-    let scale = eig.amax();
-    let min = eig.min();
-    let allowed = -SYMMETRY_RELATIVE_TOLERANCE * scale;
-    if min < allowed {
-        return Err(PoseError::NotPositiveSemidefinite {
-            what,
-            eigenvalue: min,
-            allowed,
-        });
+    let scale = (0..6).map(|i| m[(i, i)].abs()).fold(0.0_f64, f64::max);
+    if scale == 0.0 {
+        // A PSD matrix with zero diagonal is zero.
+        if m.amax() == 0.0 {
+            return Ok(());
+        }
+    } else {
+        let eps = SYMMETRY_RELATIVE_TOLERANCE * scale;
+        if cholesky6(&(m + Matrix6::identity() * eps), what).is_ok() {
+            return Ok(());
+        }
     }
-    Ok(())
+    let eigenvalue = SymmetricEigen::new(*m).eigenvalues.min();
+    Err(PoseError::NotPositiveSemidefinite {
+        what,
+        eigenvalue,
+        allowed: -SYMMETRY_RELATIVE_TOLERANCE * scale,
+    })
 }
 
 fn principal_std3(m: &Matrix3<f64>) -> Vector3<f64> {

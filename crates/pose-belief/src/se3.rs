@@ -583,6 +583,13 @@ pub(crate) fn so3_v(phi: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() + k * a + k * k * b
 }
 
+impl Default for Se3 {
+    /// The identity transform.
+    fn default() -> Self {
+        Self::identity()
+    }
+}
+
 impl std::ops::Mul for Se3 {
     type Output = Se3;
     #[inline]

@@ -598,6 +598,13 @@ impl So3 {
     }
 }
 
+impl Default for So3 {
+    /// The identity rotation.
+    fn default() -> Self {
+        Self::identity()
+    }
+}
+
 impl std::ops::Mul for So3 {
     type Output = So3;
     #[inline]

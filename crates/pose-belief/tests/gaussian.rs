@@ -349,6 +349,22 @@ fn information_update_matches_direct_inverse() {
         g.information_update(&(-Matrix6::identity())),
         Err(PoseError::NotPositiveSemidefinite { .. })
     ));
+    // Indefinite with a positive diagonal, and zero diagonal with
+    // off-diagonal entries: both caught.
+    let mut indefinite = Matrix6::identity();
+    indefinite[(0, 1)] = 2.0;
+    indefinite[(1, 0)] = 2.0;
+    assert!(matches!(
+        g.information_update(&indefinite),
+        Err(PoseError::NotPositiveSemidefinite { eigenvalue, .. }) if (eigenvalue + 1.0).abs() < 1e-12
+    ));
+    let mut hollow = Matrix6::zeros();
+    hollow[(2, 5)] = 1.0;
+    hollow[(5, 2)] = 1.0;
+    assert!(g.information_update(&hollow).is_err());
+    // Rank-deficient PSD (a single measurement row) passes.
+    let h = Vector6::new(1.0, 0.0, -2.0, 0.5, 0.0, 0.0);
+    assert!(g.information_update(&(h * h.transpose())).is_ok());
     let mut nan = j1;
     nan[(3, 3)] = f64::NAN;
     assert!(g.information_update(&nan).is_err());

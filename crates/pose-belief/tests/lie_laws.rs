@@ -307,6 +307,12 @@ fn matrix_constructors_validate() {
 }
 
 #[test]
+fn defaults_are_identity() {
+    assert_eq!(Se3::default(), Se3::identity());
+    assert_eq!(So3::default(), So3::identity());
+}
+
+#[test]
 fn adjoint_block_layout() {
     // Ad = [[R, [t]× R], [0, R]] for ξ = [ρ; φ].
     let t = Se3::exp(&Vector6::new(1.0, 2.0, 3.0, 0.4, -0.5, 0.6));
