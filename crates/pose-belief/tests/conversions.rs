@@ -287,3 +287,48 @@ fn change_of_frame_right_unchanged_left_transformed() {
         "left in frame",
     );
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngSeed};
+
+    fn config() -> Config {
+        Config {
+            cases: 128,
+            rng_seed: RngSeed::Fixed(0xc0_5a_2026),
+            failure_persistence: None,
+            ..Config::default()
+        }
+    }
+
+    fn pose() -> impl Strategy<Value = Se3> {
+        prop::array::uniform6(-2.0..2.0f64).prop_map(|a| Se3::exp(&Vector6::from(a)))
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        #[test]
+        fn round_trips_for_random_poses(t in pose(), seed in 0u64..1000) {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let a = Matrix6::from_fn(|_, _| rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, &mut rng));
+            let c = a * a.transpose();
+            let back = covariance::right_from_left(&t, &covariance::left_from_right(&t, &c));
+            assert_close(back.as_slice(), c.as_slice(), 1e-11, "left");
+            let back = covariance::right_from_ros_parent_frame(&t, &covariance::ros_parent_frame_from_right(&t, &c));
+            assert_close(back.as_slice(), c.as_slice(), 1e-13, "ros");
+            let back = covariance::right_of_inverse(&t.inverse(), &covariance::right_of_inverse(&t, &c));
+            assert_close(back.as_slice(), c.as_slice(), 1e-11, "inverse");
+            prop_assert_eq!(covariance::right_from_gtsam(&covariance::gtsam_from_right(&c)), c);
+            // GTSAM's adjoint is ours with the blocks permuted.
+            let p = covariance::rotation_first_permutation();
+            let ad_gtsam = p * t.adjoint() * p;
+            for r in 0..3 {
+                for k in 0..3 {
+                    prop_assert_eq!(ad_gtsam[(r, k + 3)], 0.0);
+                }
+            }
+        }
+    }
+}
