@@ -296,7 +296,7 @@ mod properties {
     fn config() -> Config {
         Config {
             cases: 128,
-            rng_seed: RngSeed::Fixed(0xc0_5a_2026),
+            rng_seed: RngSeed::Fixed(0xc05a_2026),
             failure_persistence: None,
             ..Config::default()
         }
