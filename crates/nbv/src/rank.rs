@@ -1,1 +1,254 @@
-//! `rank` (under construction).
+//! Ranking every candidate view by `gain − lambda · cost`.
+//!
+//! For each candidate $v$ the ranking reports
+//!
+//! $$
+//! g(v) = \tfrac12 \log\det(I + \Sigma J_v), \quad J_v = \textstyle\sum_{i \text{ seen}} H_i^\top H_i / \sigma^2, \quad s(v) = g(v) - \lambda c(v),
+//! $$
+//!
+//! in nats, together with the cost $c(v)$, the number of points seen and the
+//! posterior standard deviation per tangent axis, $\sqrt{\mathrm{diag}\ \Sigma'_v}$
+//! with $\Sigma'_v = (\Sigma^{-1} + J_v)^{-1}$. Views that see no point stay in the
+//! ranking with gain 0 and the reason ([`NotSeen`]).
+//!
+//! Results are sorted by score descending, ties broken by id ascending
+//! (`f64::total_cmp`, so the order is total and reproducible). Each view is
+//! scored independently, the scores are collected in input order and only
+//! then sorted, so a parallel run is bit-identical to a serial one.
+//! Derivation: `docs/derivations/view-selection.md`.
+
+use serde::Serialize;
+
+use crate::NbvError;
+
+/// Tangent dimension of SE(3).
+const DIM: usize = 6;
+
+/// Options for `ViewProblem::rank`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RankOptions {
+    /// Worker threads: `Some(1)` runs serially without rayon, `Some(n)` uses
+    /// a local pool of `n` threads, `None` or `Some(0)` rayon's default.
+    /// Results do not depend on this.
+    pub threads: Option<usize>,
+}
+
+impl RankOptions {
+    /// Options with the given thread count (see [`RankOptions::threads`]).
+    ///
+    /// ```
+    /// use nbv::rank::RankOptions;
+    /// assert_eq!(RankOptions::with_threads(Some(2)).threads, Some(2));
+    /// assert_eq!(RankOptions::default().threads, None);
+    /// ```
+    pub fn with_threads(threads: Option<usize>) -> Self {
+        Self { threads }
+    }
+}
+
+/// Why a view sees no point: how many points failed each visibility test
+/// (each point is counted under the first test it fails, in the camera
+/// crate's order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct NotSeen {
+    /// Points not beyond the near plane (including behind the camera).
+    pub behind_near: usize,
+    /// Points outside the lens distortion model's domain.
+    pub outside_lens_domain: usize,
+    /// Points projecting outside the image.
+    pub outside_image: usize,
+    /// Points whose normal faces away from the camera.
+    pub back_facing: usize,
+}
+
+impl NotSeen {
+    /// A one-line human-readable reason, e.g.
+    /// `"no point seen: 12 behind the near plane, 3 outside the image"`.
+    ///
+    /// ```
+    /// use nbv::rank::NotSeen;
+    /// let reason = NotSeen { behind_near: 2, outside_image: 1, ..NotSeen::default() };
+    /// assert_eq!(reason.describe(), "no point seen: 2 behind the near plane, 1 outside the image");
+    /// ```
+    pub fn describe(&self) -> String {
+        let parts: Vec<String> = [
+            (self.behind_near, "behind the near plane"),
+            (self.outside_lens_domain, "outside the lens domain"),
+            (self.outside_image, "outside the image"),
+            (self.back_facing, "facing away"),
+        ]
+        .iter()
+        .filter(|(count, _)| *count > 0)
+        .map(|(count, what)| format!("{count} {what}"))
+        .collect();
+        if parts.is_empty() {
+            "no point seen: the object has no points".to_string()
+        } else {
+            format!("no point seen: {}", parts.join(", "))
+        }
+    }
+}
+
+/// One ranked candidate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RankedView {
+    /// Candidate id.
+    pub id: String,
+    /// Position of the candidate in the input order.
+    pub index: usize,
+    /// Expected information gain $\tfrac12 \log\det(I + \Sigma J_v)$, nats.
+    pub gain_nats: f64,
+    /// Motion cost $c(v)$ (before multiplication by lambda).
+    pub cost: f64,
+    /// `gain_nats − lambda · cost`.
+    pub score: f64,
+    /// Number of object points seen from this view.
+    pub seen: usize,
+    /// Posterior standard deviation per tangent axis after this view,
+    /// $[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$ (metres, radians).
+    pub posterior_std: [f64; DIM],
+    /// Why the view sees nothing (`None` when it sees at least one point).
+    pub not_seen: Option<NotSeen>,
+}
+
+/// The full ranking of a problem's candidates.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Ranking {
+    /// Differential entropy of the prior belief,
+    /// $\tfrac12 \log((2\pi e)^6 \det \Sigma)$, nats.
+    pub prior_entropy_nats: f64,
+    /// Prior standard deviation per tangent axis (metres, radians).
+    pub prior_std: [f64; DIM],
+    /// Every candidate, best score first (ties: smaller id first).
+    pub views: Vec<RankedView>,
+}
+
+impl Ranking {
+    /// The best view (the first in the ranking).
+    ///
+    /// ```
+    /// use nbv::rank::{Ranking, RankedView};
+    /// let view = |id: &str, score: f64| RankedView {
+    ///     id: id.into(), index: 0, gain_nats: score, cost: 0.0, score, seen: 1,
+    ///     posterior_std: [0.0; 6], not_seen: None,
+    /// };
+    /// let ranking = Ranking { prior_entropy_nats: 0.0, prior_std: [1.0; 6], views: vec![view("a", 2.0), view("b", 1.0)] };
+    /// let best = ranking.best().unwrap();
+    /// assert_eq!(best.id, "a");
+    /// approx::assert_relative_eq!(best.score, 2.0);
+    /// ```
+    pub fn best(&self) -> Option<&RankedView> {
+        self.views.first()
+    }
+}
+
+/// The numbers of one view, before its id is attached (no allocation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(dead_code)] // Used by `ViewProblem::rank` once the camera crate lands.
+pub(crate) struct ViewEvaluation {
+    pub(crate) gain_nats: f64,
+    pub(crate) cost: f64,
+    pub(crate) seen: usize,
+    pub(crate) posterior_std: [f64; DIM],
+    pub(crate) not_seen: Option<NotSeen>,
+}
+
+/// Evaluates views `0..ids.len()` with `eval` (serially or on the current
+/// rayon pool), collects them in input order, then sorts them.
+#[allow(dead_code)] // Used by `ViewProblem::rank` once the camera crate lands.
+pub(crate) fn rank_evaluations<F>(
+    ids: &[String],
+    lambda: f64,
+    parallel: bool,
+    eval: F,
+) -> Result<Vec<RankedView>, NbvError>
+where
+    F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
+{
+    use rayon::prelude::*;
+    let evaluations: Vec<ViewEvaluation> = if parallel {
+        (0..ids.len())
+            .into_par_iter()
+            .map(&eval)
+            .collect::<Result<_, _>>()?
+    } else {
+        (0..ids.len()).map(&eval).collect::<Result<_, _>>()?
+    };
+    let mut views: Vec<RankedView> = evaluations
+        .into_iter()
+        .zip(ids)
+        .enumerate()
+        .map(|(index, (e, id))| RankedView {
+            id: id.clone(),
+            index,
+            gain_nats: e.gain_nats,
+            cost: e.cost,
+            score: e.gain_nats - lambda * e.cost,
+            seen: e.seen,
+            posterior_std: e.posterior_std,
+            not_seen: e.not_seen,
+        })
+        .collect();
+    sort_ranking(&mut views);
+    Ok(views)
+}
+
+/// Score descending (`total_cmp`), then id ascending.
+#[allow(dead_code)] // Used by `ViewProblem::rank` once the camera crate lands.
+pub(crate) fn sort_ranking(views: &mut [RankedView]) {
+    views.sort_by(|a, b| b.score.total_cmp(&a.score).then_with(|| a.id.cmp(&b.id)));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eval(gain: f64, cost: f64) -> ViewEvaluation {
+        ViewEvaluation {
+            gain_nats: gain,
+            cost,
+            seen: 1,
+            posterior_std: [0.0; DIM],
+            not_seen: None,
+        }
+    }
+
+    #[test]
+    fn sorted_by_score_then_id() {
+        let ids: Vec<String> = ["d", "b", "a", "c"].iter().map(|s| s.to_string()).collect();
+        let values = [
+            eval(1.0, 0.0),
+            eval(3.0, 2.0),
+            eval(2.0, 0.0),
+            eval(5.0, 0.0),
+        ];
+        let views = rank_evaluations(&ids, 0.5, false, |i| Ok(values[i])).unwrap();
+        let order: Vec<&str> = views.iter().map(|v| v.id.as_str()).collect();
+        // scores: d 1, b 2, a 2, c 5 → c, then the tie a < b, then d.
+        assert_eq!(order, ["c", "a", "b", "d"]);
+        assert_eq!(views[1].index, 2);
+        assert_eq!(views[2].score, 2.0);
+    }
+
+    #[test]
+    fn parallel_equals_serial() {
+        let ids: Vec<String> = (0..500).map(|i| format!("v{i:03}")).collect();
+        let f = |i: usize| Ok(eval(((i * 7919) % 101) as f64 / 7.0, (i % 13) as f64 / 3.0));
+        let serial = rank_evaluations(&ids, 0.3, false, f).unwrap();
+        let parallel = rank_evaluations(&ids, 0.3, true, f).unwrap();
+        assert_eq!(serial, parallel);
+    }
+
+    #[test]
+    fn errors_propagate() {
+        let ids: Vec<String> = vec!["a".into(), "b".into()];
+        let r = rank_evaluations(&ids, 0.0, true, |i| {
+            if i == 1 {
+                Err(NbvError::EmptyObjectPoints)
+            } else {
+                Ok(eval(0.0, 0.0))
+            }
+        });
+        assert!(matches!(r, Err(NbvError::EmptyObjectPoints)));
+    }
+}

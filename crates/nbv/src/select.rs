@@ -1,1 +1,790 @@
-//! `select` (under construction).
+//! Greedy selection of a set of `k` views.
+//!
+//! The set objective is the information gain of all selected views taken
+//! together, minus their motion cost:
+//!
+//! $$
+//! F(S) = f(S) - \lambda c(S), \quad f(S) = \tfrac12 \log\det\left(I + \Sigma \textstyle\sum_{v \in S} J_v\right), \quad c(S) = \textstyle\sum_{v \in S} c(v).
+//! $$
+//!
+//! $f$ is monotone and submodular (see `docs/derivations/view-selection.md`),
+//! $c$ is modular. Three algorithms are offered ([`SelectionAlgorithm`]):
+//!
+//! - **greedy**: each pick maximises the marginal score
+//!   $\Delta(v \mid S) - \lambda c(v)$, with the marginal gain computed on the
+//!   belief updated by every earlier pick; exactly `k` views are picked unless
+//!   candidates run out;
+//! - **lazy greedy**: the same picks, bit for bit, computed with a max-heap of
+//!   stale upper bounds (valid because marginal gains only shrink as the set
+//!   grows and the cost is fixed);
+//! - **distorted greedy** (Harshaw, Feldman, Ward and Karbasi 2019), which
+//!   guarantees $f(S) - \lambda c(S) \ge (1 - 1/e) f(\mathrm{OPT}) - \lambda c(\mathrm{OPT})$
+//!   for non-negative costs, and may stop with fewer than `k` views when no
+//!   view is worth its cost.
+//!
+//! Every selection reports a data-dependent upper bound on the best possible
+//! gain (and score) of any `k`-set, so the user can see how far from optimal
+//! the answer can be.
+//!
+//! The module works at the level of per-view Fisher information matrices
+//! ([`InformationProblem`]); `ViewProblem` builds one from a
+//! camera, a belief and object points.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use nalgebra::Matrix6;
+use rayon::prelude::*;
+
+use crate::NbvError;
+
+/// Tangent dimension of SE(3).
+const DIM: usize = 6;
+
+/// One candidate view at the information level: its Fisher information
+/// matrix (in the belief's tangent space, ξ = [ρ; φ]) and its motion cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InformationTerm {
+    /// The candidate's unique id.
+    pub id: String,
+    /// The view's Fisher information $J_v = \sum_i H_i^\top H_i / \sigma^2$.
+    pub information: Matrix6<f64>,
+    /// The view's motion cost (not yet multiplied by lambda).
+    pub cost: f64,
+}
+
+/// A set-selection problem: a prior covariance, per-view information
+/// matrices and costs, and the trade-off `lambda`.
+#[derive(Debug, Clone)]
+pub struct InformationProblem {
+    prior: PreparedCovariance,
+    ids: Vec<String>,
+    information: Vec<Matrix6<f64>>,
+    costs: Vec<f64>,
+    /// `id_rank[v]` is the position of `ids[v]` in ascending id order; it is
+    /// the tie-break (smaller id wins) used by every algorithm.
+    id_rank: Vec<usize>,
+    lambda: f64,
+}
+
+impl InformationProblem {
+    /// Validates and prepares a problem.
+    ///
+    /// Errors: empty `terms`, duplicate ids, a prior covariance that is not
+    /// finite, symmetric positive definite, an information matrix that is not
+    /// finite, a non-finite cost, or a `lambda` that is negative or not finite.
+    ///
+    /// ```
+    /// use nbv::select::{InformationProblem, InformationTerm};
+    /// use nalgebra::Matrix6;
+    /// let terms = vec![InformationTerm {
+    ///     id: "a".into(),
+    ///     information: Matrix6::identity(),
+    ///     cost: 0.5,
+    /// }];
+    /// let problem = InformationProblem::new(Matrix6::identity(), terms, 0.1).unwrap();
+    /// assert_eq!(problem.len(), 1);
+    /// // f({a}) = ½ logdet(2 I) = 3 ln 2.
+    /// approx::assert_relative_eq!(problem.set_gain_nats(&[0]).unwrap(), 3.0 * 2f64.ln(), epsilon = 1e-12);
+    /// ```
+    pub fn new(
+        prior_covariance: Matrix6<f64>,
+        terms: Vec<InformationTerm>,
+        lambda: f64,
+    ) -> Result<Self, NbvError> {
+        if terms.is_empty() {
+            return Err(NbvError::EmptyCandidates);
+        }
+        validate_lambda(lambda)?;
+        let prior = PreparedCovariance::new(&prior_covariance)?;
+        let mut ids = Vec::with_capacity(terms.len());
+        let mut information = Vec::with_capacity(terms.len());
+        let mut costs = Vec::with_capacity(terms.len());
+        for (index, term) in terms.into_iter().enumerate() {
+            if term.information.iter().any(|x| !x.is_finite()) {
+                return Err(NbvError::NonFiniteInformation { id: term.id, index });
+            }
+            if !term.cost.is_finite() {
+                return Err(NbvError::NonFiniteCost {
+                    id: term.id,
+                    value: term.cost,
+                });
+            }
+            ids.push(term.id);
+            information.push(term.information);
+            costs.push(term.cost);
+        }
+        let id_rank = id_ranks(&ids)?;
+        Ok(Self {
+            prior,
+            ids,
+            information,
+            costs,
+            id_rank,
+            lambda,
+        })
+    }
+
+    /// Number of candidate views.
+    ///
+    /// ```
+    /// # use nbv::select::{InformationProblem, InformationTerm};
+    /// # use nalgebra::Matrix6;
+    /// let t = |id: &str| InformationTerm { id: id.into(), information: Matrix6::zeros(), cost: 0.0 };
+    /// let p = InformationProblem::new(Matrix6::identity(), vec![t("a"), t("b")], 0.0).unwrap();
+    /// assert_eq!(p.len(), 2);
+    /// ```
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// Always `false`: a problem has at least one candidate.
+    ///
+    /// ```
+    /// # use nbv::select::{InformationProblem, InformationTerm};
+    /// # use nalgebra::Matrix6;
+    /// let t = InformationTerm { id: "a".into(), information: Matrix6::zeros(), cost: 0.0 };
+    /// assert!(!InformationProblem::new(Matrix6::identity(), vec![t], 0.0).unwrap().is_empty());
+    /// ```
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+
+    /// The candidate ids, in input order.
+    ///
+    /// ```
+    /// # use nbv::select::{InformationProblem, InformationTerm};
+    /// # use nalgebra::Matrix6;
+    /// let t = InformationTerm { id: "a".into(), information: Matrix6::zeros(), cost: 0.0 };
+    /// let p = InformationProblem::new(Matrix6::identity(), vec![t], 0.0).unwrap();
+    /// assert_eq!(p.ids(), ["a".to_string()]);
+    /// ```
+    pub fn ids(&self) -> &[String] {
+        &self.ids
+    }
+
+    /// The costs (before multiplication by lambda), in input order.
+    ///
+    /// ```
+    /// # use nbv::select::{InformationProblem, InformationTerm};
+    /// # use nalgebra::Matrix6;
+    /// let t = InformationTerm { id: "a".into(), information: Matrix6::zeros(), cost: 2.5 };
+    /// let p = InformationProblem::new(Matrix6::identity(), vec![t], 0.0).unwrap();
+    /// approx::assert_relative_eq!(p.costs()[0], 2.5);
+    /// ```
+    pub fn costs(&self) -> &[f64] {
+        &self.costs
+    }
+
+    /// The trade-off between nats of gain and units of cost.
+    ///
+    /// ```
+    /// # use nbv::select::{InformationProblem, InformationTerm};
+    /// # use nalgebra::Matrix6;
+    /// let t = InformationTerm { id: "a".into(), information: Matrix6::zeros(), cost: 0.0 };
+    /// let p = InformationProblem::new(Matrix6::identity(), vec![t], 0.25).unwrap();
+    /// approx::assert_relative_eq!(p.lambda(), 0.25);
+    /// ```
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// The gain $f(S)$ of a set of views given by index, computed directly as
+    /// $\tfrac12 \log\det(I + L^\top (\sum_{v \in S} J_v) L)$ (not through the
+    /// greedy chain). Repeated indices count once.
+    ///
+    /// Errors: an index out of range.
+    ///
+    /// ```
+    /// # use nbv::select::{InformationProblem, InformationTerm};
+    /// # use nalgebra::Matrix6;
+    /// let t = |id: &str| InformationTerm { id: id.into(), information: Matrix6::identity(), cost: 0.0 };
+    /// let p = InformationProblem::new(Matrix6::identity(), vec![t("a"), t("b")], 0.0).unwrap();
+    /// // ½ logdet(I + 2 I) = 3 ln 3.
+    /// approx::assert_relative_eq!(p.set_gain_nats(&[0, 1]).unwrap(), 3.0 * 3f64.ln(), epsilon = 1e-12);
+    /// ```
+    pub fn set_gain_nats(&self, indices: &[usize]) -> Result<f64, NbvError> {
+        let mut seen = vec![false; self.len()];
+        let mut total = Matrix6::zeros();
+        for &index in indices {
+            let flag = seen.get_mut(index).ok_or(NbvError::IndexOutOfRange {
+                index,
+                len: self.len(),
+            })?;
+            if !*flag {
+                *flag = true;
+                total += self.information[index];
+            }
+        }
+        Ok(self.prior.gain_nats(&total))
+    }
+
+    /// The cost $c(S)$ of a set of views given by index (repeats count once).
+    ///
+    /// Errors: an index out of range.
+    ///
+    /// ```
+    /// # use nbv::select::{InformationProblem, InformationTerm};
+    /// # use nalgebra::Matrix6;
+    /// let t = |id: &str, c| InformationTerm { id: id.into(), information: Matrix6::zeros(), cost: c };
+    /// let p = InformationProblem::new(Matrix6::identity(), vec![t("a", 1.0), t("b", 2.0)], 0.0).unwrap();
+    /// approx::assert_relative_eq!(p.set_cost(&[0, 1, 1]).unwrap(), 3.0);
+    /// ```
+    pub fn set_cost(&self, indices: &[usize]) -> Result<f64, NbvError> {
+        let mut seen = vec![false; self.len()];
+        let mut total = 0.0;
+        for &index in indices {
+            let flag = seen.get_mut(index).ok_or(NbvError::IndexOutOfRange {
+                index,
+                len: self.len(),
+            })?;
+            if !*flag {
+                *flag = true;
+                total += self.costs[index];
+            }
+        }
+        Ok(total)
+    }
+
+    /// Selects up to `options.k` views; see [`SelectionAlgorithm`].
+    ///
+    /// Errors: a thread pool that cannot be built; a posterior covariance
+    /// that stops being positive definite; for distorted greedy, a negative
+    /// cost.
+    ///
+    /// ```
+    /// use nbv::select::{InformationProblem, InformationTerm, SelectOptions};
+    /// use nalgebra::Matrix6;
+    /// let diag = |d: [f64; 6]| Matrix6::from_diagonal(&d.into());
+    /// let terms = vec![
+    ///     InformationTerm { id: "x".into(), information: diag([4.0, 0.0, 0.0, 0.0, 0.0, 0.0]), cost: 0.0 },
+    ///     InformationTerm { id: "x2".into(), information: diag([4.0, 0.0, 0.0, 0.0, 0.0, 0.0]), cost: 0.0 },
+    ///     InformationTerm { id: "y".into(), information: diag([0.0, 1.0, 0.0, 0.0, 0.0, 0.0]), cost: 0.0 },
+    /// ];
+    /// let problem = InformationProblem::new(Matrix6::identity(), terms, 0.0).unwrap();
+    /// let selection = problem.select(&SelectOptions::new(2)).unwrap();
+    /// // x first (½ ln 5); then y (½ ln 2) beats x2 (½ ln(9/5)).
+    /// let ids: Vec<&str> = selection.picks.iter().map(|p| p.id.as_str()).collect();
+    /// assert_eq!(ids, ["x", "y"]);
+    /// approx::assert_relative_eq!(selection.total_gain_nats, 0.5 * 10f64.ln(), epsilon = 1e-12);
+    /// assert!(selection.gain_upper_bound_nats >= selection.total_gain_nats);
+    /// ```
+    pub fn select(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
+        with_threads(options.threads, || self.select_in_pool(options))?
+    }
+
+    fn select_in_pool(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
+        let parallel = options.threads != Some(1);
+        let k = options.k.min(self.len());
+        let singleton_gains = self.marginal_gains(&self.prior, &vec![false; self.len()], parallel);
+        let run = match options.algorithm {
+            SelectionAlgorithm::Greedy => self.greedy(k, parallel)?,
+            SelectionAlgorithm::LazyGreedy => self.lazy_greedy(k, &singleton_gains)?,
+            SelectionAlgorithm::DistortedGreedy => self.distorted_greedy(k, parallel)?,
+        };
+        self.finish(run, k, &singleton_gains, parallel)
+    }
+
+    /// Marginal gains of every view w.r.t. `belief`, 0 for views already in
+    /// the set. Collected in input order, so parallel == serial bitwise.
+    fn marginal_gains(
+        &self,
+        belief: &PreparedCovariance,
+        selected: &[bool],
+        parallel: bool,
+    ) -> Vec<f64> {
+        let eval = |(j, &in_set): (&Matrix6<f64>, &bool)| {
+            if in_set { 0.0 } else { belief.gain_nats(j) }
+        };
+        if parallel {
+            self.information
+                .par_iter()
+                .zip(selected.par_iter())
+                .map(eval)
+                .collect()
+        } else {
+            self.information
+                .iter()
+                .zip(selected.iter())
+                .map(eval)
+                .collect()
+        }
+    }
+
+    /// `true` when candidate `a` with value `va` beats `b` with value `vb`:
+    /// larger value first, then smaller id.
+    fn beats(&self, a: usize, va: f64, b: usize, vb: f64) -> bool {
+        match va.total_cmp(&vb) {
+            Ordering::Greater => true,
+            Ordering::Less => false,
+            Ordering::Equal => self.id_rank[a] < self.id_rank[b],
+        }
+    }
+
+    fn greedy(&self, k: usize, parallel: bool) -> Result<Run, NbvError> {
+        let mut run = Run::new(self.prior, self.len());
+        for _ in 0..k {
+            let gains = self.marginal_gains(&run.belief, &run.selected, parallel);
+            run.evaluations += self.len() - run.picks.len();
+            let mut best: Option<(usize, f64)> = None;
+            for (v, &gain) in gains.iter().enumerate() {
+                if run.selected[v] {
+                    continue;
+                }
+                let score = gain - self.lambda * self.costs[v];
+                if best.is_none_or(|(b, bs)| self.beats(v, score, b, bs)) {
+                    best = Some((v, score));
+                }
+            }
+            let Some((v, _)) = best else { break };
+            run.pick(self, v, gains[v])?;
+        }
+        Ok(run)
+    }
+
+    fn lazy_greedy(&self, k: usize, singleton_gains: &[f64]) -> Result<Run, NbvError> {
+        let mut run = Run::new(self.prior, self.len());
+        run.evaluations += self.len();
+        let mut heap: BinaryHeap<HeapEntry> = singleton_gains
+            .iter()
+            .enumerate()
+            .map(|(v, &gain)| HeapEntry {
+                score: gain - self.lambda * self.costs[v],
+                gain,
+                id_rank: self.id_rank[v],
+                index: v,
+                round: 0,
+            })
+            .collect();
+        let mut round = 0;
+        while run.picks.len() < k {
+            let Some(mut top) = heap.pop() else { break };
+            if top.round == round {
+                // Fresh: its exact score beats every other entry's upper
+                // bound (ties resolved by the same id rule), so plain greedy
+                // would pick it too.
+                run.pick(self, top.index, top.gain)?;
+                round += 1;
+            } else {
+                top.gain = run.belief.gain_nats(&self.information[top.index]);
+                top.score = top.gain - self.lambda * self.costs[top.index];
+                top.round = round;
+                run.evaluations += 1;
+                heap.push(top);
+            }
+        }
+        Ok(run)
+    }
+
+    fn distorted_greedy(&self, k: usize, parallel: bool) -> Result<Run, NbvError> {
+        for (v, &c) in self.costs.iter().enumerate() {
+            if self.lambda * c < 0.0 {
+                return Err(NbvError::NegativeCost {
+                    id: self.ids[v].clone(),
+                    value: c,
+                });
+            }
+        }
+        let mut run = Run::new(self.prior, self.len());
+        if k == 0 {
+            return Ok(run);
+        }
+        let shrink = 1.0 - 1.0 / k as f64;
+        for i in 0..k {
+            // Weight (1 − 1/k)^(k − i − 1) on the gain in round i.
+            let weight = shrink.powi((k - i - 1) as i32);
+            let gains = self.marginal_gains(&run.belief, &run.selected, parallel);
+            run.evaluations += self.len() - run.picks.len();
+            let mut best: Option<(usize, f64)> = None;
+            for (v, &gain) in gains.iter().enumerate() {
+                if run.selected[v] {
+                    continue;
+                }
+                let distorted = weight * gain - self.lambda * self.costs[v];
+                if best.is_none_or(|(b, bs)| self.beats(v, distorted, b, bs)) {
+                    best = Some((v, distorted));
+                }
+            }
+            match best {
+                Some((v, distorted)) if distorted > 0.0 => run.pick(self, v, gains[v])?,
+                Some(_) => {}
+                None => break,
+            }
+        }
+        Ok(run)
+    }
+
+    /// Totals and the data-dependent upper bounds.
+    fn finish(
+        &self,
+        run: Run,
+        k: usize,
+        singleton_gains: &[f64],
+        parallel: bool,
+    ) -> Result<Selection, NbvError> {
+        let total_gain_nats: f64 = run.picks.iter().map(|p| p.marginal_gain_nats).sum();
+        let total_cost: f64 = run.picks.iter().map(|p| p.cost).sum();
+        // Bound at A = ∅: f(∅) = 0.
+        let (gain_bound_empty, score_bound_empty) = self.top_k_bounds(0.0, singleton_gains, k);
+        // Bound at A = the final set.
+        let final_gains = self.marginal_gains(&run.belief, &run.selected, parallel);
+        let (gain_bound_final, score_bound_final) =
+            self.top_k_bounds(total_gain_nats, &final_gains, k);
+        let posterior_std = run.belief.std();
+        Ok(Selection {
+            picks: run.picks,
+            total_gain_nats,
+            total_cost,
+            total_score: total_gain_nats - self.lambda * total_cost,
+            gain_upper_bound_nats: gain_bound_empty.min(gain_bound_final),
+            score_upper_bound: score_bound_empty.min(score_bound_final),
+            posterior_std,
+            gain_evaluations: run.evaluations,
+        })
+    }
+
+    /// `f(A) + Σ top-k Δ(v|A)` and `f(A) + Σ top-k (Δ(v|A) − λ c(v))`.
+    fn top_k_bounds(&self, f_a: f64, marginals: &[f64], k: usize) -> (f64, f64) {
+        let top_k_sum = |mut values: Vec<f64>| -> f64 {
+            values.sort_unstable_by(|a, b| b.total_cmp(a));
+            values.iter().take(k).sum::<f64>()
+        };
+        let gains = marginals.to_vec();
+        let scores = marginals
+            .iter()
+            .zip(&self.costs)
+            .map(|(g, c)| g - self.lambda * c)
+            .collect();
+        (f_a + top_k_sum(gains), f_a + top_k_sum(scores))
+    }
+}
+
+/// State of one selection run.
+struct Run {
+    belief: PreparedCovariance,
+    selected: Vec<bool>,
+    picks: Vec<SelectedView>,
+    evaluations: usize,
+}
+
+impl Run {
+    fn new(prior: PreparedCovariance, n: usize) -> Self {
+        Self {
+            belief: prior,
+            selected: vec![false; n],
+            picks: Vec::new(),
+            evaluations: 0,
+        }
+    }
+
+    fn pick(&mut self, problem: &InformationProblem, v: usize, gain: f64) -> Result<(), NbvError> {
+        self.belief = self.belief.posterior(&problem.information[v])?;
+        self.selected[v] = true;
+        let cost = problem.costs[v];
+        let cumulative = self.picks.last().map_or(0.0, |p| p.cumulative_gain_nats) + gain;
+        self.picks.push(SelectedView {
+            id: problem.ids[v].clone(),
+            index: v,
+            marginal_gain_nats: gain,
+            cost,
+            marginal_score: gain - problem.lambda * cost,
+            cumulative_gain_nats: cumulative,
+        });
+        Ok(())
+    }
+}
+
+/// Heap entry of lazy greedy: a (possibly stale) upper bound on a view's
+/// marginal score. Ordered by score, then by *smaller* id.
+#[derive(Debug, Clone, Copy)]
+struct HeapEntry {
+    score: f64,
+    gain: f64,
+    id_rank: usize,
+    index: usize,
+    /// The round (number of picks made) when `score` was computed.
+    round: usize,
+}
+
+impl PartialEq for HeapEntry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for HeapEntry {}
+
+impl PartialOrd for HeapEntry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for HeapEntry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.score
+            .total_cmp(&other.score)
+            .then_with(|| other.id_rank.cmp(&self.id_rank))
+    }
+}
+
+/// Which set-selection algorithm to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SelectionAlgorithm {
+    /// Plain greedy on the marginal score: `k` full passes over the views.
+    Greedy,
+    /// Greedy with lazy evaluation: identical picks, far fewer evaluations.
+    #[default]
+    LazyGreedy,
+    /// Distorted greedy (Harshaw et al. 2019) for `gain − lambda·cost`;
+    /// needs non-negative costs and may pick fewer than `k` views.
+    DistortedGreedy,
+}
+
+/// Options for [`InformationProblem::select`] and
+/// `ViewProblem::select`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SelectOptions {
+    /// How many views to select (fewer if the candidates run out).
+    pub k: usize,
+    /// The algorithm.
+    pub algorithm: SelectionAlgorithm,
+    /// Worker threads: `Some(1)` runs serially without rayon, `Some(n)` uses
+    /// a local pool of `n` threads, `None` or `Some(0)` rayon's default.
+    /// Results do not depend on this.
+    pub threads: Option<usize>,
+}
+
+impl SelectOptions {
+    /// Lazy greedy for `k` views on rayon's default threads.
+    ///
+    /// ```
+    /// use nbv::select::{SelectOptions, SelectionAlgorithm};
+    /// let options = SelectOptions::new(3);
+    /// assert_eq!(options.k, 3);
+    /// assert_eq!(options.algorithm, SelectionAlgorithm::LazyGreedy);
+    /// ```
+    pub fn new(k: usize) -> Self {
+        Self {
+            k,
+            algorithm: SelectionAlgorithm::default(),
+            threads: None,
+        }
+    }
+
+    /// The same options with another algorithm.
+    ///
+    /// ```
+    /// use nbv::select::{SelectOptions, SelectionAlgorithm};
+    /// let options = SelectOptions::new(3).with_algorithm(SelectionAlgorithm::Greedy);
+    /// assert_eq!(options.algorithm, SelectionAlgorithm::Greedy);
+    /// ```
+    pub fn with_algorithm(mut self, algorithm: SelectionAlgorithm) -> Self {
+        self.algorithm = algorithm;
+        self
+    }
+
+    /// The same options with a thread count (see [`SelectOptions::threads`]).
+    ///
+    /// ```
+    /// use nbv::select::SelectOptions;
+    /// assert_eq!(SelectOptions::new(3).with_threads(Some(2)).threads, Some(2));
+    /// ```
+    pub fn with_threads(mut self, threads: Option<usize>) -> Self {
+        self.threads = threads;
+        self
+    }
+}
+
+/// One selected view, in pick order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SelectedView {
+    /// Candidate id.
+    pub id: String,
+    /// Position of the candidate in the input order.
+    pub index: usize,
+    /// Marginal gain given all earlier picks, in nats.
+    pub marginal_gain_nats: f64,
+    /// The view's cost (before multiplication by lambda).
+    pub cost: f64,
+    /// `marginal_gain_nats − lambda · cost`.
+    pub marginal_score: f64,
+    /// Gain of this pick and all earlier ones together, in nats.
+    pub cumulative_gain_nats: f64,
+}
+
+/// The result of a set selection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Selection {
+    /// The picks in the order they were made.
+    pub picks: Vec<SelectedView>,
+    /// $f(S)$: gain of the whole set in nats (sum of the marginal gains).
+    pub total_gain_nats: f64,
+    /// $c(S)$: sum of the picks' costs.
+    pub total_cost: f64,
+    /// $f(S) - \lambda c(S)$.
+    pub total_score: f64,
+    /// Upper bound on $\max_{|O| \le k} f(O)$: the smaller of
+    /// $f(A) + \sum$ (the `k` largest $\Delta(v \mid A)$) over $A = \emptyset$
+    /// and $A = S$. The gap to `total_gain_nats` bounds the suboptimality.
+    pub gain_upper_bound_nats: f64,
+    /// Upper bound on $\max_{|O| = k} f(O) - \lambda c(O)$, built the same way
+    /// from the `k` largest $\Delta(v \mid A) - \lambda c(v)$.
+    pub score_upper_bound: f64,
+    /// Posterior standard deviation per tangent axis after all picks
+    /// ($[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$, metres then radians).
+    pub posterior_std: [f64; DIM],
+    /// How many marginal gains were evaluated while selecting (excluding the
+    /// bound computation); shows what lazy evaluation saves.
+    pub gain_evaluations: usize,
+}
+
+impl Selection {
+    /// The ids of the picks, in pick order.
+    ///
+    /// ```
+    /// use nbv::select::{InformationProblem, InformationTerm, SelectOptions};
+    /// use nalgebra::Matrix6;
+    /// let t = InformationTerm { id: "only".into(), information: Matrix6::identity(), cost: 0.0 };
+    /// let problem = InformationProblem::new(Matrix6::identity(), vec![t], 0.0).unwrap();
+    /// let selection = problem.select(&SelectOptions::new(5)).unwrap();
+    /// assert_eq!(selection.ids(), ["only"]);
+    /// approx::assert_relative_eq!(selection.total_gain_nats, 3.0 * 2f64.ln(), epsilon = 1e-12);
+    /// ```
+    pub fn ids(&self) -> Vec<&str> {
+        self.picks.iter().map(|p| p.id.as_str()).collect()
+    }
+}
+
+/// Rejects a negative or non-finite lambda.
+pub(crate) fn validate_lambda(lambda: f64) -> Result<(), NbvError> {
+    if !lambda.is_finite() || lambda < 0.0 {
+        return Err(NbvError::InvalidLambda { lambda });
+    }
+    Ok(())
+}
+
+/// Position of each id in ascending order; errors on duplicates.
+pub(crate) fn id_ranks(ids: &[String]) -> Result<Vec<usize>, NbvError> {
+    let mut order: Vec<usize> = (0..ids.len()).collect();
+    order.sort_unstable_by(|&a, &b| ids[a].cmp(&ids[b]));
+    let mut rank = vec![0; ids.len()];
+    for (position, window) in order.windows(2).enumerate() {
+        if ids[window[0]] == ids[window[1]] {
+            return Err(NbvError::DuplicateCandidateId {
+                id: ids[window[0]].clone(),
+                first: window[0].min(window[1]),
+                second: window[0].max(window[1]),
+            });
+        }
+        rank[window[1]] = position + 1;
+    }
+    Ok(rank)
+}
+
+/// Runs `f` with the requested parallelism: `Some(n)` for `n ≥ 2` in a local
+/// pool of `n` threads, otherwise directly (rayon's global pool, or serial
+/// code paths when `Some(1)`).
+pub(crate) fn with_threads<R: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> R + Send,
+) -> Result<R, NbvError> {
+    match threads {
+        Some(n) if n >= 2 => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| NbvError::ThreadPool {
+                    threads: n,
+                    reason: e.to_string(),
+                })?;
+            Ok(pool.install(f))
+        }
+        _ => Ok(f()),
+    }
+}
+
+/// A covariance $\Sigma = L L^\top$ prepared for cheap per-view gains:
+/// $\tfrac12 \log\det(I + \Sigma J) = \tfrac12 \log\det(I + L^\top J L)$, the
+/// latter symmetric positive definite for $J \succeq 0$.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PreparedCovariance {
+    l: Matrix6<f64>,
+}
+
+impl PreparedCovariance {
+    pub(crate) fn new(covariance: &Matrix6<f64>) -> Result<Self, NbvError> {
+        if covariance.iter().any(|x| !x.is_finite()) {
+            return Err(NbvError::InvalidCovariance {
+                reason: "it contains a non-finite entry".into(),
+            });
+        }
+        let asym = (covariance - covariance.transpose()).amax();
+        if asym > SYMMETRY_TOLERANCE * covariance.amax() {
+            return Err(NbvError::InvalidCovariance {
+                reason: format!("it is not symmetric (max |Σ − Σᵀ| = {asym:e})"),
+            });
+        }
+        let symmetric = (covariance + covariance.transpose()) * 0.5;
+        let chol = nalgebra::Cholesky::new(symmetric).ok_or(NbvError::InvalidCovariance {
+            reason: "it is not positive definite".into(),
+        })?;
+        Ok(Self { l: chol.l() })
+    }
+
+    /// $\tfrac12 \log\det(I + L^\top J L)$ in nats.
+    pub(crate) fn gain_nats(&self, information: &Matrix6<f64>) -> f64 {
+        let m = Matrix6::identity() + self.l.transpose() * information * self.l;
+        nalgebra::Cholesky::new(m).map_or(f64::NAN, |c| {
+            c.l_dirty().diagonal().iter().map(|d| d.ln()).sum()
+        })
+    }
+
+    /// $\Sigma' = L (I + L^\top J L)^{-1} L^\top$, prepared.
+    pub(crate) fn posterior(&self, information: &Matrix6<f64>) -> Result<Self, NbvError> {
+        let m = Matrix6::identity() + self.l.transpose() * information * self.l;
+        let inv = nalgebra::Cholesky::new(m)
+            .ok_or(NbvError::InvalidCovariance {
+                reason: "I + LᵀJL is not positive definite".into(),
+            })?
+            .inverse();
+        let sigma = self.l * inv * self.l.transpose();
+        Self::new(&((sigma + sigma.transpose()) * 0.5))
+    }
+
+    /// Posterior standard deviations $\sqrt{\mathrm{diag}(\Sigma')}$.
+    #[allow(dead_code)] // Used by ranking once the camera crate lands.
+    pub(crate) fn posterior_std(&self, information: &Matrix6<f64>) -> [f64; DIM] {
+        let m = Matrix6::identity() + self.l.transpose() * information * self.l;
+        let mut out = [f64::NAN; DIM];
+        if let Some(c) = nalgebra::Cholesky::new(m) {
+            // diag(L M⁻¹ Lᵀ)_i = ‖G⁻¹ Lᵀ e_i‖² with M = G Gᵀ.
+            let y = c.l_dirty().solve_lower_triangular(&self.l.transpose());
+            if let Some(y) = y {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = y.column(i).norm();
+                }
+            }
+        }
+        out
+    }
+
+    /// $\sqrt{\mathrm{diag}(\Sigma)}$.
+    pub(crate) fn std(&self) -> [f64; DIM] {
+        let mut out = [0.0; DIM];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.l.row(i).norm();
+        }
+        out
+    }
+
+    /// $\sum_i \ln L_{ii} = \tfrac12 \log\det \Sigma$.
+    #[allow(dead_code)] // Used by ranking once the camera crate lands.
+    pub(crate) fn half_logdet(&self) -> f64 {
+        self.l.diagonal().iter().map(|d| d.ln()).sum()
+    }
+}
+
+/// Relative asymmetry accepted in an input covariance (rounding from a
+/// round trip through text or a product like `L Lᵀ`).
+const SYMMETRY_TOLERANCE: f64 = 1e-9;
