@@ -16,8 +16,8 @@ const N_SAMPLES: usize = 20_000;
 /// Standard errors allowed per entry (a 5σ event has probability ~6e-7).
 const K_SIGMA: f64 = 5.0;
 /// Allowance for second-order terms, relative to `sqrt(Σii Σjj)`: the
-/// covariance below has standard deviations ~3e-3, so neglected terms are
-/// of that relative order.
+/// covariance below has standard deviations of 4e-3 to 1e-2, so neglected
+/// terms are of that relative order.
 const SECOND_ORDER: f64 = 1e-2;
 
 /// A mean far from the origin and rotated, so that lever-arm terms matter.
@@ -25,7 +25,7 @@ fn mean() -> Se3 {
     Se3::exp(&Vector6::new(1.5, -2.0, 0.7, 0.4, -0.9, 1.3))
 }
 
-/// A full (correlated) covariance with standard deviations ~1e-3..5e-3.
+/// A full (correlated) covariance with standard deviations 4e-3 to 1e-2.
 fn cov() -> Matrix6<f64> {
     let a = Matrix6::from_fn(|r, c| {
         let x = ((r * 5 + c * 3) % 7) as f64 - 3.0;
