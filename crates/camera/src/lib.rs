@@ -38,6 +38,7 @@ mod error;
 mod intrinsics;
 pub mod kernel;
 mod model;
+mod noise;
 mod points;
 mod projector;
 
@@ -45,5 +46,6 @@ pub use distortion::{BrownConrady, Distortion, MAX_NORMALIZED_RADIUS};
 pub use error::CameraError;
 pub use intrinsics::PinholeIntrinsics;
 pub use model::Camera;
+pub use noise::PixelNoise;
 pub use points::{NORMAL_UNIT_TOLERANCE, NormalColumns, ObjectPoints};
 pub use projector::{PointJacobians, PointProjection, ViewProjector, Visibility};

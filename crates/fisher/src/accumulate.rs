@@ -1,1 +1,777 @@
-//! Streaming accumulation of Fisher information (under construction).
+//! Streaming accumulation of the Fisher information of one view: the hot loop.
+//!
+//! For a view that sees points $i$ with pixel Jacobians $H_i = \partial (u, v)_i / \partial \xi$
+//! (2x6, object-pose tangent $\xi = [\rho; \varphi]$, right perturbation) and pixel noise
+//! covariances $R_i$, the Fisher information about the object pose is
+//!
+//! $$
+//! J = \sum_i H_i^\top R_i^{-1} H_i
+//! $$
+//!
+//! accumulated point by point, never stacking the $2M \times 6$ matrix.
+//! [`InformationAccumulator`] is the general path (any $H_i$, any $R_i^{-1}$);
+//! [`view_information`] is the fused path that projects, tests visibility, forms the
+//! Jacobian and accumulates in one pass over an [`ObjectPoints`] set.
+//!
+//! The fused pinhole path uses the reduced Jacobian of [`camera::kernel`]:
+//! $H_i = G_i D$ with $D = \mathrm{blockdiag}(R_{co}, R_{co})$, so
+//!
+//! $$
+//! J = \frac{1}{\sigma^2} D^\top \Big( \sum_i G_i^\top G_i \Big) D
+//! $$
+//!
+//! and the rotation is applied once per view. Points are processed in blocks of
+//! [`LANES`] with unseen lanes masked to zero weight rather than branched on, and the
+//! kernel is compiled for AVX2+FMA when the CPU has them (runtime detection through
+//! `pulp`), otherwise as portable scalar code. Cameras with distortion take the
+//! general per-point path; both give the same $J$ as the naive sum.
+//! Derivation: `docs/derivations/projection.md`.
+//!
+//! ```
+//! use approx::assert_relative_eq;
+//! use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise, ViewProjector};
+//! use fisher::accumulate::view_information;
+//! use nalgebra::{Point3, Vector3};
+//! use pose_belief::{Se3, So3};
+//!
+//! let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+//! let t_world_object = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, 2.0));
+//! let view = ViewProjector::try_new(&camera, &Se3::identity(), &t_world_object)?;
+//! let points = ObjectPoints::try_new(&[Point3::origin(), Point3::new(0.0, 0.0, -5.0)], None)?;
+//! let info = view_information(&view, &points, PixelNoise::try_new(1.0)?);
+//! assert_eq!(info.seen, 1);
+//! assert_eq!(info.behind_near, 1);
+//! // One point on the axis at 2 m: sliding the object sideways moves it f / z = 250 px.
+//! assert_relative_eq!(info.information[(0, 0)], 250.0 * 250.0);
+//! # Ok::<(), camera::CameraError>(())
+//! ```
+
+use camera::kernel::PinholeView;
+use camera::{ObjectPoints, PixelNoise, ViewProjector, Visibility};
+use nalgebra::{Matrix2, Matrix2x6, Matrix3, Matrix6};
+
+/// Points per block of the fused kernel (one AVX2 register of `f64`s).
+pub const LANES: usize = 4;
+
+/// Number of unique entries of a symmetric 6x6 matrix.
+const UNIQUE: usize = 21;
+
+/// `(row, column)` of the upper-triangle entries, row by row.
+const UPPER: [(usize, usize); UNIQUE] = {
+    let mut out = [(0, 0); UNIQUE];
+    let mut n = 0;
+    let mut j = 0;
+    while j < 6 {
+        let mut k = j;
+        while k < 6 {
+            out[n] = (j, k);
+            n += 1;
+            k += 1;
+        }
+        j += 1;
+    }
+    out
+};
+
+/// A running sum $\sum_i H_i^\top W_i H_i$ of 2x6 Jacobians with symmetric 2x2
+/// weights, stored as its 21 unique entries.
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use fisher::accumulate::InformationAccumulator;
+/// use nalgebra::{Matrix2, Matrix2x6};
+/// let h = Matrix2x6::new(1.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 1.0);
+/// let mut acc = InformationAccumulator::new();
+/// acc.add_isotropic(&h, 0.5);
+/// acc.add(&h, &Matrix2::new(4.0, 0.0, 0.0, 4.0));
+/// let j = acc.finish();
+/// // Both terms are Hᵀ H / 0.25: entry (0, 2) is 2 · (1 · 2) / 0.25.
+/// assert_relative_eq!(j[(0, 2)], 16.0);
+/// assert_relative_eq!(j[(2, 0)], 16.0);
+/// assert_eq!(acc.count(), 2);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InformationAccumulator {
+    upper: [f64; UNIQUE],
+    count: usize,
+}
+
+impl InformationAccumulator {
+    /// An empty sum (zero information).
+    ///
+    /// ```
+    /// let acc = fisher::accumulate::InformationAccumulator::new();
+    /// approx::assert_relative_eq!(acc.finish().amax(), 0.0);
+    /// ```
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds $H^\top R^{-1} H$ for one measurement. `r_inv` is the inverse noise
+    /// covariance (square pixels⁻¹) and must be symmetric positive semi-definite;
+    /// only its upper triangle is read.
+    ///
+    /// ```
+    /// use nalgebra::{Matrix2, Matrix2x6};
+    /// let mut acc = fisher::accumulate::InformationAccumulator::new();
+    /// let h = Matrix2x6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    /// acc.add(&h, &Matrix2::new(2.0, 0.5, 0.5, 1.0));
+    /// // (0, 0) = r11 + 2 r12 + r22 = 2 + 1 + 1.
+    /// approx::assert_relative_eq!(acc.finish()[(0, 0)], 4.0);
+    /// ```
+    pub fn add(&mut self, d_uv_d_xi: &Matrix2x6<f64>, r_inv: &Matrix2<f64>) {
+        let (a, b, c) = (r_inv[(0, 0)], r_inv[(0, 1)], r_inv[(1, 1)]);
+        let h = d_uv_d_xi;
+        // W = R⁻¹ H, then entry (j, k) = Σ_a H[a, j] W[a, k].
+        let mut w = [[0.0; 6]; 2];
+        for k in 0..6 {
+            w[0][k] = a * h[(0, k)] + b * h[(1, k)];
+            w[1][k] = b * h[(0, k)] + c * h[(1, k)];
+        }
+        for (n, &(j, k)) in UPPER.iter().enumerate() {
+            self.upper[n] += h[(0, j)] * w[0][k] + h[(1, j)] * w[1][k];
+        }
+        self.count += 1;
+    }
+
+    /// Adds $H^\top H / \sigma^2$ for one measurement with isotropic noise of standard
+    /// deviation `sigma_px` (pixels; positive, finite: see [`PixelNoise`] for a
+    /// validated value).
+    ///
+    /// ```
+    /// use nalgebra::Matrix2x6;
+    /// let mut acc = fisher::accumulate::InformationAccumulator::new();
+    /// let h = Matrix2x6::new(3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    /// acc.add_isotropic(&h, 2.0);
+    /// approx::assert_relative_eq!(acc.finish()[(0, 0)], 9.0 / 4.0);
+    /// ```
+    pub fn add_isotropic(&mut self, d_uv_d_xi: &Matrix2x6<f64>, sigma_px: f64) {
+        let w = 1.0 / (sigma_px * sigma_px);
+        let h = d_uv_d_xi;
+        for (n, &(j, k)) in UPPER.iter().enumerate() {
+            self.upper[n] += w * (h[(0, j)] * h[(0, k)] + h[(1, j)] * h[(1, k)]);
+        }
+        self.count += 1;
+    }
+
+    /// Adds another accumulator's sum (for splitting a point set).
+    ///
+    /// ```
+    /// use nalgebra::Matrix2x6;
+    /// use fisher::accumulate::InformationAccumulator;
+    /// let h = Matrix2x6::from_element(1.0);
+    /// let (mut a, mut b) = (InformationAccumulator::new(), InformationAccumulator::new());
+    /// a.add_isotropic(&h, 1.0);
+    /// b.add_isotropic(&h, 1.0);
+    /// a.merge(&b);
+    /// approx::assert_relative_eq!(a.finish()[(3, 4)], 4.0);
+    /// ```
+    pub fn merge(&mut self, other: &Self) {
+        for (s, o) in self.upper.iter_mut().zip(other.upper.iter()) {
+            *s += o;
+        }
+        self.count += other.count;
+    }
+
+    /// Number of measurements added.
+    ///
+    /// ```
+    /// assert_eq!(fisher::accumulate::InformationAccumulator::new().count(), 0);
+    /// ```
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// The symmetric 6x6 sum.
+    ///
+    /// ```
+    /// use nalgebra::Matrix2x6;
+    /// let mut acc = fisher::accumulate::InformationAccumulator::new();
+    /// acc.add_isotropic(&Matrix2x6::from_element(1.0), 1.0);
+    /// let j = acc.finish();
+    /// approx::assert_relative_eq!(j[(5, 1)], 2.0);
+    /// approx::assert_relative_eq!(j[(1, 5)], 2.0);
+    /// ```
+    pub fn finish(&self) -> Matrix6<f64> {
+        symmetric_from_upper(&self.upper)
+    }
+}
+
+fn symmetric_from_upper(upper: &[f64; UNIQUE]) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    for (n, &(j, k)) in UPPER.iter().enumerate() {
+        m[(j, k)] = upper[n];
+        m[(k, j)] = upper[n];
+    }
+    m
+}
+
+/// The Fisher information of one view and how many points it saw.
+///
+/// The counts of each [`Visibility`] add up to the number of points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewInformation {
+    /// $J = \sum_{i \text{ seen}} H_i^\top H_i / \sigma^2$, symmetric positive
+    /// semi-definite, in the object-pose tangent $[\rho; \varphi]$
+    /// (units: px² per unit tangent², divided by px²).
+    pub information: Matrix6<f64>,
+    /// Points seen ([`Visibility::Seen`]).
+    pub seen: usize,
+    /// Points not beyond the near plane ([`Visibility::BehindNear`]).
+    pub behind_near: usize,
+    /// Points outside the distortion's domain ([`Visibility::OutsideLensDomain`]).
+    pub outside_lens_domain: usize,
+    /// Points whose pixel is outside the image ([`Visibility::OutsideImage`]).
+    pub outside_image: usize,
+    /// Points whose normal faces away ([`Visibility::BackFacing`]).
+    pub back_facing: usize,
+}
+
+/// The Fisher information about the object pose from one view of `points` with
+/// isotropic pixel noise: projection, visibility, Jacobian and accumulation in one
+/// pass, allocation-free.
+///
+/// Zero seen points give zero information and `seen == 0`; deciding whether that is
+/// an error is the caller's business. Undistorted cameras take the vectorised
+/// kernel; cameras with distortion take the per-point path
+/// ([`view_information_per_point`]).
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise, ViewProjector};
+/// use fisher::accumulate::{view_information, view_information_per_point};
+/// use nalgebra::{Point3, Vector3};
+/// use pose_belief::{Se3, So3};
+/// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+/// let t_world_object = Se3::from_parts(So3::exp(&Vector3::new(0.1, 0.2, 0.3)), Vector3::new(0.1, 0.0, 2.0));
+/// let view = ViewProjector::try_new(&camera, &Se3::identity(), &t_world_object)?;
+/// let pts: Vec<Point3<f64>> = (0..7).map(|i| Point3::new(0.05 * i as f64, -0.03 * i as f64, 0.02)).collect();
+/// let points = ObjectPoints::try_new(&pts, None)?;
+/// let noise = PixelNoise::try_new(0.7)?;
+/// let fast = view_information(&view, &points, noise);
+/// let slow = view_information_per_point(&view, &points, noise);
+/// assert_eq!(fast.seen, 7);
+/// assert_relative_eq!(fast.information.as_slice(), slow.information.as_slice(), max_relative = 1e-12);
+/// # Ok::<(), camera::CameraError>(())
+/// ```
+pub fn view_information(
+    projector: &ViewProjector,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+) -> ViewInformation {
+    match projector.pinhole_view() {
+        Some(view) => pinhole_information(view, points, noise),
+        None => view_information_per_point(projector, points, noise),
+    }
+}
+
+/// The same as [`view_information`] through the general per-point path: for each
+/// point [`ViewProjector::project`], then [`ViewProjector::d_uv_d_xi_object`] and
+/// [`InformationAccumulator::add_isotropic`]. Works for every camera; it is the
+/// reference the fused kernel is tested against, and the path taken with distortion.
+///
+/// ```
+/// use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise, ViewProjector};
+/// use fisher::accumulate::view_information_per_point;
+/// use nalgebra::{Point3, Vector3};
+/// use pose_belief::{Se3, So3};
+/// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+/// let t_world_object = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, 2.0));
+/// let view = ViewProjector::try_new(&camera, &Se3::identity(), &t_world_object)?;
+/// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
+/// let info = view_information_per_point(&view, &points, PixelNoise::try_new(2.0)?);
+/// approx::assert_relative_eq!(info.information[(1, 1)], 250.0 * 250.0 / 4.0);
+/// # Ok::<(), camera::CameraError>(())
+/// ```
+pub fn view_information_per_point(
+    projector: &ViewProjector,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+) -> ViewInformation {
+    let mut acc = InformationAccumulator::new();
+    let mut counts = [0usize; 5];
+    for i in 0..points.len() {
+        let (Some(p), n) = (points.point(i), points.normal(i)) else {
+            continue;
+        };
+        let visibility = projector.project(&p, n.as_ref()).visibility;
+        counts[visibility as usize] += 1;
+        if visibility == Visibility::Seen
+            && let Some(h) = projector.d_uv_d_xi_object(&p)
+        {
+            acc.add_isotropic(&h, noise.sigma_px());
+        }
+    }
+    ViewInformation {
+        information: acc.finish(),
+        seen: counts[Visibility::Seen as usize],
+        behind_near: counts[Visibility::BehindNear as usize],
+        outside_lens_domain: counts[Visibility::OutsideLensDomain as usize],
+        outside_image: counts[Visibility::OutsideImage as usize],
+        back_facing: counts[Visibility::BackFacing as usize],
+    }
+}
+
+/// Multiply-add, fused where the CPU has FMA (the kernel is compiled for it) and
+/// plain elsewhere, where `f64::mul_add` would be a slow library call.
+trait MulAdd {
+    fn mul_add(a: f64, b: f64, c: f64) -> f64;
+}
+
+/// Fused multiply-add (only used inside code compiled with FMA enabled).
+struct Fused;
+/// Separate multiply and add.
+struct Unfused;
+
+impl MulAdd for Fused {
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+impl MulAdd for Unfused {
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
+/// Per-lane running sums of the fused kernel: the 21 unique entries of
+/// $\sum G^\top G$ and the visibility counts.
+#[derive(Clone, Copy)]
+struct LaneSums {
+    s: [[f64; LANES]; UNIQUE],
+    seen: [u64; LANES],
+    behind: [u64; LANES],
+    outside: [u64; LANES],
+}
+
+/// The fused kernel over one point set, dispatched on CPU features.
+struct PinholeKernel<'a> {
+    view: &'a PinholeView,
+    points: &'a ObjectPoints,
+}
+
+impl pulp::WithSimd for PinholeKernel<'_> {
+    type Output = LaneSums;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> LaneSums {
+        self.run::<Fused>()
+    }
+}
+
+impl PinholeKernel<'_> {
+    #[inline(always)]
+    fn run<M: MulAdd>(self) -> LaneSums {
+        let mut sums = LaneSums {
+            s: [[0.0; LANES]; UNIQUE],
+            seen: [0; LANES],
+            behind: [0; LANES],
+            outside: [0; LANES],
+        };
+        let p = self.points;
+        let (xs, x_tail) = p.xs().as_chunks::<LANES>();
+        let (ys, y_tail) = p.ys().as_chunks::<LANES>();
+        let (zs, z_tail) = p.zs().as_chunks::<LANES>();
+        const ALL: [bool; LANES] = [true; LANES];
+        match p.normals() {
+            None => {
+                for ((x, y), z) in xs.iter().zip(ys).zip(zs) {
+                    block::<M, false>(self.view, [x, y, z], None, ALL, &mut sums);
+                }
+                if !x_tail.is_empty() {
+                    let (pts, valid) = pad([x_tail, y_tail, z_tail]);
+                    block::<M, false>(
+                        self.view,
+                        [&pts[0], &pts[1], &pts[2]],
+                        None,
+                        valid,
+                        &mut sums,
+                    );
+                }
+            }
+            Some(n) => {
+                let (nx, nx_tail) = n.nx.as_chunks::<LANES>();
+                let (ny, ny_tail) = n.ny.as_chunks::<LANES>();
+                let (nz, nz_tail) = n.nz.as_chunks::<LANES>();
+                let normals = nx.iter().zip(ny).zip(nz);
+                for (((x, y), z), ((nx, ny), nz)) in xs.iter().zip(ys).zip(zs).zip(normals) {
+                    block::<M, true>(self.view, [x, y, z], Some([nx, ny, nz]), ALL, &mut sums);
+                }
+                if !x_tail.is_empty() {
+                    let (pts, valid) = pad([x_tail, y_tail, z_tail]);
+                    let (ns, _) = pad([nx_tail, ny_tail, nz_tail]);
+                    block::<M, true>(
+                        self.view,
+                        [&pts[0], &pts[1], &pts[2]],
+                        Some([&ns[0], &ns[1], &ns[2]]),
+                        valid,
+                        &mut sums,
+                    );
+                }
+            }
+        }
+        sums
+    }
+}
+
+/// Copies a remainder of fewer than [`LANES`] points into full blocks (padding with
+/// zeros, which stay finite through the kernel) and marks the real lanes.
+#[inline(always)]
+fn pad(tails: [&[f64]; 3]) -> ([[f64; LANES]; 3], [bool; LANES]) {
+    let mut out = [[0.0; LANES]; 3];
+    let mut valid = [false; LANES];
+    for (o, t) in out.iter_mut().zip(tails) {
+        for (dst, src) in o.iter_mut().zip(t) {
+            *dst = *src;
+        }
+    }
+    for (v, _) in valid.iter_mut().zip(tails[0]) {
+        *v = true;
+    }
+    (out, valid)
+}
+
+/// One block of [`LANES`] points: per lane, project, test visibility, form the
+/// weighted reduced rows, then add $g_u^\top g_u + g_v^\top g_v$ to the lane sums,
+/// skipping the structural zeros `u[1]` and `v[0]`.
+#[inline(always)]
+fn block<M: MulAdd, const NORMALS: bool>(
+    view: &PinholeView,
+    p: [&[f64; LANES]; 3],
+    n: Option<[&[f64; LANES]; 3]>,
+    valid: [bool; LANES],
+    sums: &mut LaneSums,
+) {
+    let mut gu = [[0.0; LANES]; 6];
+    let mut gv = [[0.0; LANES]; 6];
+    for l in 0..LANES {
+        let p_object = [p[0][l], p[1][l], p[2][l]];
+        let pt = view.point(p_object);
+        let in_image = view.in_image(&pt);
+        let facing = match (NORMALS, n) {
+            (true, Some(n)) => view.faces_camera(p_object, [n[0][l], n[1][l], n[2][l]]),
+            _ => true,
+        };
+        let seen = valid[l] & pt.in_front & in_image & facing;
+        let rows = view.reduced_rows(&pt, if seen { 1.0 } else { 0.0 });
+        for e in 0..6 {
+            gu[e][l] = rows.u[e];
+            gv[e][l] = rows.v[e];
+        }
+        sums.seen[l] += u64::from(seen);
+        sums.behind[l] += u64::from(valid[l] & !pt.in_front);
+        sums.outside[l] += u64::from(valid[l] & pt.in_front & !in_image);
+    }
+    // Upper-triangle index n of (j, k), as in UPPER.
+    let mut n = 0;
+    for j in 0..6 {
+        for k in j..6 {
+            let u_term = j != 1 && k != 1;
+            let v_term = j != 0;
+            for l in 0..LANES {
+                let mut s = sums.s[n][l];
+                if u_term {
+                    s = M::mul_add(gu[j][l], gu[k][l], s);
+                }
+                if v_term {
+                    s = M::mul_add(gv[j][l], gv[k][l], s);
+                }
+                sums.s[n][l] = s;
+            }
+            n += 1;
+        }
+    }
+}
+
+fn pinhole_information(
+    view: &PinholeView,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+) -> ViewInformation {
+    let kernel = PinholeKernel { view, points };
+    #[cfg(target_arch = "x86_64")]
+    let sums = match pulp::x86::V3::try_new() {
+        Some(simd) => pulp::Simd::vectorize(simd, kernel),
+        None => kernel.run::<Unfused>(),
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let sums = kernel.run::<Unfused>();
+
+    let mut upper = [0.0; UNIQUE];
+    for (u, lanes) in upper.iter_mut().zip(sums.s.iter()) {
+        *u = lanes.iter().sum::<f64>() * noise.inverse_variance();
+    }
+    let reduced = symmetric_from_upper(&upper);
+    let seen = sums.seen.iter().sum::<u64>() as usize;
+    let behind_near = sums.behind.iter().sum::<u64>() as usize;
+    let outside_image = sums.outside.iter().sum::<u64>() as usize;
+    ViewInformation {
+        information: rotate_congruence(&reduced, &view.r_camera_object()),
+        seen,
+        behind_near,
+        outside_lens_domain: 0,
+        outside_image,
+        back_facing: points.len() - seen - behind_near - outside_image,
+    }
+}
+
+/// $D^\top S D$ with $D = \mathrm{blockdiag}(R, R)$, block by block.
+fn rotate_congruence(s: &Matrix6<f64>, r_rows: &[[f64; 3]; 3]) -> Matrix6<f64> {
+    let r = Matrix3::from_fn(|i, j| r_rows[i][j]);
+    let rt = r.transpose();
+    let block =
+        |i: usize, j: usize| -> Matrix3<f64> { rt * s.fixed_view::<3, 3>(3 * i, 3 * j) * r };
+    let (tt, tr, rr) = (block(0, 0), block(0, 1), block(1, 1));
+    let mut j = Matrix6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&tt);
+    j.fixed_view_mut::<3, 3>(0, 3).copy_from(&tr);
+    j.fixed_view_mut::<3, 3>(3, 0).copy_from(&tr.transpose());
+    j.fixed_view_mut::<3, 3>(3, 3).copy_from(&rr);
+    // Exact symmetry (the diagonal blocks are symmetric up to rounding).
+    (j + j.transpose()) * 0.5
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use camera::{BrownConrady, Camera, Distortion, PinholeIntrinsics};
+    use nalgebra::{Point3, Vector3, Vector6};
+    use pose_belief::{Se3, So3};
+    use rand::rngs::StdRng;
+    use rand::{RngExt, SeedableRng};
+
+    /// Relative tolerance of the fused path against the naive sum.
+    const REL_TOL: f64 = 1e-12;
+
+    fn intrinsics() -> PinholeIntrinsics {
+        PinholeIntrinsics::try_new(525.0, 520.0, 319.5, 239.5, 640, 480).unwrap()
+    }
+
+    fn cameras() -> Vec<Camera> {
+        vec![
+            Camera::pinhole(intrinsics(), 0.2).unwrap(),
+            Camera::try_new(
+                intrinsics(),
+                Distortion::BrownConrady(
+                    BrownConrady::try_new(-0.35, 0.02, 1e-3, -2e-3, 0.0).unwrap(),
+                ),
+                0.2,
+            )
+            .unwrap(),
+        ]
+    }
+
+    /// A random view in which points fail for every reason: some behind the near
+    /// plane, some outside the image (and for strong distortion outside its domain),
+    /// random normals so about half face away.
+    fn scene(rng: &mut StdRng, m: usize, normals: bool) -> (Se3, Se3, ObjectPoints) {
+        let mut v6 = || Vector6::from_fn(|_, _| rng.random_range(-1.0..1.0));
+        let t_wc = Se3::exp(&v6());
+        let phi = v6();
+        let t_co = Se3::from_parts(
+            So3::exp(&(Vector3::new(phi[3], phi[4], phi[5]) * 2.0)),
+            Vector3::new(0.2 * phi[0], 0.2 * phi[1], 1.5),
+        );
+        let t_wo = t_wc.compose(&t_co);
+        let pts: Vec<Point3<f64>> = (0..m)
+            .map(|_| {
+                Point3::new(
+                    rng.random_range(-1.2..1.2),
+                    rng.random_range(-1.2..1.2),
+                    rng.random_range(-1.6..1.6),
+                )
+            })
+            .collect();
+        let ns: Vec<Vector3<f64>> = (0..m)
+            .map(|_| {
+                Vector3::new(
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                )
+                .normalize()
+            })
+            .collect();
+        let points = ObjectPoints::try_new(&pts, normals.then_some(&ns[..])).unwrap();
+        (t_wc, t_wo, points)
+    }
+
+    /// The naive reference: camera per-point Jacobian and a plain nalgebra sum.
+    fn naive(
+        view: &ViewProjector,
+        points: &ObjectPoints,
+        sigma_px: f64,
+    ) -> (Matrix6<f64>, [usize; 5]) {
+        let mut j = Matrix6::zeros();
+        let mut counts = [0; 5];
+        for i in 0..points.len() {
+            let p = points.point(i).unwrap();
+            let vis = view.project(&p, points.normal(i).as_ref()).visibility;
+            counts[vis as usize] += 1;
+            if vis.is_seen() {
+                let h = view.d_uv_d_xi_object(&p).unwrap();
+                j += h.transpose() * h / (sigma_px * sigma_px);
+            }
+        }
+        (j, counts)
+    }
+
+    fn assert_close(a: &Matrix6<f64>, b: &Matrix6<f64>) {
+        let scale = b.amax();
+        let err = (a - b).amax();
+        assert!(
+            err <= REL_TOL * scale,
+            "error {err} vs scale {scale}\n{a}\n{b}"
+        );
+    }
+
+    fn counts_of(info: &ViewInformation) -> [usize; 5] {
+        let mut c = [0; 5];
+        c[Visibility::Seen as usize] = info.seen;
+        c[Visibility::BehindNear as usize] = info.behind_near;
+        c[Visibility::OutsideLensDomain as usize] = info.outside_lens_domain;
+        c[Visibility::OutsideImage as usize] = info.outside_image;
+        c[Visibility::BackFacing as usize] = info.back_facing;
+        c
+    }
+
+    #[test]
+    fn fused_matches_naive_on_random_scenes() {
+        let mut rng = StdRng::seed_from_u64(0xf15e);
+        let noise = PixelNoise::try_new(0.8).unwrap();
+        let mut reasons_seen = [0usize; 5];
+        for trial in 0..60 {
+            // Sizes around the lane count exercise every remainder.
+            let m = [0, 1, 3, 4, 5, 7, 8, 9, 63, 64, 65, 250][trial % 12];
+            for camera in cameras() {
+                for normals in [false, true] {
+                    let (t_wc, t_wo, points) = scene(&mut rng, m, normals);
+                    let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
+                    let info = view_information(&view, &points, noise);
+                    let (j_ref, counts) = naive(&view, &points, noise.sigma_px());
+                    assert_eq!(counts_of(&info), counts, "m = {m}");
+                    assert_close(&info.information, &j_ref);
+                    let slow = view_information_per_point(&view, &points, noise);
+                    assert_eq!(counts_of(&slow), counts);
+                    assert_close(&slow.information, &j_ref);
+                    for (r, c) in reasons_seen.iter_mut().zip(counts) {
+                        *r += c;
+                    }
+                }
+            }
+        }
+        // The scenes really exercise every reason.
+        assert!(reasons_seen.iter().all(|&c| c > 50), "{reasons_seen:?}");
+    }
+
+    #[test]
+    fn scalar_kernel_matches_dispatched_kernel() {
+        let mut rng = StdRng::seed_from_u64(7);
+        let camera = Camera::pinhole(intrinsics(), 0.2).unwrap();
+        for normals in [false, true] {
+            let (t_wc, t_wo, points) = scene(&mut rng, 37, normals);
+            let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
+            let pv = view.pinhole_view().unwrap();
+            let scalar = PinholeKernel {
+                view: pv,
+                points: &points,
+            }
+            .run::<Unfused>();
+            let fused = PinholeKernel {
+                view: pv,
+                points: &points,
+            }
+            .run::<Fused>();
+            assert_eq!(scalar.seen, fused.seen);
+            for (a, b) in scalar.s.iter().zip(fused.s.iter()) {
+                for (x, y) in a.iter().zip(b) {
+                    assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn zero_seen_points_give_zero_information() {
+        let noise = PixelNoise::try_new(1.0).unwrap();
+        for camera in cameras() {
+            // Every point behind the camera.
+            let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, -1.0); 9], None).unwrap();
+            let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity()).unwrap();
+            let info = view_information(&view, &points, noise);
+            assert_eq!(info.seen, 0);
+            assert_eq!(info.behind_near, 9);
+            assert_eq!(info.information, Matrix6::zeros());
+            let empty = view_information(&view, &ObjectPoints::default(), noise);
+            assert_eq!(empty.seen, 0);
+            assert_eq!(empty.information, Matrix6::zeros());
+        }
+    }
+
+    #[test]
+    fn accumulator_matches_naive_sum_with_full_covariances() {
+        let mut rng = StdRng::seed_from_u64(11);
+        let mut acc = InformationAccumulator::new();
+        let mut reference = Matrix6::zeros();
+        for _ in 0..40 {
+            let h = Matrix2x6::from_fn(|_, _| rng.random_range(-50.0..50.0));
+            let l = Matrix2::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let r_inv = l * l.transpose() + Matrix2::identity() * 0.1;
+            acc.add(&h, &r_inv);
+            reference += h.transpose() * r_inv * h;
+        }
+        assert_eq!(acc.count(), 40);
+        assert_close(&acc.finish(), &reference);
+        let j = acc.finish();
+        assert_eq!(j, j.transpose());
+    }
+
+    #[test]
+    fn reduced_rows_agree_with_dense_formula() {
+        let camera = Camera::pinhole(intrinsics(), 0.2).unwrap();
+        let t_wo = Se3::from_parts(
+            So3::exp(&Vector3::new(0.3, -0.2, 0.5)),
+            Vector3::new(0.1, 0.2, 2.0),
+        );
+        let view = ViewProjector::try_new(&camera, &Se3::identity(), &t_wo).unwrap();
+        let pv = view.pinhole_view().unwrap();
+        let p = Point3::new(0.3, -0.1, 0.2);
+        let (a, q) = view.d_uv_d_p_camera_and_q(&p).unwrap();
+        let rows = pv.reduced_rows(&pv.point([p.x, p.y, p.z]), 1.0);
+        let gu = camera::kernel::reduced_row([a[(0, 0)], a[(0, 1)], a[(0, 2)]], [q.x, q.y, q.z]);
+        let gv = camera::kernel::reduced_row([a[(1, 0)], a[(1, 1)], a[(1, 2)]], [q.x, q.y, q.z]);
+        for k in 0..6 {
+            assert!((rows.u[k] - gu[k]).abs() <= 1e-12 * gu[k].abs().max(1.0));
+            assert!((rows.v[k] - gv[k]).abs() <= 1e-12 * gv[k].abs().max(1.0));
+        }
+        assert_eq!(rows.u[1], 0.0);
+        assert_eq!(rows.v[0], 0.0);
+    }
+
+    /// Information is additive over disjoint point sets and independent of order.
+    #[test]
+    fn information_is_additive_and_order_free() {
+        let mut rng = StdRng::seed_from_u64(3);
+        let camera = Camera::pinhole(intrinsics(), 0.2).unwrap();
+        let (t_wc, t_wo, points) = scene(&mut rng, 101, true);
+        let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
+        let noise = PixelNoise::try_new(1.3).unwrap();
+        let all = view_information(&view, &points, noise);
+        let split = |range: std::ops::Range<usize>, rev: bool| {
+            let mut idx: Vec<usize> = range.collect();
+            if rev {
+                idx.reverse();
+            }
+            let pts: Vec<Point3<f64>> = idx.iter().map(|&i| points.point(i).unwrap()).collect();
+            let ns: Vec<Vector3<f64>> = idx.iter().map(|&i| points.normal(i).unwrap()).collect();
+            ObjectPoints::try_new(&pts, Some(&ns)).unwrap()
+        };
+        let a = view_information(&view, &split(0..50, true), noise);
+        let b = view_information(&view, &split(50..101, false), noise);
+        assert_eq!(a.seen + b.seen, all.seen);
+        assert_close(&(a.information + b.information), &all.information);
+    }
+}
