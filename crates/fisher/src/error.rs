@@ -1,0 +1,103 @@
+//! The crate's error type.
+
+/// Everything that can go wrong when turning covariances and information matrices into gains.
+///
+/// Every variant names the offending matrix (`"sigma"`, `"information"`, `"r"`, ...) and, where it
+/// applies, the failing index or pivot, so that a caller can report it to a user unchanged.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FisherError {
+    /// An input entry is NaN or infinite.
+    #[error("{matrix} has a non-finite entry {value} at ({row}, {col})")]
+    NonFinite {
+        /// Which input matrix.
+        matrix: &'static str,
+        /// Row of the first non-finite entry.
+        row: usize,
+        /// Column of the first non-finite entry.
+        col: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// An input has the wrong shape.
+    #[error("{matrix} must be {expected_rows}x{expected_cols}, got {rows}x{cols}")]
+    DimensionMismatch {
+        /// Which input matrix.
+        matrix: &'static str,
+        /// Rows required.
+        expected_rows: usize,
+        /// Columns required.
+        expected_cols: usize,
+        /// Rows given.
+        rows: usize,
+        /// Columns given.
+        cols: usize,
+    },
+    /// A matrix that must be symmetric is not, beyond [`SYMMETRY_REL_TOL`](crate::SYMMETRY_REL_TOL).
+    #[error(
+        "{matrix} is not symmetric: |a[{row}][{col}] - a[{col}][{row}]| = {asymmetry:e} exceeds {tolerance:e}"
+    )]
+    NotSymmetric {
+        /// Which input matrix.
+        matrix: &'static str,
+        /// Row of the worst pair.
+        row: usize,
+        /// Column of the worst pair.
+        col: usize,
+        /// Absolute difference of the pair.
+        asymmetry: f64,
+        /// The absolute tolerance it exceeded.
+        tolerance: f64,
+    },
+    /// A matrix that must be symmetric positive definite failed its Cholesky factorisation.
+    #[error(
+        "{matrix} is not positive definite: Cholesky pivot {pivot} (0-based) is {}",
+        describe_pivot(*.pivot_value)
+    )]
+    NotPositiveDefinite {
+        /// Which matrix (an input such as `"sigma"`, or a derived one such as `"S sigma S^T"`).
+        matrix: &'static str,
+        /// 0-based index of the first pivot that was not strictly positive.
+        pivot: usize,
+        /// The value of that pivot (the Schur complement before the square root), when the
+        /// factorisation that failed reports it (the hand-written 6x6 one does; faer's does not).
+        pivot_value: Option<f64>,
+    },
+    /// A matrix that must be symmetric positive semidefinite has a clearly negative eigenvalue.
+    #[error(
+        "{matrix} is not positive semidefinite: smallest eigenvalue {min_eigenvalue:e} is below -{tolerance:e}"
+    )]
+    NotPositiveSemidefinite {
+        /// Which input matrix.
+        matrix: &'static str,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+        /// The absolute tolerance (see [`PSD_REL_TOL`](crate::PSD_REL_TOL)).
+        tolerance: f64,
+    },
+    /// A criterion weight is not finite and strictly positive.
+    #[error(
+        "weight {index} of the {criterion} criterion is {value}; weights must be finite and > 0"
+    )]
+    InvalidWeight {
+        /// Which criterion (`"A"` or `"E"`).
+        criterion: &'static str,
+        /// Index of the weight.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// Finite inputs produced a non-finite result (overflow), e.g. information of order 1e300.
+    #[error("{quantity} is not finite (overflow from extreme but finite inputs)")]
+    NonFiniteResult {
+        /// Which computed quantity.
+        quantity: &'static str,
+    },
+}
+
+fn describe_pivot(value: Option<f64>) -> String {
+    match value {
+        Some(v) => format!("{v:e}, must be > 0"),
+        None => "not positive (value not reported by faer)".to_owned(),
+    }
+}
