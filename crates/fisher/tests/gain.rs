@@ -1,5 +1,7 @@
 //! Behaviour of the gain, posterior and criteria against closed forms, brute force, Monte Carlo
 //! and a double-double reference.
+// Test helpers abort on failure; index loops mirror the matrix formulas they check.
+#![allow(clippy::unwrap_used, clippy::needless_range_loop)]
 
 mod common;
 
@@ -620,7 +622,7 @@ fn bad_inputs_are_errors_that_name_the_problem() {
 // ----------------------------------------------------------------------- property tests
 
 fn matrix6_strategy() -> impl Strategy<Value = Matrix6<f64>> {
-    proptest::collection::vec(-1.0f64..1.0, 36).prop_map(|v| Matrix6::from_iterator(v))
+    proptest::collection::vec(-1.0f64..1.0, 36).prop_map(Matrix6::from_iterator)
 }
 
 fn spd6_strategy() -> impl Strategy<Value = Matrix6<f64>> {

@@ -1,6 +1,8 @@
 //! Shared helpers for the integration tests: seeded random matrices and a double-double
 //! reference implementation of the gain.
 #![allow(dead_code)]
+// Index loops mirror the textbook Cholesky and product formulas.
+#![allow(clippy::needless_range_loop)]
 
 use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3};
 use rand::rngs::StdRng;
