@@ -4,7 +4,7 @@
 //! Only the D gain is independent of how the tangent is parametrised. A, E and task gains
 //! compare numbers across axes, so they depend on units (metres vs radians) and on the tangent
 //! convention; they take explicit weights or an explicit selection. Derivation and discussion:
-//! [information-gain.md](../../docs/derivations/information-gain.md), "Other criteria".
+//! `docs/derivations/information-gain.md`, "Other criteria".
 
 use faer::{Mat, MatRef, Side};
 use nalgebra::Matrix6;
@@ -73,7 +73,8 @@ impl Criterion {
         }
     }
 
-    /// The criterion's gain for information $J$ on the general ($n$-dimensional, faer) path.
+    /// The criterion's gain for information $J$ on the general ($n$-dimensional, faer) path
+    /// (formulas on the variants; `docs/derivations/information-gain.md`, section 7).
     ///
     /// # Errors
     /// [`FisherError::DimensionMismatch`] if $J$, the weights or the selection do not match $n$;

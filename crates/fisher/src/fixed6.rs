@@ -130,7 +130,7 @@ pub fn try_cholesky6(a: &Matrix6<f64>) -> Result<Matrix6<f64>, FisherError> {
 ///
 /// Only the lower triangle of `k` is read. Negative Schur complements of $K$ (rounding) are
 /// clamped, so the result is never negative. See
-/// [information-gain.md](../../docs/derivations/information-gain.md) for why $I + K$ is the
+/// `docs/derivations/information-gain.md` for why $I + K$ is the
 /// matrix to factor.
 ///
 /// # Errors

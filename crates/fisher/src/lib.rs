@@ -27,8 +27,8 @@
 //! The D gain does not depend on this choice (it is invariant under any invertible change of
 //! tangent coordinates); A, E and task gains do. Gains are in nats.
 //!
-//! Derivations of every formula: [information-gain.md](../../docs/derivations/information-gain.md)
-//! (the path is relative to this crate's directory).
+//! Derivations of every formula: `docs/derivations/information-gain.md`
+//! (in the repository root).
 //!
 //! # Example
 //! ```

@@ -141,6 +141,14 @@ impl Information {
 }
 
 impl From<Information6> for Information {
+    /// The same matrix on the dynamic path.
+    ///
+    /// ```
+    /// use nalgebra::Matrix6;
+    /// let j6 = fisher::Information6::try_new(&Matrix6::from_diagonal_element(2.0)).unwrap();
+    /// let j: fisher::Information = j6.into();
+    /// approx::assert_relative_eq!(j.matrix()[(4, 4)], 2.0);
+    /// ```
     fn from(j: Information6) -> Self {
         let m = j.matrix();
         Self {
@@ -153,7 +161,7 @@ impl From<Information6> for Information {
 /// root $S$ with $\Sigma = S S^\top$ ($S = L$ from faer's `llt` at construction,
 /// $S' = S C^{-\top}$ after conditioning, exactly as [`GaussianPrior6`](crate::GaussianPrior6)).
 ///
-/// Derivation: [information-gain.md](../../docs/derivations/information-gain.md).
+/// Derivation: `docs/derivations/information-gain.md`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaussianPrior {
     factor: Mat<f64>,
@@ -264,7 +272,7 @@ impl GaussianPrior {
     ///
     /// Accuracy: absolute error of order $n \epsilon$ per unit of gain; for relative precision of
     /// very small 6-dimensional gains use [`GaussianPrior6::gain_nats`](crate::GaussianPrior6::gain_nats).
-    /// Derivation: [information-gain.md](../../docs/derivations/information-gain.md).
+    /// Derivation: `docs/derivations/information-gain.md`.
     ///
     /// # Errors
     /// [`FisherError::DimensionMismatch`] if $J$ is not $n \times n$;
@@ -283,7 +291,8 @@ impl GaussianPrior {
         self.factor_update(j).map(|(_, gain)| gain)
     }
 
-    /// Gain and posterior standard deviations per axis from one factorisation.
+    /// Gain and posterior standard deviations per axis from one factorisation
+    /// ($\Sigma'_{ii}$ = squared row norms of $S C^{-\top}$; `docs/derivations/information-gain.md`, section 4).
     ///
     /// # Errors
     /// As [`GaussianPrior::gain_nats`].
@@ -304,7 +313,7 @@ impl GaussianPrior {
     }
 
     /// The prepared posterior $\Sigma' = (\Sigma^{-1} + J)^{-1} = S (I + S^\top J S)^{-1} S^\top$,
-    /// stored as $S' = S C^{-\top}$.
+    /// stored as $S' = S C^{-\top}$. Derivation: `docs/derivations/information-gain.md`, section 4.
     ///
     /// # Errors
     /// As [`GaussianPrior::gain_nats`].
@@ -377,7 +386,8 @@ impl GaussianPrior {
     }
 
     /// Marginal gain of one more view given a set,
-    /// $\tfrac12 \log\det(I + \Sigma_A J_v) = f(A \cup \lbrace v \rbrace) - f(A)$.
+    /// $\tfrac12 \log\det(I + \Sigma_A J_v) = f(A \cup \lbrace v \rbrace) - f(A)$
+    /// (`docs/derivations/information-gain.md`, section 5).
     ///
     /// # Errors
     /// As [`GaussianPrior::set_gain_nats`].
@@ -404,7 +414,8 @@ impl GaussianPrior {
     /// $$
     ///
     /// equal to the state-space gain of $J = H^\top R^{-1} H$ and cheaper when $m < n$: it
-    /// factors an $m \times m$ matrix $I + (G S)(G S)^\top$, $G = L_R^{-1} H$.
+    /// factors an $m \times m$ matrix $I + (G S)(G S)^\top$, $G = L_R^{-1} H$
+    /// (`docs/derivations/information-gain.md`, section 3).
     ///
     /// # Errors
     /// As [`Information::try_from_measurements`], plus a dimension mismatch if `h` does not have
@@ -456,7 +467,7 @@ impl GaussianPrior {
 ///
 /// By Sylvester's identity this equals $\tfrac12 \log\det(I_n + \Sigma H^\top R^{-1} H)$, but it
 /// never factors $\Sigma$ (which fails for a singular one) and factors only an $m \times m$
-/// matrix. Derivation: [information-gain.md](../../docs/derivations/information-gain.md),
+/// matrix. Derivation: `docs/derivations/information-gain.md`,
 /// "Measurement space".
 ///
 /// # Errors

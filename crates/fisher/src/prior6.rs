@@ -180,7 +180,7 @@ pub struct ViewScore6 {
 /// gain formulas do not need). So the posterior stays symmetric positive semidefinite by
 /// construction, and updating after a chosen view costs one congruence and one 6x6 Cholesky.
 ///
-/// Derivation: [information-gain.md](../../docs/derivations/information-gain.md), sections
+/// Derivation: `docs/derivations/information-gain.md`, sections
 /// "Sylvester's identity" and "The posterior in square-root form".
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianPrior6 {
@@ -282,7 +282,7 @@ impl GaussianPrior6 {
     /// the second form (Sylvester's determinant identity) being symmetric positive definite, so it
     /// is what is factored. Cost: one 6x6 congruence and one 6x6 Cholesky, no allocation.
     /// Invariant under a change of tangent convention. Derivation:
-    /// [information-gain.md](../../docs/derivations/information-gain.md).
+    /// `docs/derivations/information-gain.md`.
     ///
     /// # Errors
     /// [`FisherError::NonFiniteResult`] if extreme inputs overflow.
@@ -307,7 +307,7 @@ impl GaussianPrior6 {
     /// ranking calls once per candidate.
     ///
     /// $\Sigma'_{ii}$ are the squared row norms of $S' = S C^{-\top}$ with
-    /// $C C^\top = I + S^\top J S$.
+    /// $C C^\top = I + S^\top J S$. Derivation: `docs/derivations/information-gain.md`, section 4.
     ///
     /// # Errors
     /// As [`GaussianPrior6::gain_nats`].
@@ -334,7 +334,7 @@ impl GaussianPrior6 {
 
     /// The prepared posterior after information $J$:
     /// $\Sigma' = (\Sigma^{-1} + J)^{-1} = S (I + S^\top J S)^{-1} S^\top$, stored as
-    /// $S' = S C^{-\top}$.
+    /// $S' = S C^{-\top}$. Derivation: `docs/derivations/information-gain.md`, section 4.
     ///
     /// # Errors
     /// As [`GaussianPrior6::gain_nats`].
@@ -357,6 +357,7 @@ impl GaussianPrior6 {
 
     /// Conditions this prior on a chosen view in place and returns that view's gain in nats
     /// (the marginal gain given everything conditioned on before). On error `self` is unchanged.
+    /// Derivation: `docs/derivations/information-gain.md`, sections 4 and 5.
     ///
     /// # Errors
     /// As [`GaussianPrior6::gain_nats`].
@@ -399,7 +400,7 @@ impl GaussianPrior6 {
     }
 
     /// Gain of a set of views: the gain of their summed information,
-    /// $\tfrac12 \log\det(I + \Sigma \sum_{v \in A} J_v)$.
+    /// $\tfrac12 \log\det(I + \Sigma \sum_{v \in A} J_v)$ (section 1 of `docs/derivations/information-gain.md`).
     ///
     /// # Errors
     /// As [`GaussianPrior6::gain_nats`] and [`Information6::try_sum`].
@@ -426,7 +427,7 @@ impl GaussianPrior6 {
     ///
     /// with $\Sigma_A$ the posterior after $A$. Greedy selection should rather keep a conditioned
     /// prior ([`GaussianPrior6::condition`]) and call [`GaussianPrior6::gain_nats`] on it; this
-    /// is the one-shot form.
+    /// is the one-shot form. Derivation: `docs/derivations/information-gain.md`, section 5.
     ///
     /// # Errors
     /// As [`GaussianPrior6::set_gain_nats`].
