@@ -1,0 +1,128 @@
+//! The scene writer's layout: one line per leaf item (a point, a covariance
+//! row, a candidate), so files stay readable and diff well. serde_json's
+//! pretty printer would put every number on its own line.
+
+use std::io;
+
+use serde::Serialize;
+use serde_json::ser::{Formatter, Serializer};
+
+use super::file::SceneFile;
+
+/// Compact JSON with a space after `,` and `:` (`{"w": 1.0, "x": 0.0}`).
+struct SpacedCompact;
+
+impl Formatter for SpacedCompact {
+    fn begin_array_value<W: ?Sized + io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> io::Result<()> {
+        if first { Ok(()) } else { w.write_all(b", ") }
+    }
+
+    fn begin_object_key<W: ?Sized + io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> io::Result<()> {
+        if first { Ok(()) } else { w.write_all(b", ") }
+    }
+
+    fn begin_object_value<W: ?Sized + io::Write>(&mut self, w: &mut W) -> io::Result<()> {
+        w.write_all(b": ")
+    }
+}
+
+/// One value on one line.
+fn inline<T: Serialize + ?Sized>(value: &T) -> Result<String, serde_json::Error> {
+    let mut out = Vec::new();
+    value.serialize(&mut Serializer::with_formatter(&mut out, SpacedCompact))?;
+    // serde_json only writes valid UTF-8.
+    Ok(String::from_utf8_lossy(&out).into_owned())
+}
+
+/// Collects `"key": value` members of one object, then joins them.
+struct Members {
+    indent: usize,
+    lines: Vec<String>,
+}
+
+impl Members {
+    fn new(indent: usize) -> Self {
+        Self {
+            indent,
+            lines: Vec::new(),
+        }
+    }
+
+    fn value<T: Serialize + ?Sized>(
+        &mut self,
+        key: &str,
+        value: &T,
+    ) -> Result<(), serde_json::Error> {
+        self.raw(key, inline(value)?)
+    }
+
+    fn raw(&mut self, key: &str, text: String) -> Result<(), serde_json::Error> {
+        let pad = " ".repeat(self.indent);
+        self.lines.push(format!("{pad}{}: {text}", inline(key)?));
+        Ok(())
+    }
+
+    fn finish(self) -> String {
+        let pad = " ".repeat(self.indent.saturating_sub(2));
+        format!("{{\n{}\n{pad}}}", self.lines.join(",\n"))
+    }
+}
+
+/// An array with one inline item per line.
+fn list<T: Serialize>(items: &[T], indent: usize) -> Result<String, serde_json::Error> {
+    let pad = " ".repeat(indent);
+    let lines = items
+        .iter()
+        .map(|item| Ok(format!("{pad}{}", inline(item)?)))
+        .collect::<Result<Vec<_>, serde_json::Error>>()?;
+    Ok(format!(
+        "[\n{}\n{}]",
+        lines.join(",\n"),
+        " ".repeat(indent - 2)
+    ))
+}
+
+/// The whole document, newline-terminated.
+pub(crate) fn scene_to_string(file: &SceneFile) -> Result<String, serde_json::Error> {
+    let mut camera = Members::new(4);
+    camera.value("intrinsics", &file.camera.intrinsics)?;
+    camera.value("pixel_sigma", &file.camera.pixel_sigma)?;
+    if let Some(near) = file.camera.near {
+        camera.value("near", &near)?;
+    }
+    if let Some(d) = &file.camera.distortion {
+        camera.value("distortion", d)?;
+    }
+    let mut object = Members::new(4);
+    object.value("pose", &file.object.pose)?;
+    object.raw("covariance", list(&file.object.covariance, 6)?)?;
+    object.raw("points", list(&file.object.points, 6)?)?;
+    if let Some(normals) = &file.object.normals {
+        object.raw("normals", list(normals, 6)?)?;
+    }
+    let mut doc = Members::new(2);
+    doc.value("version", &file.version)?;
+    doc.raw("camera", camera.finish())?;
+    doc.raw("object", object.finish())?;
+    if let Some(current) = &file.current_view {
+        doc.value("current_view", current)?;
+    }
+    doc.raw("candidates", list(&file.candidates, 4)?)?;
+    if let Some(lambda) = file.lambda {
+        doc.value("lambda", &lambda)?;
+    }
+    if let Some(cost) = &file.cost {
+        doc.value("cost", cost)?;
+    }
+    let mut text = doc.finish();
+    text.push('\n');
+    Ok(text)
+}
