@@ -42,13 +42,13 @@ pub(crate) struct GenerateArgs {
     #[arg(long, value_name = "S", default_value_t = 0)]
     seed: u64,
     /// Radius of a candidate shell around the object, metres; repeat for more shells.
-    #[arg(long = "radius", value_name = "METRES", default_values_t = [0.5])]
+    #[arg(long = "radius", value_name = "METRES", default_values_t = [0.5], allow_negative_numbers = true)]
     radii_m: Vec<f64>,
     /// Where the candidates lie.
     #[arg(long, value_enum, default_value_t = LayoutArg::Sphere)]
     layout: LayoutArg,
     /// Trade-off written to the scene (score = gain − lambda · cost).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     lambda: f64,
     /// Write to FILE instead of stdout.
     #[arg(long, short, value_name = "FILE")]
