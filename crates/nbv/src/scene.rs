@@ -262,17 +262,15 @@ impl Scene {
     /// # Ok::<(), nbv::NbvError>(())
     /// ```
     pub fn validate(&self) -> Result<(), NbvError> {
-        // Identity-check through the file form: one set of rules, one place.
-        let reread = check::scene(&self.to_file())?;
-        // Normals are stored normalised; anything else would not round-trip.
-        if let (Some(mine), Some(theirs)) =
-            (&self.object.normals_object, &reread.object.normals_object)
-        {
-            for (i, (a, b)) in mine.iter().zip(theirs).enumerate() {
-                if (a - b).norm() > UNIT_NORMAL_TOL {
+        // One set of rules, one place: check the file form.
+        check::scene(&self.to_file())?;
+        // Normals are stored unit length; code must keep them so.
+        if let Some(normals) = &self.object.normals_object {
+            for (i, n) in normals.iter().enumerate() {
+                if (n.norm() - 1.0).abs() > UNIT_NORMAL_TOL {
                     return Err(check::field(
                         format!("object.normals[{i}]"),
-                        "not unit length",
+                        format!("not unit length (norm {})", n.norm()),
                     ));
                 }
             }

@@ -57,11 +57,19 @@ fn generated_scenes_round_trip() {
         let text = scene.to_json_string().expect("writes");
         let back = Scene::from_json_str(&text).expect("reads back");
         assert_scenes_close(&scene, &back);
-        // Not asserted: byte-identical text after a second round trip.
-        // serde_json is built without `float_roundtrip`, so its parser can be
-        // 1 ulp off the written shortest representation; values agree to 1e-15.
-        let again = Scene::from_json_str(&back.to_json_string().expect("writes")).expect("reads");
-        assert_scenes_close(&scene, &again);
+        // Writing is a fixed point for every number that is stored as read
+        // (serde_json is built with `float_roundtrip`). Quaternions are
+        // renormalised on reading, which can move their last bit, so lines
+        // with poses are compared numerically above instead.
+        let again = back.to_json_string().expect("writes");
+        let plain = |t: &str| -> Vec<String> {
+            t.lines()
+                .filter(|l| !l.contains("quaternion"))
+                .map(str::to_owned)
+                .collect()
+        };
+        assert_eq!(plain(&again), plain(&text));
+        assert!(plain(&text).len() > 100);
     }
 }
 

@@ -14,6 +14,10 @@ use super::{
 };
 use crate::NbvError;
 
+/// A normal whose norm is within this of 1 is stored as given (a few ulps:
+/// renormalising would only move its last bits).
+const UNIT_KEEP_TOL: f64 = 1e-14;
+
 pub(crate) fn field(path: impl Into<String>, reason: impl Into<String>) -> NbvError {
     NbvError::SceneField {
         path: path.into(),
@@ -231,7 +235,12 @@ fn object(file: &ObjectFile) -> Result<SceneObject, NbvError> {
                 if norm < super::MIN_NORMAL_NORM {
                     return Err(field(path, format!("zero-length normal (norm {norm:e})")));
                 }
-                out.push(n / norm);
+                // Already-unit normals are kept bit-exact so files round-trip.
+                out.push(if (norm - 1.0).abs() <= UNIT_KEEP_TOL {
+                    n
+                } else {
+                    n / norm
+                });
             }
             Some(out)
         }
