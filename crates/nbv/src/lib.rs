@@ -1,12 +1,60 @@
-//! `nbv` (under construction): next-best-view ranking and selection.
+//! `nbv`: next-best-view ranking and set selection for a camera looking at an
+//! object whose pose is uncertain.
 //!
-//! Module ownership while the crate is being built:
-//! `scene`, `viewpoints`, `generate` and the CLI (`src/main.rs`, `src/cli/`) are
-//! the scene/CLI work; `problem`, `cost`, `rank` and `select` are the
-//! ranking/selection work. `error` is shared. `estimate`, `simulate`, `stopping` and `active` are the
-//! sense → update → stop loop.
+//! The object pose is a Gaussian belief $T_{wo} = \bar T_{wo} \cdot \mathrm{Exp}(\xi)$,
+//! $\xi = [\rho; \varphi] \sim \mathcal N(0, \Sigma)$ (translation first, right
+//! perturbation, the project-wide convention). A candidate camera pose
+//! `t_world_camera` sees some of the object's points; each seen point adds
+//! $H_i^\top H_i / \sigma^2$ to the view's Fisher information $J_v$, and the view is
+//! worth the expected entropy reduction
+//!
+//! $$
+//! g(v) = \tfrac12 \log\det(I + \Sigma J_v) \quad \text{nats},
+//! $$
+//!
+//! traded against a motion cost: $s(v) = g(v) - \lambda c(v)$.
+//!
+//! - [`problem`]: [`problem::ViewProblem`], the validated inputs (candidates,
+//!   camera, `sigma_px`, belief, object points, current view, `lambda`, cost model);
+//! - [`cost`]: [`cost::CostModel`], the weighted translation + rotation cost and
+//!   closures;
+//! - [`rank`]: every candidate scored and sorted (score descending, id ascending),
+//!   with the posterior standard deviation per axis and the reason when a view
+//!   sees nothing;
+//! - [`select`]: greedy, lazy greedy and distorted greedy selection of `k` views,
+//!   each with a data-dependent upper bound on the best possible `k`-set;
+//! - `scene`, `viewpoints`, `generate`: JSON scenes, viewpoint sets and scene
+//!   generation for the `nbv` command.
+//!
+//! Ranking and selection run in parallel over views (rayon, thread count
+//! selectable) and are bit-identical to the serial path. Derivations:
+//! `docs/derivations/view-selection.md`.
+//!
+//! ```
+//! use approx::assert_relative_eq;
+//! use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+//! use nalgebra::Point3;
+//! use nbv::problem::{Candidate, ViewProblem};
+//! use nbv::rank::RankOptions;
+//! use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+//!
+//! let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+//! // The object 2 m in front of the world origin, 1 cm / 0.01 rad standard deviation.
+//! let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+//! let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(-0.1, 0.05, 0.0)], None)?;
+//! let candidates = vec![
+//!     Candidate::new("near", Se3::from_translation(Vector3::new(0.0, 0.0, 1.0))),
+//!     Candidate::new("far", Se3::from_translation(Vector3::new(0.0, 0.0, -2.0))),
+//! ];
+//! let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?;
+//! let ranking = problem.rank(&RankOptions::default())?;
+//! // Closer is more informative: pixels move twice as far per metre.
+//! assert_eq!(ranking.views[0].id, "near");
+//! assert!(ranking.views[0].gain_nats > ranking.views[1].gain_nats);
+//! assert_relative_eq!(ranking.views[0].score, ranking.views[0].gain_nats);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
-pub mod active;
 pub mod cost;
 pub mod error;
 pub mod estimate;

@@ -1,1 +1,391 @@
-//! `problem` (under construction).
+//! The view-planning problem: candidates, camera, belief, object points, cost.
+//!
+//! A [`ViewProblem`] holds everything needed to score a candidate camera pose:
+//!
+//! - candidates, each an id and a `t_world_camera` ([`Candidate`]);
+//! - the camera model ([`camera::Camera`]) and the pixel noise `sigma_px`;
+//! - the Gaussian belief over the object pose ([`pose_belief::PoseGaussian`],
+//!   mean `T_world_object`, covariance on the right-perturbation tangent
+//!   ξ = [ρ; φ]);
+//! - the object points, with optional outward normals ([`camera::ObjectPoints`]);
+//! - the current camera pose (optional), `lambda` and a [`CostModel`].
+//!
+//! Building one validates everything once, so ranking and selection cannot
+//! fail on bad input later.
+
+use std::fmt;
+use std::sync::Arc;
+
+use camera::{Camera, ObjectPoints, ViewProjector, Visibility};
+use nalgebra::{Matrix6, Point3, Vector3};
+
+use crate::select::PreparedCovariance;
+use pose_belief::{PoseGaussian, Se3};
+
+use crate::NbvError;
+use crate::cost::{CostModel, WeightedMotionCost};
+use crate::rank::NotSeen;
+
+/// One candidate camera pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// Unique id (the tie-break of every ordering).
+    pub id: String,
+    /// The camera pose: maps camera-frame (OpenCV optical) coordinates to world.
+    pub t_world_camera: Se3,
+}
+
+impl Candidate {
+    /// A candidate from an id and a camera pose.
+    ///
+    /// ```
+    /// use nbv::problem::Candidate;
+    /// use pose_belief::Se3;
+    /// let c = Candidate::new("front", Se3::identity());
+    /// assert_eq!(c.id, "front");
+    /// approx::assert_relative_eq!(c.t_world_camera.translation().norm(), 0.0);
+    /// ```
+    pub fn new(id: impl Into<String>, t_world_camera: Se3) -> Self {
+        Self {
+            id: id.into(),
+            t_world_camera,
+        }
+    }
+}
+
+/// A validated next-best-view problem.
+#[derive(Clone)]
+pub struct ViewProblem {
+    candidates: Vec<Candidate>,
+    camera: Camera,
+    sigma_px: f64,
+    belief: PoseGaussian,
+    prior: PreparedCovariance,
+    points: ObjectPoints,
+    current_view: Option<Se3>,
+    lambda: f64,
+    cost_model: Arc<dyn CostModel>,
+}
+
+impl fmt::Debug for ViewProblem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ViewProblem")
+            .field("candidates", &self.candidates.len())
+            .field("camera", &self.camera)
+            .field("sigma_px", &self.sigma_px)
+            .field("belief", &self.belief)
+            .field("points", &self.points.len())
+            .field("current_view", &self.current_view)
+            .field("lambda", &self.lambda)
+            .finish_non_exhaustive()
+    }
+}
+
+fn check_pose(what: impl FnOnce() -> String, t: &Se3) -> Result<(), NbvError> {
+    let finite = t.translation().iter().all(|v| v.is_finite())
+        && t.rotation_matrix().iter().all(|v| v.is_finite());
+    if finite {
+        Ok(())
+    } else {
+        Err(NbvError::NonFinitePose { what: what() })
+    }
+}
+
+impl ViewProblem {
+    /// Validates and builds a problem with no current view, `lambda = 0` and
+    /// the default [`WeightedMotionCost`] (1 per metre, 1 per radian).
+    ///
+    /// Errors: no candidates, duplicate ids, a non-finite candidate pose,
+    /// `sigma_px` not finite and positive, no object points, a belief
+    /// covariance the gain cannot factor.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, So3, Vector3};
+    /// # use nalgebra::Point3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let t_world_object = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, 2.0));
+    /// let belief = PoseGaussian::try_new(t_world_object, Matrix6::identity() * 1e-4)?;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// assert_eq!(problem.candidates().len(), 1);
+    /// assert!(ViewProblem::try_new(vec![], camera, 1.0, belief, problem.points().clone()).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn try_new(
+        candidates: Vec<Candidate>,
+        camera: Camera,
+        sigma_px: f64,
+        belief: PoseGaussian,
+        points: ObjectPoints,
+    ) -> Result<Self, NbvError> {
+        if candidates.is_empty() {
+            return Err(NbvError::EmptyCandidates);
+        }
+        if !sigma_px.is_finite() || sigma_px <= 0.0 {
+            return Err(NbvError::InvalidSigma { sigma_px });
+        }
+        if points.is_empty() {
+            return Err(NbvError::EmptyObjectPoints);
+        }
+        for (i, c) in candidates.iter().enumerate() {
+            check_pose(
+                || format!("candidates[{i}].t_world_camera (id {:?})", c.id),
+                &c.t_world_camera,
+            )?;
+        }
+        let ids: Vec<String> = candidates.iter().map(|c| c.id.clone()).collect();
+        crate::select::id_ranks(&ids)?;
+        let prior = PreparedCovariance::new(belief.covariance())?;
+        Ok(Self {
+            candidates,
+            camera,
+            sigma_px,
+            belief,
+            prior,
+            points,
+            current_view: None,
+            lambda: 0.0,
+            cost_model: Arc::new(WeightedMotionCost::default()),
+        })
+    }
+
+    /// The same problem with a current camera pose (`None`: unknown, every
+    /// built-in cost is 0).
+    ///
+    /// Errors: a non-finite pose.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, So3, Vector3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let side = Se3::from_translation(Vector3::new(0.5, 0.0, 0.0));
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("side", side)], camera, 1.0, belief, points)?
+    ///     .with_current_view(Some(Se3::identity()))?;
+    /// // Default weights: 1 per metre.
+    /// approx::assert_relative_eq!(problem.cost(0)?, 0.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_current_view(mut self, current_view: Option<Se3>) -> Result<Self, NbvError> {
+        if let Some(t) = &current_view {
+            check_pose(|| "current_view".to_string(), t)?;
+        }
+        self.current_view = current_view;
+        Ok(self)
+    }
+
+    /// The same problem with another `lambda` (score = gain − lambda · cost,
+    /// nats per unit cost).
+    ///
+    /// Errors: a negative or non-finite `lambda`.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// let problem = problem.with_lambda(0.25)?;
+    /// approx::assert_relative_eq!(problem.lambda(), 0.25);
+    /// assert!(problem.with_lambda(-1.0).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_lambda(mut self, lambda: f64) -> Result<Self, NbvError> {
+        crate::select::validate_lambda(lambda)?;
+        self.lambda = lambda;
+        Ok(self)
+    }
+
+    /// The same problem with another cost model: a [`WeightedMotionCost`] or
+    /// any closure `Fn(&Se3, Option<&Se3>) -> f64` of the candidate's and the
+    /// current `t_world_camera`.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let high = Se3::from_translation(Vector3::new(0.0, -0.4, 0.0));
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("high", high)], camera, 1.0, belief, points)?
+    ///     .with_cost_model(|t: &Se3, _current: Option<&Se3>| 10.0 * t.translation().y.abs());
+    /// approx::assert_relative_eq!(problem.cost(0)?, 4.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_cost_model(mut self, cost_model: impl CostModel + 'static) -> Self {
+        self.cost_model = Arc::new(cost_model);
+        self
+    }
+
+    /// The candidates, in input order.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// assert_eq!(problem.candidates()[0].id, "c");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn candidates(&self) -> &[Candidate] {
+        &self.candidates
+    }
+
+    /// The camera model.
+    pub fn camera(&self) -> &Camera {
+        &self.camera
+    }
+
+    /// Pixel noise standard deviation, pixels.
+    pub fn sigma_px(&self) -> f64 {
+        self.sigma_px
+    }
+
+    /// The object-pose belief (mean `T_world_object`).
+    pub fn belief(&self) -> &PoseGaussian {
+        &self.belief
+    }
+
+    /// The object points (object frame), with optional normals.
+    pub fn points(&self) -> &ObjectPoints {
+        &self.points
+    }
+
+    /// The current camera pose, if known.
+    pub fn current_view(&self) -> Option<&Se3> {
+        self.current_view.as_ref()
+    }
+
+    /// Nats of gain per unit of cost.
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// The cost of candidate `index` from the current view.
+    ///
+    /// Errors: an index out of range, or a cost model that returns NaN or
+    /// an infinite value.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// // No current view: the weighted cost is 0.
+    /// approx::assert_relative_eq!(problem.cost(0)?, 0.0);
+    /// assert!(problem.cost(1).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn cost(&self, index: usize) -> Result<f64, NbvError> {
+        let candidate = self.candidate(index)?;
+        let value = self
+            .cost_model
+            .cost(&candidate.t_world_camera, self.current_view.as_ref());
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(NbvError::NonFiniteCost {
+                id: candidate.id.clone(),
+                value,
+            })
+        }
+    }
+
+    fn candidate(&self, index: usize) -> Result<&Candidate, NbvError> {
+        self.candidates.get(index).ok_or(NbvError::IndexOutOfRange {
+            index,
+            len: self.candidates.len(),
+        })
+    }
+
+    /// The Fisher information $J_v = \sum_i H_i^\top H_i / \sigma^2$ of candidate
+    /// `index` over the points it sees, and how many it sees. $H_i$ is
+    /// $\partial (u, v) / \partial \xi$ of the object pose $T_{wo} \cdot \mathrm{Exp}(\xi)$
+    /// from the camera crate.
+    ///
+    /// Errors: an index out of range.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 2.0, belief, points)?;
+    /// let (j, seen) = problem.view_information(0)?;
+    /// assert_eq!(seen, 1);
+    /// // du/dρx = f / z = 250 px/m, so J[0][0] = 250² / σ².
+    /// approx::assert_relative_eq!(j[(0, 0)], 250.0 * 250.0 / 4.0, max_relative = 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn view_information(&self, index: usize) -> Result<(Matrix6<f64>, usize), NbvError> {
+        let (j, seen, _) = self.accumulate(index)?;
+        Ok((j, seen))
+    }
+
+    /// Per-view kernel: $J_v$, the seen count and the visibility tally.
+    /// Allocation-free.
+    pub(crate) fn accumulate(
+        &self,
+        index: usize,
+    ) -> Result<(Matrix6<f64>, usize, NotSeen), NbvError> {
+        let candidate = self.candidate(index)?;
+        let view =
+            ViewProjector::try_new(&self.camera, &candidate.t_world_camera, self.belief.mean())
+                .map_err(|e| NbvError::NonFinitePose {
+                    what: format!("candidates[{index}].t_world_camera: {e}"),
+                })?;
+        let inv_var = 1.0 / (self.sigma_px * self.sigma_px);
+        let normals = self.points.normals();
+        let (xs, ys, zs) = (self.points.xs(), self.points.ys(), self.points.zs());
+        let mut j = Matrix6::zeros();
+        let mut seen = 0;
+        let mut tally = NotSeen::default();
+        for i in 0..xs.len() {
+            let p = Point3::new(xs[i], ys[i], zs[i]);
+            let n = normals.map(|c| Vector3::new(c.nx[i], c.ny[i], c.nz[i]));
+            match view.project(&p, n.as_ref()).visibility {
+                Visibility::Seen => {
+                    if let Some(h) = view.d_uv_d_xi_object(&p) {
+                        j += h.transpose() * h * inv_var;
+                        seen += 1;
+                    }
+                }
+                Visibility::BehindNear => tally.behind_near += 1,
+                Visibility::OutsideLensDomain => tally.outside_lens_domain += 1,
+                Visibility::OutsideImage => tally.outside_image += 1,
+                Visibility::BackFacing => tally.back_facing += 1,
+            }
+        }
+        Ok((j, seen, tally))
+    }
+
+    /// Candidate ids, in input order.
+    pub(crate) fn ids(&self) -> Vec<String> {
+        self.candidates.iter().map(|c| c.id.clone()).collect()
+    }
+
+    pub(crate) fn prior(&self) -> &PreparedCovariance {
+        &self.prior
+    }
+}

@@ -20,11 +20,13 @@
 use serde::Serialize;
 
 use crate::NbvError;
+use crate::problem::ViewProblem;
+use crate::select::with_threads;
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
 
-/// Options for `ViewProblem::rank`.
+/// Options for [`ViewProblem::rank`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct RankOptions {
     /// Worker threads: `Some(1)` runs serially without rayon, `Some(n)` uses
@@ -142,9 +144,81 @@ impl Ranking {
     }
 }
 
+impl ViewProblem {
+    /// Scores every candidate and sorts them (score descending, then id
+    /// ascending). Views that see nothing are kept with gain 0 and
+    /// [`RankedView::not_seen`] set. The result does not depend on
+    /// `options.threads`.
+    ///
+    /// Errors: a cost model returning NaN or infinity; a thread pool that
+    /// cannot be built.
+    ///
+    /// ```
+    /// use nbv::problem::{Candidate, ViewProblem};
+    /// use nbv::rank::RankOptions;
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// use nalgebra::Point3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
+    /// // A camera 2 m in front of the point, and one 2 m behind it looking away.
+    /// let behind = Se3::from_translation(Vector3::new(0.0, 0.0, 4.0));
+    /// let candidates = vec![Candidate::new("behind", behind), Candidate::new("front", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?;
+    /// let ranking = problem.rank(&RankOptions::default())?;
+    /// assert_eq!(ranking.views[0].id, "front");
+    /// // One point at the optical centre: J has rank 2 with J[0][0] = J[1][1] = 250²,
+    /// // so the gain is ½·2·ln(1 + 1e-4 · 250²) nats.
+    /// approx::assert_relative_eq!(ranking.views[0].gain_nats, (1.0 + 6.25f64).ln(), max_relative = 1e-12);
+    /// assert_eq!(ranking.views[1].gain_nats, 0.0);
+    /// assert_eq!(ranking.views[1].not_seen.map(|r| r.behind_near), Some(1));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn rank(&self, options: &RankOptions) -> Result<Ranking, NbvError> {
+        let ids = self.ids();
+        let parallel = options.threads != Some(1);
+        let prior = self.prior();
+        let prior_std = prior.std();
+        let views = with_threads(options.threads, || {
+            rank_evaluations(&ids, self.lambda(), parallel, |index| {
+                let (j, seen, tally) = self.accumulate(index)?;
+                let cost = self.cost(index)?;
+                if seen == 0 {
+                    return Ok(ViewEvaluation {
+                        gain_nats: 0.0,
+                        cost,
+                        seen,
+                        posterior_std: prior_std,
+                        not_seen: Some(tally),
+                    });
+                }
+                let gain_nats = prior.gain_nats(&j);
+                if !gain_nats.is_finite() {
+                    return Err(NbvError::NonFiniteInformation {
+                        id: ids[index].clone(),
+                        index,
+                    });
+                }
+                Ok(ViewEvaluation {
+                    gain_nats,
+                    cost,
+                    seen,
+                    posterior_std: prior.posterior_std(&j),
+                    not_seen: None,
+                })
+            })
+        })??;
+        Ok(Ranking {
+            prior_entropy_nats: self.belief().entropy_nats(),
+            prior_std,
+            views,
+        })
+    }
+}
+
 /// The numbers of one view, before its id is attached (no allocation).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[allow(dead_code)] // Used by `ViewProblem::rank` once the camera crate lands.
 pub(crate) struct ViewEvaluation {
     pub(crate) gain_nats: f64,
     pub(crate) cost: f64,
@@ -155,7 +229,6 @@ pub(crate) struct ViewEvaluation {
 
 /// Evaluates views `0..ids.len()` with `eval` (serially or on the current
 /// rayon pool), collects them in input order, then sorts them.
-#[allow(dead_code)] // Used by `ViewProblem::rank` once the camera crate lands.
 pub(crate) fn rank_evaluations<F>(
     ids: &[String],
     lambda: f64,
@@ -194,7 +267,6 @@ where
 }
 
 /// Score descending (`total_cmp`), then id ascending.
-#[allow(dead_code)] // Used by `ViewProblem::rank` once the camera crate lands.
 pub(crate) fn sort_ranking(views: &mut [RankedView]) {
     views.sort_by(|a, b| b.score.total_cmp(&a.score).then_with(|| a.id.cmp(&b.id)));
 }

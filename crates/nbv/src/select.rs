@@ -27,7 +27,7 @@
 //! the answer can be.
 //!
 //! The module works at the level of per-view Fisher information matrices
-//! ([`InformationProblem`]); `ViewProblem` builds one from a
+//! ([`InformationProblem`]); [`ViewProblem::information_problem`] builds one from a
 //! camera, a belief and object points.
 
 use std::cmp::Ordering;
@@ -37,6 +37,7 @@ use nalgebra::Matrix6;
 use rayon::prelude::*;
 
 use crate::NbvError;
+use crate::problem::ViewProblem;
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -459,6 +460,85 @@ impl InformationProblem {
     }
 }
 
+impl ViewProblem {
+    /// The information-level problem: each candidate's $J_v$ (accumulated in
+    /// parallel over views, collected in input order) and cost, with the
+    /// belief's covariance and this problem's `lambda`.
+    ///
+    /// Errors: a cost model returning NaN or infinity; a thread pool that
+    /// cannot be built.
+    ///
+    /// ```
+    /// use nbv::problem::{Candidate, ViewProblem};
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// use nalgebra::Point3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// let info = problem.information_problem(Some(1))?;
+    /// approx::assert_relative_eq!(info.set_gain_nats(&[0])?, (1.0 + 6.25f64).ln(), max_relative = 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn information_problem(
+        &self,
+        threads: Option<usize>,
+    ) -> Result<InformationProblem, NbvError> {
+        let n = self.candidates().len();
+        let term = |index: usize| -> Result<InformationTerm, NbvError> {
+            let (information, _, _) = self.accumulate(index)?;
+            Ok(InformationTerm {
+                id: self.candidates()[index].id.clone(),
+                information,
+                cost: self.cost(index)?,
+            })
+        };
+        let terms: Vec<InformationTerm> = if threads == Some(1) {
+            (0..n).map(term).collect::<Result<_, _>>()?
+        } else {
+            with_threads(threads, || {
+                (0..n)
+                    .into_par_iter()
+                    .map(term)
+                    .collect::<Result<Vec<_>, _>>()
+            })??
+        };
+        InformationProblem::new(*self.belief().covariance(), terms, self.lambda())
+    }
+
+    /// Selects up to `options.k` views (see [`InformationProblem::select`]).
+    ///
+    /// Errors: as [`ViewProblem::information_problem`] and
+    /// [`InformationProblem::select`].
+    ///
+    /// ```
+    /// use nbv::problem::{Candidate, ViewProblem};
+    /// use nbv::select::SelectOptions;
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// use nalgebra::Point3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let points = ObjectPoints::try_new(&[Point3::origin(), Point3::new(0.2, 0.1, 0.0)], None)?;
+    /// let left = Se3::from_translation(Vector3::new(-0.3, 0.0, 0.0));
+    /// let candidates = vec![Candidate::new("front", Se3::identity()), Candidate::new("left", left)];
+    /// let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?;
+    /// let selection = problem.select(&SelectOptions::new(2))?;
+    /// assert_eq!(selection.picks.len(), 2);
+    /// assert!(selection.gain_upper_bound_nats >= selection.total_gain_nats);
+    /// approx::assert_relative_eq!(
+    ///     selection.total_gain_nats,
+    ///     problem.information_problem(None)?.set_gain_nats(&[0, 1])?,
+    ///     max_relative = 1e-10
+    /// );
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn select(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
+        self.information_problem(options.threads)?.select(options)
+    }
+}
+
 /// State of one selection run.
 struct Run {
     belief: PreparedCovariance,
@@ -542,7 +622,7 @@ pub enum SelectionAlgorithm {
 }
 
 /// Options for [`InformationProblem::select`] and
-/// `ViewProblem::select`.
+/// [`ViewProblem::select`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SelectOptions {
     /// How many views to select (fewer if the candidates run out).
@@ -597,7 +677,7 @@ impl SelectOptions {
 }
 
 /// One selected view, in pick order.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SelectedView {
     /// Candidate id.
     pub id: String,
@@ -614,7 +694,7 @@ pub struct SelectedView {
 }
 
 /// The result of a set selection.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Selection {
     /// The picks in the order they were made.
     pub picks: Vec<SelectedView>,
@@ -753,7 +833,6 @@ impl PreparedCovariance {
     }
 
     /// Posterior standard deviations $\sqrt{\mathrm{diag}(\Sigma')}$.
-    #[allow(dead_code)] // Used by ranking once the camera crate lands.
     pub(crate) fn posterior_std(&self, information: &Matrix6<f64>) -> [f64; DIM] {
         let m = Matrix6::identity() + self.l.transpose() * information * self.l;
         let mut out = [f64::NAN; DIM];
@@ -776,12 +855,6 @@ impl PreparedCovariance {
             *o = self.l.row(i).norm();
         }
         out
-    }
-
-    /// $\sum_i \ln L_{ii} = \tfrac12 \log\det \Sigma$.
-    #[allow(dead_code)] // Used by ranking once the camera crate lands.
-    pub(crate) fn half_logdet(&self) -> f64 {
-        self.l.diagonal().iter().map(|d| d.ln()).sum()
     }
 }
 

@@ -1,0 +1,372 @@
+//! Ranking: closed forms, invariances, parallel determinism, unseen views,
+//! validation.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)] // Tests: a failure should abort.
+
+mod common;
+
+use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+use nalgebra::{Matrix2, Matrix6, Point3, Vector3};
+use nbv::NbvError;
+use nbv::problem::{Candidate, ViewProblem};
+use nbv::rank::RankOptions;
+use nbv::select::{SelectOptions, SelectionAlgorithm};
+use pose_belief::{PoseGaussian, Se3, So3};
+use rand::rngs::StdRng;
+use rand::seq::SliceRandom;
+use rand::{RngExt, SeedableRng};
+
+fn pinhole() -> Camera {
+    Camera::pinhole(
+        PinholeIntrinsics::try_new(600.0, 580.0, 320.0, 240.0, 640, 480).unwrap(),
+        0.1,
+    )
+    .unwrap()
+}
+
+fn random_covariance(rng: &mut StdRng) -> Matrix6<f64> {
+    let a = Matrix6::from_fn(|_, _| rng.random_range(-0.05..0.05));
+    a * a.transpose() + Matrix6::identity() * 1e-4
+}
+
+#[test]
+fn single_point_on_the_axis_matches_the_closed_form() {
+    // Object origin on the optical axis at depth d, camera at the world origin:
+    // H = diag(fx/d, fy/d) on (ρx, ρy) and zero elsewhere, so by Sylvester
+    // g = ½ logdet(I₂ + H Σ Hᵀ / σ²) with the (ρx, ρy) block of Σ.
+    let mut rng = StdRng::seed_from_u64(11);
+    for _ in 0..20 {
+        let d = rng.random_range(0.5..5.0);
+        let sigma_px = rng.random_range(0.3..3.0);
+        let cov = random_covariance(&mut rng);
+        let belief =
+            PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, d)), cov).unwrap();
+        let points = ObjectPoints::try_new(&[Point3::origin()], None).unwrap();
+        let problem = ViewProblem::try_new(
+            vec![Candidate::new("c", Se3::identity())],
+            pinhole(),
+            sigma_px,
+            belief,
+            points,
+        )
+        .unwrap();
+        let view = &problem.rank(&RankOptions::default()).unwrap().views[0];
+        let h = Matrix2::new(600.0 / d, 0.0, 0.0, 580.0 / d);
+        let block = cov.fixed_view::<2, 2>(0, 0).into_owned();
+        let m = Matrix2::identity() + h * block * h.transpose() / (sigma_px * sigma_px);
+        approx::assert_relative_eq!(
+            view.gain_nats,
+            0.5 * m.determinant().ln(),
+            max_relative = 1e-10
+        );
+        assert_eq!(view.seen, 1);
+        // Posterior: (Σ⁻¹ + J)⁻¹ with J = Hᵀ H / σ² on the first two axes.
+        let mut j = Matrix6::zeros();
+        j[(0, 0)] = (600.0 / d / sigma_px).powi(2);
+        j[(1, 1)] = (580.0 / d / sigma_px).powi(2);
+        let post = (cov.try_inverse().unwrap() + j).try_inverse().unwrap();
+        for axis in 0..6 {
+            approx::assert_relative_eq!(
+                view.posterior_std[axis],
+                post[(axis, axis)].sqrt(),
+                max_relative = 1e-8
+            );
+        }
+    }
+}
+
+#[test]
+fn gain_agrees_with_the_information_form_on_a_generated_scene() {
+    let problem = common::sphere_scene(60, 40, true);
+    let cov = *problem.belief().covariance();
+    let precision = cov.try_inverse().unwrap();
+    let ranking = problem.rank(&RankOptions::default()).unwrap();
+    for view in &ranking.views {
+        let (j, seen) = problem.view_information(view.index).unwrap();
+        assert_eq!(seen, view.seen);
+        let direct = 0.5 * ((precision + j).determinant().ln() - precision.determinant().ln());
+        approx::assert_relative_eq!(view.gain_nats, direct, max_relative = 1e-9, epsilon = 1e-12);
+        assert!(view.gain_nats >= 0.0);
+    }
+    let expected_entropy = 3.0 * (2.0 * std::f64::consts::PI * std::f64::consts::E).ln()
+        + 0.5 * cov.determinant().ln();
+    approx::assert_relative_eq!(
+        ranking.prior_entropy_nats,
+        expected_entropy,
+        max_relative = 1e-12
+    );
+}
+
+#[test]
+fn ranking_is_sorted_and_complete() {
+    let problem = common::sphere_scene(50, 80, true)
+        .with_current_view(Some(Se3::identity()))
+        .unwrap()
+        .with_lambda(0.7)
+        .unwrap();
+    let ranking = problem.rank(&RankOptions::default()).unwrap();
+    assert_eq!(ranking.views.len(), 80);
+    for w in ranking.views.windows(2) {
+        assert!(w[0].score > w[1].score || (w[0].score == w[1].score && w[0].id < w[1].id));
+    }
+    for v in &ranking.views {
+        approx::assert_relative_eq!(v.score, v.gain_nats - 0.7 * v.cost);
+        approx::assert_relative_eq!(v.cost, problem.cost(v.index).unwrap());
+    }
+}
+
+#[test]
+fn parallel_equals_serial_bitwise() {
+    let problem = common::sphere_scene(120, 300, true)
+        .with_current_view(Some(Se3::identity()))
+        .unwrap()
+        .with_lambda(0.2)
+        .unwrap();
+    let serial = problem.rank(&RankOptions::with_threads(Some(1))).unwrap();
+    for threads in [None, Some(0), Some(2), Some(3)] {
+        let other = problem.rank(&RankOptions::with_threads(threads)).unwrap();
+        assert_eq!(serial, other, "{threads:?}");
+        for (a, b) in serial.views.iter().zip(&other.views) {
+            assert_eq!(a.gain_nats.to_bits(), b.gain_nats.to_bits());
+            assert_eq!(a.score.to_bits(), b.score.to_bits());
+        }
+    }
+    for algorithm in [
+        SelectionAlgorithm::Greedy,
+        SelectionAlgorithm::LazyGreedy,
+        SelectionAlgorithm::DistortedGreedy,
+    ] {
+        let options = SelectOptions::new(5).with_algorithm(algorithm);
+        let serial = problem.select(&options.with_threads(Some(1))).unwrap();
+        let parallel = problem.select(&options.with_threads(Some(2))).unwrap();
+        assert_eq!(serial, parallel, "{algorithm:?}");
+    }
+}
+
+#[test]
+fn shuffling_candidates_or_points_changes_only_the_order() {
+    let base = common::sphere_scene(80, 60, true)
+        .with_current_view(Some(Se3::identity()))
+        .unwrap()
+        .with_lambda(0.3)
+        .unwrap();
+    let reference = base.rank(&RankOptions::default()).unwrap();
+    let mut rng = StdRng::seed_from_u64(5);
+
+    // Candidates: per-view numbers are computed identically, so bitwise equal.
+    let mut candidates = base.candidates().to_vec();
+    candidates.shuffle(&mut rng);
+    let shuffled = ViewProblem::try_new(
+        candidates,
+        *base.camera(),
+        base.sigma_px(),
+        *base.belief(),
+        base.points().clone(),
+    )
+    .unwrap()
+    .with_current_view(base.current_view().copied())
+    .unwrap()
+    .with_lambda(base.lambda())
+    .unwrap();
+    let again = shuffled.rank(&RankOptions::default()).unwrap();
+    let strip = |r: &nbv::rank::Ranking| -> Vec<(String, u64, u64, usize)> {
+        r.views
+            .iter()
+            .map(|v| {
+                (
+                    v.id.clone(),
+                    v.gain_nats.to_bits(),
+                    v.cost.to_bits(),
+                    v.seen,
+                )
+            })
+            .collect()
+    };
+    assert_eq!(strip(&reference), strip(&again));
+
+    // Points: sums change order, so equal to rounding.
+    let pts = base.points();
+    let normals = pts.normals().unwrap();
+    let mut order: Vec<usize> = (0..pts.len()).collect();
+    order.shuffle(&mut rng);
+    let pick = |col: &[f64]| order.iter().map(|&i| col[i]).collect::<Vec<f64>>();
+    let points = ObjectPoints::from_columns(
+        pick(pts.xs()),
+        pick(pts.ys()),
+        pick(pts.zs()),
+        Some([pick(normals.nx), pick(normals.ny), pick(normals.nz)]),
+    )
+    .unwrap();
+    let shuffled = ViewProblem::try_new(
+        base.candidates().to_vec(),
+        *base.camera(),
+        base.sigma_px(),
+        *base.belief(),
+        points,
+    )
+    .unwrap()
+    .with_current_view(base.current_view().copied())
+    .unwrap()
+    .with_lambda(base.lambda())
+    .unwrap();
+    let again = shuffled.rank(&RankOptions::default()).unwrap();
+    for v in &again.views {
+        let r = reference.views.iter().find(|r| r.id == v.id).unwrap();
+        approx::assert_relative_eq!(
+            v.gain_nats,
+            r.gain_nats,
+            max_relative = 1e-12,
+            epsilon = 1e-15
+        );
+        assert_eq!(v.seen, r.seen);
+    }
+}
+
+#[test]
+fn more_points_never_lower_the_gain() {
+    let mut rng = StdRng::seed_from_u64(8);
+    let belief = PoseGaussian::try_new(
+        Se3::from_translation(Vector3::new(0.0, 0.0, 1.5)),
+        random_covariance(&mut rng),
+    )
+    .unwrap();
+    let mut pts = Vec::new();
+    let mut last = 0.0;
+    for _ in 0..15 {
+        pts.push(Point3::new(
+            rng.random_range(-0.2..0.2),
+            rng.random_range(-0.2..0.2),
+            rng.random_range(-0.2..0.2),
+        ));
+        let points = ObjectPoints::try_new(&pts, None).unwrap();
+        let problem = ViewProblem::try_new(
+            vec![Candidate::new("c", Se3::identity())],
+            pinhole(),
+            1.0,
+            belief,
+            points,
+        )
+        .unwrap();
+        let gain = problem.rank(&RankOptions::default()).unwrap().views[0].gain_nats;
+        assert!(gain >= last, "gain dropped from {last} to {gain}");
+        last = gain;
+    }
+    assert!(last > 0.0);
+}
+
+#[test]
+fn views_that_see_nothing_stay_with_gain_zero_and_a_reason() {
+    let belief = PoseGaussian::try_new(
+        Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)),
+        Matrix6::identity() * 1e-3,
+    )
+    .unwrap();
+    let points = ObjectPoints::try_new(
+        &[Point3::new(0.0, 0.0, -0.1), Point3::new(0.05, 0.0, -0.1)],
+        Some(&[Vector3::new(0.0, 0.0, -1.0), Vector3::new(0.0, 0.0, -1.0)]),
+    )
+    .unwrap();
+    // Looking away; looking from behind (normals face away); looking sideways
+    // (points far outside the image); and a good frontal view.
+    let away = Se3::from_parts(
+        So3::exp(&Vector3::new(0.0, std::f64::consts::PI, 0.0)),
+        Vector3::zeros(),
+    );
+    let behind = Se3::from_parts(
+        So3::exp(&Vector3::new(0.0, std::f64::consts::PI, 0.0)),
+        Vector3::new(0.0, 0.0, 4.0),
+    );
+    let sideways = Se3::from_translation(Vector3::new(3.0, 0.0, 0.0));
+    let candidates = vec![
+        Candidate::new("away", away),
+        Candidate::new("behind", behind),
+        Candidate::new("sideways", sideways),
+        Candidate::new("front", Se3::identity()),
+    ];
+    let problem = ViewProblem::try_new(candidates, pinhole(), 1.0, belief, points).unwrap();
+    let ranking = problem.rank(&RankOptions::default()).unwrap();
+    assert_eq!(ranking.views[0].id, "front");
+    assert!(ranking.views[0].gain_nats > 0.0);
+    assert_eq!(ranking.views[0].not_seen, None);
+    let find = |id: &str| ranking.views.iter().find(|v| v.id == id).unwrap();
+    for id in ["away", "behind", "sideways"] {
+        let v = find(id);
+        assert_eq!(v.gain_nats, 0.0, "{id}");
+        assert_eq!(v.seen, 0);
+        assert_eq!(v.posterior_std, ranking.prior_std);
+    }
+    assert_eq!(find("away").not_seen.unwrap().behind_near, 2);
+    assert_eq!(find("behind").not_seen.unwrap().back_facing, 2);
+    assert_eq!(find("sideways").not_seen.unwrap().outside_image, 2);
+    // Ties at gain 0 are ordered by id.
+    let tail: Vec<&str> = ranking.views[1..].iter().map(|v| v.id.as_str()).collect();
+    assert_eq!(tail, ["away", "behind", "sideways"]);
+}
+
+#[test]
+fn closure_costs_drive_the_score() {
+    let problem = common::sphere_scene(40, 30, true)
+        .with_lambda(1.0)
+        .unwrap()
+        .with_cost_model(|t: &Se3, _: Option<&Se3>| 100.0 * (t.translation().z - 0.4).abs());
+    let ranking = problem.rank(&RankOptions::default()).unwrap();
+    for v in &ranking.views {
+        let z = problem.candidates()[v.index].t_world_camera.translation().z;
+        approx::assert_relative_eq!(v.cost, 100.0 * (z - 0.4).abs(), max_relative = 1e-12);
+    }
+    let bad =
+        common::sphere_scene(10, 3, false).with_cost_model(|_: &Se3, _: Option<&Se3>| f64::NAN);
+    assert!(matches!(
+        bad.rank(&RankOptions::default()),
+        Err(NbvError::NonFiniteCost { .. })
+    ));
+}
+
+#[test]
+fn invalid_problems_are_rejected() {
+    let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity()).unwrap();
+    let points = ObjectPoints::try_new(&[Point3::origin()], None).unwrap();
+    let one = || vec![Candidate::new("a", Se3::identity())];
+    assert!(matches!(
+        ViewProblem::try_new(vec![], pinhole(), 1.0, belief, points.clone()),
+        Err(NbvError::EmptyCandidates)
+    ));
+    let dup = vec![
+        Candidate::new("a", Se3::identity()),
+        Candidate::new("a", Se3::identity()),
+    ];
+    assert!(matches!(
+        ViewProblem::try_new(dup, pinhole(), 1.0, belief, points.clone()),
+        Err(NbvError::DuplicateCandidateId { .. })
+    ));
+    for sigma in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            ViewProblem::try_new(one(), pinhole(), sigma, belief, points.clone()),
+            Err(NbvError::InvalidSigma { .. })
+        ));
+    }
+    assert!(matches!(
+        ViewProblem::try_new(
+            one(),
+            pinhole(),
+            1.0,
+            belief,
+            ObjectPoints::try_new(&[], None).unwrap()
+        ),
+        Err(NbvError::EmptyObjectPoints)
+    ));
+    let nan_pose = Se3::from_translation(Vector3::new(f64::NAN, 0.0, 0.0));
+    assert!(matches!(
+        ViewProblem::try_new(
+            vec![Candidate::new("a", nan_pose)],
+            pinhole(),
+            1.0,
+            belief,
+            points.clone()
+        ),
+        Err(NbvError::NonFinitePose { .. })
+    ));
+    let ok = ViewProblem::try_new(one(), pinhole(), 1.0, belief, points).unwrap();
+    assert!(ok.clone().with_lambda(f64::NAN).is_err());
+    assert!(ok.with_current_view(Some(nan_pose)).is_err());
+}
