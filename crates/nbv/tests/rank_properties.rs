@@ -370,3 +370,33 @@ fn invalid_problems_are_rejected() {
     assert!(ok.clone().with_lambda(f64::NAN).is_err());
     assert!(ok.with_current_view(Some(nan_pose)).is_err());
 }
+
+#[test]
+fn fused_pinhole_kernel_equals_the_general_projector_path() {
+    // Brown–Conrady with zero coefficients is the same lens, but takes the
+    // general (projector + analytic Jacobian per point) path.
+    let fast = common::sphere_scene(200, 50, true);
+    let zero = camera::Distortion::BrownConrady(
+        camera::BrownConrady::try_new(0.0, 0.0, 0.0, 0.0, 0.0).unwrap(),
+    );
+    let camera =
+        Camera::try_new(*fast.camera().intrinsics(), zero, fast.camera().near_m()).unwrap();
+    let general = ViewProblem::try_new(
+        fast.candidates().to_vec(),
+        camera,
+        fast.sigma_px(),
+        *fast.belief(),
+        fast.points().clone(),
+    )
+    .unwrap();
+    let mut compared = 0;
+    for index in 0..fast.candidates().len() {
+        let (j_fast, seen_fast) = fast.view_information(index).unwrap();
+        let (j_general, seen_general) = general.view_information(index).unwrap();
+        assert_eq!(seen_fast, seen_general, "view {index}");
+        let scale = j_general.amax().max(1e-300);
+        assert!((j_fast - j_general).amax() <= 1e-12 * scale, "view {index}");
+        compared += usize::from(seen_fast > 0);
+    }
+    assert!(compared > 40);
+}
