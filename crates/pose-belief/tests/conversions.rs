@@ -16,8 +16,8 @@ const N_SAMPLES: usize = 20_000;
 /// Standard errors allowed per entry (a 5σ event has probability ~6e-7).
 const K_SIGMA: f64 = 5.0;
 /// Allowance for second-order terms, relative to `sqrt(Σii Σjj)`: the
-/// covariance below has standard deviations ~3e-3, so neglected terms are
-/// of that relative order.
+/// covariance below has standard deviations of 4e-3 to 1e-2, so neglected
+/// terms are of that relative order.
 const SECOND_ORDER: f64 = 1e-2;
 
 /// A mean far from the origin and rotated, so that lever-arm terms matter.
@@ -25,7 +25,7 @@ fn mean() -> Se3 {
     Se3::exp(&Vector6::new(1.5, -2.0, 0.7, 0.4, -0.9, 1.3))
 }
 
-/// A full (correlated) covariance with standard deviations ~1e-3..5e-3.
+/// A full (correlated) covariance with standard deviations 4e-3 to 1e-2.
 fn cov() -> Matrix6<f64> {
     let a = Matrix6::from_fn(|r, c| {
         let x = ((r * 5 + c * 3) % 7) as f64 - 3.0;
@@ -286,4 +286,49 @@ fn change_of_frame_right_unchanged_left_transformed() {
         SECOND_ORDER,
         "left in frame",
     );
+}
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngSeed};
+
+    fn config() -> Config {
+        Config {
+            cases: 128,
+            rng_seed: RngSeed::Fixed(0xc05a_2026),
+            failure_persistence: None,
+            ..Config::default()
+        }
+    }
+
+    fn pose() -> impl Strategy<Value = Se3> {
+        prop::array::uniform6(-2.0..2.0f64).prop_map(|a| Se3::exp(&Vector6::from(a)))
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        #[test]
+        fn round_trips_for_random_poses(t in pose(), seed in 0u64..1000) {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let a = Matrix6::from_fn(|_, _| rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, &mut rng));
+            let c = a * a.transpose();
+            let back = covariance::right_from_left(&t, &covariance::left_from_right(&t, &c));
+            assert_close(back.as_slice(), c.as_slice(), 1e-11, "left");
+            let back = covariance::right_from_ros_parent_frame(&t, &covariance::ros_parent_frame_from_right(&t, &c));
+            assert_close(back.as_slice(), c.as_slice(), 1e-13, "ros");
+            let back = covariance::right_of_inverse(&t.inverse(), &covariance::right_of_inverse(&t, &c));
+            assert_close(back.as_slice(), c.as_slice(), 1e-11, "inverse");
+            prop_assert_eq!(covariance::right_from_gtsam(&covariance::gtsam_from_right(&c)), c);
+            // GTSAM's adjoint is ours with the blocks permuted.
+            let p = covariance::rotation_first_permutation();
+            let ad_gtsam = p * t.adjoint() * p;
+            for r in 0..3 {
+                for k in 0..3 {
+                    prop_assert_eq!(ad_gtsam[(r, k + 3)], 0.0);
+                }
+            }
+        }
+    }
 }
