@@ -83,6 +83,7 @@ mod belief;
 mod error;
 mod grid;
 mod info;
+pub mod labs;
 mod model;
 mod select;
 mod stop;

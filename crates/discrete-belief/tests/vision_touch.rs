@@ -1,0 +1,163 @@
+//! Vision + touch: which joint action wins, additivity and redundancy of the
+//! factorised likelihood, and the model-level product against the table-level
+//! product.
+
+// Test helpers unwrap on fixed, valid inputs: a failure is a failing test.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use approx::assert_relative_eq;
+use discrete_belief::labs::{VisionTouchConfig, VisionTouchLab};
+use discrete_belief::{
+    DiscreteBelief, FeatureVisibleModel, JointAction, LikelihoodTable, Projected,
+    TactileLogisticModel, VisionTouchModel, mutual_information_nats,
+};
+
+fn lab(config: VisionTouchConfig) -> VisionTouchLab {
+    VisionTouchLab::try_new(config).unwrap()
+}
+
+fn one_hot(n: usize, i: usize) -> Vec<f64> {
+    let mut w = vec![0.0; n];
+    w[i] = 1.0;
+    w
+}
+
+fn chosen(lab: &VisionTouchLab, b: &DiscreteBelief) -> JointAction<f64, f64> {
+    let s = lab.planner().select(b).unwrap();
+    *lab.planner().candidates()[s.index].action()
+}
+
+#[test]
+fn touch_wins_when_the_angle_is_known_and_the_edge_is_not() {
+    let lab = lab(VisionTouchConfig::default());
+    let b = lab
+        .try_product_belief(&one_hot(36, 10), &vec![1.0; 32])
+        .unwrap();
+    let a = chosen(&lab, &b);
+    assert!(matches!(a, JointAction::Touch(_)), "chose {a:?}");
+    // The camera has nothing left to learn.
+    let scores = lab.planner().score_all(&b).unwrap();
+    let best_look = scores[..12].iter().map(|s| s.gain_nats).fold(0.0, f64::max);
+    assert!(best_look <= 1e-15, "look gain {best_look}");
+}
+
+#[test]
+fn vision_wins_when_the_edge_is_known_and_the_angle_is_not() {
+    let lab = lab(VisionTouchConfig::default());
+    let b = lab
+        .try_product_belief(&vec![1.0; 36], &one_hot(32, 7))
+        .unwrap();
+    let a = chosen(&lab, &b);
+    assert!(matches!(a, JointAction::Look(_)), "chose {a:?}");
+}
+
+#[test]
+fn both_win_when_everything_is_uncertain_and_sensing_is_cheap() {
+    let lab = lab(VisionTouchConfig::default());
+    let b = lab
+        .try_product_belief(&vec![1.0; 36], &vec![1.0; 32])
+        .unwrap();
+    let a = chosen(&lab, &b);
+    assert!(matches!(a, JointAction::LookAndTouch(_, _)), "chose {a:?}");
+}
+
+#[test]
+fn vision_wins_when_touching_is_expensive() {
+    // Same uniform belief, but a touch now costs 20 s: the finger would
+    // still learn more (about 0.6 nats against the camera's 0.4), yet its
+    // score is negative.
+    let config = VisionTouchConfig {
+        touch_cost_s: 20.0,
+        ..VisionTouchConfig::default()
+    };
+    let lab = lab(config);
+    let b = lab
+        .try_product_belief(&vec![1.0; 36], &vec![1.0; 32])
+        .unwrap();
+    let scores = lab.planner().score_all(&b).unwrap();
+    let best_gain = |range: std::ops::Range<usize>| {
+        scores[range]
+            .iter()
+            .map(|s| s.gain_nats)
+            .fold(0.0, f64::max)
+    };
+    assert!(best_gain(12..43) > best_gain(0..12) + 0.1);
+    let a = chosen(&lab, &b);
+    assert!(matches!(a, JointAction::Look(_)), "chose {a:?}");
+}
+
+#[test]
+fn on_a_product_belief_the_gains_of_the_two_senses_add() {
+    let lab = lab(VisionTouchConfig::default());
+    let tw: Vec<f64> = (0..36).map(|i| 1.0 + (i % 5) as f64).collect();
+    let sw: Vec<f64> = (0..32).map(|j| 1.0 + (j % 3) as f64).collect();
+    let b = lab.try_product_belief(&tw, &sw).unwrap();
+    let scores = lab.planner().score_all(&b).unwrap();
+    // Candidate layout: 12 looks, 31 touches, then look v with touch p at
+    // 43 + v·31 + p.
+    for v in [0, 5, 11] {
+        for p in [0, 15, 30] {
+            let joint = scores[43 + v * 31 + p].gain_nats;
+            assert_relative_eq!(
+                joint,
+                scores[v].gain_nats + scores[12 + p].gain_nats,
+                epsilon = 1e-12
+            );
+        }
+    }
+}
+
+#[test]
+fn when_angle_and_edge_are_correlated_the_senses_are_redundant() {
+    // Belief on the diagonal: edge cell j goes with angle cell j (36 ≥ 32),
+    // so the camera and the finger partly report the same thing.
+    let lab = lab(VisionTouchConfig::default());
+    let mut w = vec![0.0; 36 * 32];
+    for j in 0..32 {
+        w[j * 32 + j] = 1.0;
+    }
+    let b = DiscreteBelief::try_from_weights(w).unwrap();
+    let scores = lab.planner().score_all(&b).unwrap();
+    let (v, p) = (6, 15);
+    let (iv, ip, ivp) = (
+        scores[v].gain_nats,
+        scores[12 + p].gain_nats,
+        scores[43 + v * 31 + p].gain_nats,
+    );
+    assert!(ivp < iv + ip - 1e-3, "joint {ivp} vs {iv} + {ip}");
+    assert!(ivp >= iv.max(ip));
+}
+
+#[test]
+fn model_level_and_table_level_products_agree() {
+    let theta =
+        discrete_belief::periodic_grid(-std::f64::consts::PI, std::f64::consts::PI, 9).unwrap();
+    let s = discrete_belief::cell_centres(0.0, 1.0, 5).unwrap();
+    let states = discrete_belief::product_grid_2d(&theta, &s);
+    let camera = Projected::new(
+        FeatureVisibleModel::try_new(4.0).unwrap(),
+        |x: &[f64; 2]| x[0],
+    );
+    let finger = Projected::new(
+        TactileLogisticModel::try_new(30.0).unwrap(),
+        |x: &[f64; 2]| x[1],
+    );
+    let vis = LikelihoodTable::try_from_model(&camera, &states, &0.4).unwrap();
+    let tac = LikelihoodTable::try_from_model(&finger, &states, &0.6).unwrap();
+    let both = VisionTouchModel::new(camera, finger);
+    let joint_model =
+        LikelihoodTable::try_from_model(&both, &states, &JointAction::LookAndTouch(0.4, 0.6))
+            .unwrap();
+    let joint_table = vis.try_product(&tac).unwrap();
+    assert_eq!(joint_model.num_outcomes(), 4);
+    for (a, b) in joint_model.as_slice().iter().zip(joint_table.as_slice()) {
+        assert_relative_eq!(a, b, epsilon = 1e-15);
+    }
+    let look = LikelihoodTable::try_from_model(&both, &states, &JointAction::Look(0.4)).unwrap();
+    assert_eq!(look, vis);
+    let b = DiscreteBelief::uniform(states.len()).unwrap();
+    assert!(
+        mutual_information_nats(&b, &joint_table).unwrap()
+            > mutual_information_nats(&b, &vis).unwrap()
+    );
+}
