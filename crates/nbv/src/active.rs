@@ -1,1 +1,518 @@
-//! `active` (under construction).
+//! The active-perception loop: rank → pick → observe → update → check stop, repeat.
+//!
+//! [`ActiveLoop::run`] follows the lesson's flowchart for a Gaussian pose belief. Each step
+//! predicts every available view's information gain at the current mean,
+//! $\Delta H(v) = \tfrac12 \log\det(I + \Sigma J_v)$, lets a [`SelectionPolicy`] pick one,
+//! observes it through a [`Sensor`] (real pixels, or [`SimulatedSensor`]), updates the belief
+//! with [`update_belief`], and asks a
+//! [`StoppingRule`] whether to commit. The returned [`LoopLog`]
+//! has one [`StepLog`] per view.
+//!
+//! Derivation: `docs/derivations/estimation-and-stopping.md`, sections 1 and 5.
+
+use camera::{Camera, ObjectPoints};
+use pose_belief::{PoseGaussian, Se3};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+use crate::NbvError;
+use crate::estimate::{PixelMeasurement, UpdateSettings, update_belief, view_information};
+use crate::simulate::simulate_pixels;
+use crate::stopping::{LoopProgress, StopReason, StoppingRule};
+
+/// A candidate camera pose the robot can move to, with the cost of using it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CandidateView {
+    /// The view's identifier.
+    pub id: String,
+    /// The camera pose (camera-frame coordinates to world).
+    pub t_world_camera: Se3,
+    /// The cost of taking this view (any consistent unit, e.g. seconds of motion).
+    pub cost: f64,
+}
+
+/// What a policy sees about one available view.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ViewScore {
+    /// Index into the loop's candidate list.
+    pub candidate: usize,
+    /// Predicted information gain at the current belief, nats.
+    pub gain_nats: f64,
+    /// The view's cost.
+    pub cost: f64,
+    /// Points the view is predicted to see at the current mean.
+    pub points_seen: usize,
+}
+
+/// A rule that picks the next view from the available ones.
+pub trait SelectionPolicy {
+    /// A short name for logs.
+    fn name(&self) -> String;
+    /// Picks one of `scores` (all available, in candidate order); returns its position in
+    /// `scores`, or `None` to stop because nothing is worth taking.
+    fn choose(&mut self, candidates: &[CandidateView], scores: &[ViewScore]) -> Option<usize>;
+}
+
+/// Position of the largest `key`, ties to the lowest candidate index (deterministic).
+fn argmax_by(scores: &[ViewScore], key: impl Fn(&ViewScore) -> f64) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, s) in scores.iter().enumerate() {
+        let k = key(s);
+        if k.is_nan() {
+            continue;
+        }
+        match best {
+            Some((_, b)) if k.total_cmp(&b).is_le() => {}
+            _ => best = Some((i, k)),
+        }
+    }
+    best.map(|(i, _)| i)
+}
+
+/// Information-greedy: the view with the largest predicted gain.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct InformationGreedy;
+
+impl SelectionPolicy for InformationGreedy {
+    fn name(&self) -> String {
+        "information_greedy".into()
+    }
+    fn choose(&mut self, _: &[CandidateView], scores: &[ViewScore]) -> Option<usize> {
+        argmax_by(scores, |s| s.gain_nats)
+    }
+}
+
+/// Gain minus cost: the view maximising $\Delta H - \lambda c$.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GainMinusCost {
+    /// Nats per unit cost.
+    pub lambda: f64,
+}
+
+impl SelectionPolicy for GainMinusCost {
+    fn name(&self) -> String {
+        format!("gain_minus_cost(lambda={})", self.lambda)
+    }
+    fn choose(&mut self, _: &[CandidateView], scores: &[ViewScore]) -> Option<usize> {
+        argmax_by(scores, |s| s.gain_nats - self.lambda * s.cost)
+    }
+}
+
+/// Uniformly random among the available views (seeded).
+#[derive(Debug)]
+pub struct RandomViews {
+    rng: StdRng,
+}
+
+impl RandomViews {
+    /// A seeded random policy.
+    ///
+    /// ```
+    /// use nbv::active::{RandomViews, SelectionPolicy, ViewScore};
+    /// let scores: Vec<ViewScore> = (0..5)
+    ///     .map(|i| ViewScore { candidate: i, gain_nats: 0.0, cost: 0.0, points_seen: 1 })
+    ///     .collect();
+    /// let a = RandomViews::new(9).choose(&[], &scores);
+    /// let b = RandomViews::new(9).choose(&[], &scores);
+    /// assert_eq!(a, b);
+    /// assert!(a.is_some_and(|i| i < 5));
+    /// ```
+    pub fn new(seed: u64) -> Self {
+        Self {
+            rng: StdRng::seed_from_u64(seed),
+        }
+    }
+}
+
+impl SelectionPolicy for RandomViews {
+    fn name(&self) -> String {
+        "random".into()
+    }
+    fn choose(&mut self, _: &[CandidateView], scores: &[ViewScore]) -> Option<usize> {
+        if scores.is_empty() {
+            return None;
+        }
+        // Rejection-free: the top bits of a u64 times n, shifted (Lemire's multiply-shift,
+        // bias below 2^-32 for any n this loop sees).
+        let n = scores.len() as u64;
+        Some(((u128::from(self.rng.next_u64()) * u128::from(n)) >> 64) as usize)
+    }
+}
+
+/// A fixed sequence of view ids, taken in order (ids already used or missing are skipped).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedSequence {
+    ids: Vec<String>,
+    next: usize,
+}
+
+impl FixedSequence {
+    /// A policy that walks `ids` in order.
+    ///
+    /// ```
+    /// use nbv::active::FixedSequence;
+    /// let p = FixedSequence::new(vec!["a".into(), "b".into()]);
+    /// assert_eq!(p.ids().len(), 2);
+    /// ```
+    pub fn new(ids: Vec<String>) -> Self {
+        Self { ids, next: 0 }
+    }
+
+    /// The sequence.
+    ///
+    /// ```
+    /// let p = nbv::active::FixedSequence::new(vec!["ring-0".into()]);
+    /// assert_eq!(p.ids()[0], "ring-0");
+    /// ```
+    pub fn ids(&self) -> &[String] {
+        &self.ids
+    }
+}
+
+impl SelectionPolicy for FixedSequence {
+    fn name(&self) -> String {
+        "fixed_sequence".into()
+    }
+    fn choose(&mut self, candidates: &[CandidateView], scores: &[ViewScore]) -> Option<usize> {
+        while self.next < self.ids.len() {
+            let id = &self.ids[self.next];
+            self.next += 1;
+            if let Some(pos) = scores
+                .iter()
+                .position(|s| candidates.get(s.candidate).is_some_and(|c| &c.id == id))
+            {
+                return Some(pos);
+            }
+        }
+        None
+    }
+}
+
+/// A serialisable choice of policy (for files and the command line).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PolicySpec {
+    /// [`InformationGreedy`].
+    InformationGreedy,
+    /// [`GainMinusCost`].
+    GainMinusCost {
+        /// Nats per unit cost.
+        lambda: f64,
+    },
+    /// [`RandomViews`] seeded with the trial seed.
+    Random,
+    /// [`FixedSequence`].
+    FixedSequence {
+        /// View ids in order.
+        ids: Vec<String>,
+    },
+}
+
+impl PolicySpec {
+    /// Builds the policy; `seed` seeds the random policy.
+    ///
+    /// ```
+    /// use nbv::active::PolicySpec;
+    /// assert_eq!(PolicySpec::InformationGreedy.build(0).name(), "information_greedy");
+    /// assert_eq!(PolicySpec::Random.build(3).name(), "random");
+    /// ```
+    pub fn build(&self, seed: u64) -> Box<dyn SelectionPolicy> {
+        match self {
+            Self::InformationGreedy => Box::new(InformationGreedy),
+            Self::GainMinusCost { lambda } => Box::new(GainMinusCost { lambda: *lambda }),
+            Self::Random => Box::new(RandomViews::new(seed)),
+            Self::FixedSequence { ids } => Box::new(FixedSequence::new(ids.clone())),
+        }
+    }
+}
+
+/// Where measurements come from.
+pub trait Sensor {
+    /// The measured pixels of the object's points in `view`.
+    fn observe(&mut self, view: &CandidateView) -> Result<Vec<PixelMeasurement>, NbvError>;
+    /// The true object pose, when known (simulation); used only for logging errors.
+    fn truth(&self) -> Option<Se3> {
+        None
+    }
+}
+
+/// A simulated camera: noisy pixels of the visible points at a known true pose (seeded).
+#[derive(Debug)]
+pub struct SimulatedSensor<'a> {
+    camera: &'a Camera,
+    points: &'a ObjectPoints,
+    t_world_object_true: Se3,
+    sigma_px: f64,
+    rng: StdRng,
+}
+
+impl<'a> SimulatedSensor<'a> {
+    /// A simulated sensor seeing `points` on an object at `t_world_object_true`.
+    ///
+    /// ```
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// use nalgebra::{Point3, Vector3};
+    /// use nbv::active::{CandidateView, Sensor, SimulatedSensor};
+    /// use pose_belief::{Se3, So3};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(600.0, 600.0, 320.0, 240.0, 640, 480)?, 0.05)?;
+    /// let points = ObjectPoints::try_new(&[Point3::origin(), Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let truth = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, 1.0));
+    /// let mut sensor = SimulatedSensor::new(&camera, &points, truth, 0.5, 42);
+    /// let view = CandidateView { id: "front".into(), t_world_camera: Se3::identity(), cost: 0.0 };
+    /// let z = sensor.observe(&view)?;
+    /// assert_eq!(z.len(), 2);
+    /// // Within 5σ of the true pixel (320, 240).
+    /// approx::assert_abs_diff_eq!(z[0].uv.x, 320.0, epsilon = 2.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn new(
+        camera: &'a Camera,
+        points: &'a ObjectPoints,
+        t_world_object_true: Se3,
+        sigma_px: f64,
+        seed: u64,
+    ) -> Self {
+        Self {
+            camera,
+            points,
+            t_world_object_true,
+            sigma_px,
+            rng: StdRng::seed_from_u64(seed),
+        }
+    }
+}
+
+impl Sensor for SimulatedSensor<'_> {
+    fn observe(&mut self, view: &CandidateView) -> Result<Vec<PixelMeasurement>, NbvError> {
+        simulate_pixels(
+            self.camera,
+            &view.t_world_camera,
+            &self.t_world_object_true,
+            self.points,
+            self.sigma_px,
+            &mut self.rng,
+        )
+    }
+    fn truth(&self) -> Option<Se3> {
+        Some(self.t_world_object_true)
+    }
+}
+
+/// The belief's error against the truth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PoseErrorLog {
+    /// $\Vert \rho \Vert$ of $\mathrm{Log}(\bar T^{-1} T^\ast)$ — the translation error in the
+    /// object frame, metres (to first order).
+    pub translation_m: f64,
+    /// Rotation angle of $\bar T^{-1} T^\ast$, radians.
+    pub rotation_rad: f64,
+    /// Normalised estimation error squared $e^\top \Sigma^{-1} e$ (χ²₆ when consistent).
+    pub nees: f64,
+}
+
+impl PoseErrorLog {
+    /// The error of `belief` against `truth`.
+    ///
+    /// ```
+    /// use nalgebra::{Matrix6, Vector6};
+    /// use pose_belief::{PoseGaussian, Se3};
+    /// let b = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+    /// let e = nbv::active::PoseErrorLog::of(&b, &Se3::exp(&Vector6::new(0.02, 0.0, 0.0, 0.0, 0.0, 0.0)));
+    /// approx::assert_relative_eq!(e.translation_m, 0.02, epsilon = 1e-12);
+    /// approx::assert_relative_eq!(e.nees, 4.0, epsilon = 1e-9);
+    /// # Ok::<(), pose_belief::PoseError>(())
+    /// ```
+    pub fn of(belief: &PoseGaussian, truth: &Se3) -> Self {
+        let e = belief.tangent_of(truth);
+        Self {
+            translation_m: e.fixed_rows::<3>(0).norm(),
+            rotation_rad: e.fixed_rows::<3>(3).norm(),
+            nees: belief.mahalanobis_squared(truth),
+        }
+    }
+}
+
+/// One step of the loop.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepLog {
+    /// Step number, from 1.
+    pub step: usize,
+    /// The chosen view's id.
+    pub view_id: String,
+    /// Predicted information gain of the view at the belief before the step, nats.
+    pub predicted_gain_nats: f64,
+    /// Entropy before the update, nats.
+    pub entropy_before_nats: f64,
+    /// Entropy after the update, nats.
+    pub entropy_after_nats: f64,
+    /// The view's cost.
+    pub cost: f64,
+    /// Pixels measured.
+    pub measurements: usize,
+    /// Gauss–Newton iterations (0 when nothing was seen and the belief was kept).
+    pub iterations: usize,
+    /// Whether Gauss–Newton converged.
+    pub converged: bool,
+    /// Error of the updated belief against the truth, when simulated.
+    pub error_after: Option<PoseErrorLog>,
+}
+
+/// Everything a run of the loop did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoopLog {
+    /// The policy's name.
+    pub policy: String,
+    /// Error of the prior against the truth, when simulated.
+    pub initial_error: Option<PoseErrorLog>,
+    /// Entropy of the prior, nats.
+    pub initial_entropy_nats: f64,
+    /// The steps, in order.
+    pub steps: Vec<StepLog>,
+    /// Why the loop stopped.
+    pub stop_reason: StopReason,
+    /// Total cost of the views taken.
+    pub total_cost: f64,
+    /// The final belief.
+    pub final_belief: PoseGaussian,
+}
+
+/// The loop's fixed inputs: camera, object points, candidates and update settings.
+#[derive(Debug, Clone)]
+pub struct ActiveLoop<'a> {
+    /// The camera.
+    pub camera: &'a Camera,
+    /// The object's points (object frame).
+    pub points: &'a ObjectPoints,
+    /// The views the robot may take.
+    pub candidates: &'a [CandidateView],
+    /// Belief-update settings (pixel noise, robust loss).
+    pub update: UpdateSettings,
+    /// Whether a view may be taken more than once (each time with fresh noise).
+    pub allow_repeats: bool,
+    /// Hard cap on steps, whatever the stopping rule says.
+    pub max_steps: usize,
+}
+
+impl ActiveLoop<'_> {
+    /// Predicted gain and visible-point count of every available view at `belief`.
+    ///
+    /// Views already taken (unless repeats are allowed) and views whose cost would exceed
+    /// `remaining_cost` are left out.
+    pub fn score_views(
+        &self,
+        belief: &PoseGaussian,
+        taken: &[bool],
+        remaining_cost: f64,
+    ) -> Result<Vec<ViewScore>, NbvError> {
+        let mut scores = Vec::with_capacity(self.candidates.len());
+        for (i, c) in self.candidates.iter().enumerate() {
+            if (!self.allow_repeats && taken.get(i).copied().unwrap_or(false))
+                || c.cost > remaining_cost
+            {
+                continue;
+            }
+            let (j, seen) = view_information(
+                self.camera,
+                &c.t_world_camera,
+                belief.mean(),
+                self.points,
+                self.update.sigma_px,
+            )?;
+            let gain_nats = predicted_gain_nats(belief, &j)?;
+            scores.push(ViewScore {
+                candidate: i,
+                gain_nats,
+                cost: c.cost,
+                points_seen: seen,
+            });
+        }
+        Ok(scores)
+    }
+
+    /// Runs the loop from `prior` until `stop` says so, the policy declines, no view is left,
+    /// or `max_steps` is reached.
+    ///
+    /// A view in which nothing is measured keeps the belief unchanged (logged with zero
+    /// measurements).
+    pub fn run(
+        &self,
+        prior: &PoseGaussian,
+        policy: &mut dyn SelectionPolicy,
+        stop: &StoppingRule,
+        sensor: &mut dyn Sensor,
+    ) -> Result<LoopLog, NbvError> {
+        let truth = sensor.truth();
+        let mut belief = *prior;
+        let mut progress = LoopProgress::default();
+        let mut taken = vec![false; self.candidates.len()];
+        let mut steps = Vec::new();
+        let cost_budget = stop.cost_budget().unwrap_or(f64::INFINITY);
+        let stop_reason = loop {
+            if let Some(reason) = stop.check(belief.covariance(), &progress)? {
+                break reason;
+            }
+            if steps.len() >= self.max_steps {
+                break StopReason::ViewBudget {
+                    views_taken: progress.views_taken,
+                };
+            }
+            let scores = self.score_views(&belief, &taken, cost_budget - progress.total_cost)?;
+            let Some(pick) = policy.choose(self.candidates, &scores) else {
+                break StopReason::NoViewsLeft;
+            };
+            let score = scores[pick];
+            let view = &self.candidates[score.candidate];
+            let measurements = sensor.observe(view)?;
+            let entropy_before = belief.entropy_nats();
+            let (iterations, converged) = if measurements.is_empty() {
+                (0, true)
+            } else {
+                let out = update_belief(
+                    &belief,
+                    self.camera,
+                    &view.t_world_camera,
+                    self.points,
+                    &measurements,
+                    &self.update,
+                )?;
+                belief = out.posterior;
+                (out.iterations, out.converged)
+            };
+            taken[score.candidate] = true;
+            progress.views_taken += 1;
+            progress.total_cost += view.cost;
+            steps.push(StepLog {
+                step: steps.len() + 1,
+                view_id: view.id.clone(),
+                predicted_gain_nats: score.gain_nats,
+                entropy_before_nats: entropy_before,
+                entropy_after_nats: belief.entropy_nats(),
+                cost: view.cost,
+                measurements: measurements.len(),
+                iterations,
+                converged,
+                error_after: truth.map(|t| PoseErrorLog::of(&belief, &t)),
+            });
+        };
+        Ok(LoopLog {
+            policy: policy.name(),
+            initial_error: truth.map(|t| PoseErrorLog::of(prior, &t)),
+            initial_entropy_nats: prior.entropy_nats(),
+            steps,
+            stop_reason,
+            total_cost: progress.total_cost,
+            final_belief: belief,
+        })
+    }
+}
+
+/// $\tfrac12 \log\det(I + L^\top J L)$, the predicted entropy reduction, from `pose-belief`.
+fn predicted_gain_nats(belief: &PoseGaussian, j: &nalgebra::Matrix6<f64>) -> Result<f64, NbvError> {
+    belief
+        .entropy_reduction_nats(j)
+        .map_err(|source| NbvError::PoseBelief {
+            context: "predicted gain",
+            source,
+        })
+}
