@@ -465,24 +465,63 @@ fn block<M: MulAdd, const NORMALS: bool>(
         sums.behind[l] += u64::from(valid[l] & !pt.in_front);
         sums.outside[l] += u64::from(valid[l] & pt.in_front & !in_image);
     }
-    // Upper-triangle index n of (j, k), as in UPPER.
-    let mut n = 0;
-    for j in 0..6 {
-        for k in j..6 {
-            let u_term = j != 1 && k != 1;
-            let v_term = j != 0;
-            for l in 0..LANES {
-                let mut s = sums.s[n][l];
-                if u_term {
-                    s = M::mul_add(gu[j][l], gu[k][l], s);
-                }
-                if v_term {
-                    s = M::mul_add(gv[j][l], gv[k][l], s);
-                }
-                sums.s[n][l] = s;
-            }
-            n += 1;
-        }
+    // Straight-line accumulation of the upper triangle (index n of (j, k) as in
+    // UPPER), skipping the structural zeros u[1] and v[0]; entry (0, 1) stays 0.
+    let s = &mut sums.s;
+    let [u0, _, u2, u3, u4, u5] = &gu;
+    let [_, v1, v2, v3, v4, v5] = &gv;
+    lanes_fma::<M>(&mut s[0], u0, u0);
+    lanes_fma::<M>(&mut s[2], u0, u2);
+    lanes_fma::<M>(&mut s[3], u0, u3);
+    lanes_fma::<M>(&mut s[4], u0, u4);
+    lanes_fma::<M>(&mut s[5], u0, u5);
+    lanes_fma::<M>(&mut s[6], v1, v1);
+    lanes_fma::<M>(&mut s[7], v1, v2);
+    lanes_fma::<M>(&mut s[8], v1, v3);
+    lanes_fma::<M>(&mut s[9], v1, v4);
+    lanes_fma::<M>(&mut s[10], v1, v5);
+    let pairs: [(
+        usize,
+        &[f64; LANES],
+        &[f64; LANES],
+        &[f64; LANES],
+        &[f64; LANES],
+    ); 10] = [
+        (11, u2, u2, v2, v2),
+        (12, u2, u3, v2, v3),
+        (13, u2, u4, v2, v4),
+        (14, u2, u5, v2, v5),
+        (15, u3, u3, v3, v3),
+        (16, u3, u4, v3, v4),
+        (17, u3, u5, v3, v5),
+        (18, u4, u4, v4, v4),
+        (19, u4, u5, v4, v5),
+        (20, u5, u5, v5, v5),
+    ];
+    for (n, a, b, c, d) in pairs {
+        lanes_fma2::<M>(&mut s[n], a, b, c, d);
+    }
+}
+
+/// `s += a ∘ b` lane by lane.
+#[inline(always)]
+fn lanes_fma<M: MulAdd>(s: &mut [f64; LANES], a: &[f64; LANES], b: &[f64; LANES]) {
+    for l in 0..LANES {
+        s[l] = M::mul_add(a[l], b[l], s[l]);
+    }
+}
+
+/// `s += a ∘ b + c ∘ d` lane by lane.
+#[inline(always)]
+fn lanes_fma2<M: MulAdd>(
+    s: &mut [f64; LANES],
+    a: &[f64; LANES],
+    b: &[f64; LANES],
+    c: &[f64; LANES],
+    d: &[f64; LANES],
+) {
+    for l in 0..LANES {
+        s[l] = M::mul_add(c[l], d[l], M::mul_add(a[l], b[l], s[l]));
     }
 }
 
