@@ -81,7 +81,7 @@ const CPU_TIME_BUDGET: Duration = Duration::from_millis(1500);
 /// Prints ns per view·point in thread CPU time, which on this shared 2-core
 /// machine is far more stable than criterion's wall-clock figures.
 fn report_cpu_time(noise: PixelNoise) {
-    for m in [10usize, 100, 1000, 10000] {
+    for m in [0usize, 10, 100, 1000, 10000] {
         let (view, points) = scene(m);
         let fused =
             cpu_ns_per_call(|| view_information(black_box(&view), black_box(&points), noise));
@@ -91,9 +91,9 @@ fn report_cpu_time(noise: PixelNoise) {
         match (fused, slow) {
             (Some(f), Some(s)) => println!(
                 "cpu time M={m:>5}: fused {:6.2} ns/view·point ({:8.0} ns/view), per-point path {:6.2} ns/view·point",
-                f / m as f64,
+                f / m.max(1) as f64,
                 f,
-                s / m as f64
+                s / m.max(1) as f64
             ),
             _ => println!("cpu time: /proc/thread-self/schedstat unavailable"),
         }

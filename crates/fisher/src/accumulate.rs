@@ -375,43 +375,62 @@ impl PinholeKernel<'_> {
         let (xs, x_tail) = p.xs().as_chunks::<LANES>();
         let (ys, y_tail) = p.ys().as_chunks::<LANES>();
         let (zs, z_tail) = p.zs().as_chunks::<LANES>();
+        let normals = p.normals().map(|n| {
+            (
+                [
+                    n.nx.as_chunks::<LANES>().0,
+                    n.ny.as_chunks::<LANES>().0,
+                    n.nz.as_chunks::<LANES>().0,
+                ],
+                [
+                    n.nx.as_chunks::<LANES>().1,
+                    n.ny.as_chunks::<LANES>().1,
+                    n.nz.as_chunks::<LANES>().1,
+                ],
+            )
+        });
         const ALL: [bool; LANES] = [true; LANES];
-        match p.normals() {
-            None => {
-                for ((x, y), z) in xs.iter().zip(ys).zip(zs) {
-                    block::<M, false>(self.view, [x, y, z], None, ALL, &mut sums);
-                }
-                if !x_tail.is_empty() {
-                    let (pts, valid) = pad([x_tail, y_tail, z_tail]);
-                    block::<M, false>(
+        let mut staged = [[[0.0; LANES]; STAGED]; CHUNK_BLOCKS];
+        let blocks = xs.len().min(ys.len()).min(zs.len());
+        let mut start = 0;
+        while start < blocks {
+            let end = (start + CHUNK_BLOCKS).min(blocks);
+            for (slot, b) in staged.iter_mut().zip(start..end) {
+                let pts = [&xs[b], &ys[b], &zs[b]];
+                match &normals {
+                    None => stage::<false>(self.view, pts, None, ALL, slot, &mut sums),
+                    Some((n, _)) => stage::<true>(
                         self.view,
-                        [&pts[0], &pts[1], &pts[2]],
-                        None,
-                        valid,
+                        pts,
+                        Some([&n[0][b], &n[1][b], &n[2][b]]),
+                        ALL,
+                        slot,
                         &mut sums,
-                    );
+                    ),
                 }
             }
-            Some(n) => {
-                let (nx, nx_tail) = n.nx.as_chunks::<LANES>();
-                let (ny, ny_tail) = n.ny.as_chunks::<LANES>();
-                let (nz, nz_tail) = n.nz.as_chunks::<LANES>();
-                let normals = nx.iter().zip(ny).zip(nz);
-                for (((x, y), z), ((nx, ny), nz)) in xs.iter().zip(ys).zip(zs).zip(normals) {
-                    block::<M, true>(self.view, [x, y, z], Some([nx, ny, nz]), ALL, &mut sums);
-                }
-                if !x_tail.is_empty() {
-                    let (pts, valid) = pad([x_tail, y_tail, z_tail]);
-                    let (ns, _) = pad([nx_tail, ny_tail, nz_tail]);
-                    block::<M, true>(
+            accumulate::<M>(&staged[..end - start], &mut sums);
+            start = end;
+        }
+        if !x_tail.is_empty() {
+            let (pts, valid) = pad([x_tail, y_tail, z_tail]);
+            let pts = [&pts[0], &pts[1], &pts[2]];
+            let slot = &mut staged[0];
+            match &normals {
+                None => stage::<false>(self.view, pts, None, valid, slot, &mut sums),
+                Some((_, tails)) => {
+                    let (ns, _) = pad(*tails);
+                    stage::<true>(
                         self.view,
-                        [&pts[0], &pts[1], &pts[2]],
+                        pts,
                         Some([&ns[0], &ns[1], &ns[2]]),
                         valid,
+                        slot,
                         &mut sums,
                     );
                 }
             }
+            accumulate::<M>(&staged[..1], &mut sums);
         }
         sums
     }
@@ -434,19 +453,26 @@ fn pad(tails: [&[f64]; 3]) -> ([[f64; LANES]; 3], [bool; LANES]) {
     (out, valid)
 }
 
-/// One block of [`LANES`] points: per lane, project, test visibility, form the
-/// weighted reduced rows, then add $g_u^\top g_u + g_v^\top g_v$ to the lane sums,
-/// skipping the structural zeros `u[1]` and `v[0]`.
+/// Blocks of [`LANES`] points whose reduced rows are staged on the stack before
+/// accumulation. Staging lets the accumulation loops keep their sums in registers
+/// (there are more sums than AVX2 registers), so each point costs a few stores
+/// instead of a read-modify-write of every sum.
+const CHUNK_BLOCKS: usize = 8;
+
+/// Nonzero entries of the two reduced rows: `u[0], u[2..6], v[1..6]`.
+const STAGED: usize = 10;
+
+/// Projects one block of [`LANES`] points, tests visibility, counts, and stages
+/// the weighted nonzero reduced-row entries (weight 0 for unseen lanes).
 #[inline(always)]
-fn block<M: MulAdd, const NORMALS: bool>(
+fn stage<const NORMALS: bool>(
     view: &PinholeView,
     p: [&[f64; LANES]; 3],
     n: Option<[&[f64; LANES]; 3]>,
     valid: [bool; LANES],
+    slot: &mut [[f64; LANES]; STAGED],
     sums: &mut LaneSums,
 ) {
-    let mut gu = [[0.0; LANES]; 6];
-    let mut gv = [[0.0; LANES]; 6];
     for l in 0..LANES {
         let p_object = [p[0][l], p[1][l], p[2][l]];
         let pt = view.point(p_object);
@@ -457,49 +483,72 @@ fn block<M: MulAdd, const NORMALS: bool>(
         };
         let seen = valid[l] & pt.in_front & in_image & facing;
         let rows = view.reduced_rows(&pt, if seen { 1.0 } else { 0.0 });
-        for e in 0..6 {
-            gu[e][l] = rows.u[e];
-            gv[e][l] = rows.v[e];
+        let (u, v) = (rows.u, rows.v);
+        let entries = [u[0], u[2], u[3], u[4], u[5], v[1], v[2], v[3], v[4], v[5]];
+        for (dst, e) in slot.iter_mut().zip(entries) {
+            dst[l] = e;
         }
         sums.seen[l] += u64::from(seen);
         sums.behind[l] += u64::from(valid[l] & !pt.in_front);
         sums.outside[l] += u64::from(valid[l] & pt.in_front & !in_image);
     }
-    // Straight-line accumulation of the upper triangle (index n of (j, k) as in
-    // UPPER), skipping the structural zeros u[1] and v[0]; entry (0, 1) stays 0.
-    let s = &mut sums.s;
-    let [u0, _, u2, u3, u4, u5] = &gu;
-    let [_, v1, v2, v3, v4, v5] = &gv;
-    lanes_fma::<M>(&mut s[0], u0, u0);
-    lanes_fma::<M>(&mut s[2], u0, u2);
-    lanes_fma::<M>(&mut s[3], u0, u3);
-    lanes_fma::<M>(&mut s[4], u0, u4);
-    lanes_fma::<M>(&mut s[5], u0, u5);
-    lanes_fma::<M>(&mut s[6], v1, v1);
-    lanes_fma::<M>(&mut s[7], v1, v2);
-    lanes_fma::<M>(&mut s[8], v1, v3);
-    lanes_fma::<M>(&mut s[9], v1, v4);
-    lanes_fma::<M>(&mut s[10], v1, v5);
-    let pairs: [(
-        usize,
-        &[f64; LANES],
-        &[f64; LANES],
-        &[f64; LANES],
-        &[f64; LANES],
-    ); 10] = [
-        (11, u2, u2, v2, v2),
-        (12, u2, u3, v2, v3),
-        (13, u2, u4, v2, v4),
-        (14, u2, u5, v2, v5),
-        (15, u3, u3, v3, v3),
-        (16, u3, u4, v3, v4),
-        (17, u3, u5, v3, v5),
-        (18, u4, u4, v4, v4),
-        (19, u4, u5, v4, v5),
-        (20, u5, u5, v5, v5),
-    ];
-    for (n, a, b, c, d) in pairs {
-        lanes_fma2::<M>(&mut s[n], a, b, c, d);
+}
+
+/// Adds $g_u^\top g_u + g_v^\top g_v$ of staged blocks to the lane sums, in two
+/// passes of ten register-held sums each.
+#[inline(always)]
+fn accumulate<M: MulAdd>(staged: &[[[f64; LANES]; STAGED]], sums: &mut LaneSums) {
+    // Pass 1: entries with one term, (0, 0), (0, 2..6), (1, 1), (1, 2..6).
+    let mut a = [[0.0; LANES]; 10];
+    for g in staged {
+        let [u0, u2, u3, u4, u5, v1, v2, v3, v4, v5] = g;
+        let terms = [
+            (u0, u0),
+            (u0, u2),
+            (u0, u3),
+            (u0, u4),
+            (u0, u5),
+            (v1, v1),
+            (v1, v2),
+            (v1, v3),
+            (v1, v4),
+            (v1, v5),
+        ];
+        for (acc, (x, y)) in a.iter_mut().zip(terms) {
+            lanes_fma::<M>(acc, x, y);
+        }
+    }
+    // Pass 2: entries (j, k), 2 ≤ j ≤ k < 6, with a u and a v term.
+    let mut b = [[0.0; LANES]; 10];
+    for g in staged {
+        let [_, u2, u3, u4, u5, _, v2, v3, v4, v5] = g;
+        let terms = [
+            (u2, u2, v2, v2),
+            (u2, u3, v2, v3),
+            (u2, u4, v2, v4),
+            (u2, u5, v2, v5),
+            (u3, u3, v3, v3),
+            (u3, u4, v3, v4),
+            (u3, u5, v3, v5),
+            (u4, u4, v4, v4),
+            (u4, u5, v4, v5),
+            (u5, u5, v5, v5),
+        ];
+        for (acc, (x, y, z, w)) in b.iter_mut().zip(terms) {
+            lanes_fma2::<M>(acc, x, y, z, w);
+        }
+    }
+    // Upper-triangle indices (as in UPPER) of the two passes; entry 1, (0, 1), is 0.
+    const PASS1: [usize; 10] = [0, 2, 3, 4, 5, 6, 7, 8, 9, 10];
+    for (&n, acc) in PASS1.iter().zip(a.iter()) {
+        for (s, x) in sums.s[n].iter_mut().zip(acc) {
+            *s += x;
+        }
+    }
+    for (n, acc) in (11..UNIQUE).zip(b.iter()) {
+        for (s, x) in sums.s[n].iter_mut().zip(acc) {
+            *s += x;
+        }
     }
 }
 
