@@ -9,8 +9,8 @@
 use faer::{Mat, MatRef, Side};
 use nalgebra::Matrix6;
 
-use crate::fixed6::{DIM6, llt6};
-use crate::prior::{half_logdet_spd, symmetric_gram};
+use crate::fixed6::DIM6;
+use crate::prior::symmetric_gram;
 use crate::prior6::symmetric_product;
 use crate::validate::{check_finite, check_weights};
 use crate::{FisherError, GaussianPrior, GaussianPrior6, Information, Information6};
@@ -50,6 +50,12 @@ pub enum Criterion {
     /// $T \mapsto A T$ for invertible $A$, hence under per-axis units when $T$ selects axes; a
     /// row mixing metres and radians depends on their units, and $T$ must be re-expressed under
     /// a change of tangent convention.
+    ///
+    /// Computed without cancellation against $\log\det\Sigma$ by the chain rule of mutual
+    /// information, $I(T\theta; z) = I(\theta; z) - I(\theta; z \mid T\theta)$: the D gain minus
+    /// the D gain against the prior conditioned on exact $T\theta$, whose square root is
+    /// $S (I - QQ^\top)$ with $Q$ an orthonormal basis of the columns of $S^\top T^\top$. A
+    /// selection whose rows are dependent under the prior (see [`TASK_RANK_REL_TOL`]) is an error.
     Task {
         /// The $k \times n$ selection $T$, $1 \le k \le n$.
         selection: Mat<f64>,
@@ -119,13 +125,10 @@ impl Criterion {
             }
             Self::Task { selection } => {
                 check_selection(selection.as_ref(), n)?;
-                let post = prior.posterior(j)?;
-                let g = selection.as_ref() * prior.factor();
-                let g_post = selection.as_ref() * post.factor();
-                let before = half_logdet_spd(symmetric_gram(g.as_ref()).as_ref(), "T sigma T^T")?;
-                let after =
-                    half_logdet_spd(symmetric_gram(g_post.as_ref()).as_ref(), "T sigma' T^T")?;
-                finite(before - after, "task gain")
+                let conditioned = condition_on_selection(selection.as_ref(), prior.factor())?;
+                let total = prior.gain_nats(j)?;
+                let rest = GaussianPrior::from_factor_unchecked(conditioned).gain_nats(j)?;
+                finite((total - rest).max(0.0), "task gain")
             }
         }
     }
@@ -170,34 +173,93 @@ impl Criterion {
             }
             Self::Task { selection } => {
                 check_selection(selection.as_ref(), DIM6)?;
-                let post = prior.posterior(j)?;
-                let before = task_half_logdet6(selection.as_ref(), prior.factor(), "T sigma T^T")?;
-                let after = task_half_logdet6(selection.as_ref(), post.factor(), "T sigma' T^T")?;
-                finite(before - after, "task gain")
+                let conditioned = condition_on_selection6(selection.as_ref(), prior.factor())?;
+                let total = prior.gain_nats(j)?;
+                let rest = GaussianPrior6::from_factor_unchecked(conditioned).gain_nats(j)?;
+                finite((total - rest).max(0.0), "task gain")
             }
         }
     }
 }
 
-/// $\tfrac12 \log\det(T S S^\top T^\top)$ for a $k \times 6$ selection, $k \le 6$, padded with an
-/// identity block so that the fixed 6x6 Cholesky applies.
-fn task_half_logdet6(
+/// Relative threshold for a rank-deficient task selection: after Gram-Schmidt against the
+/// earlier rows, row $i$ of $T S$ must keep more than this fraction of its norm. Below it the
+/// selected quantities are (numerically) linearly dependent under the prior.
+pub const TASK_RANK_REL_TOL: f64 = 1e-10;
+
+/// Square root of the prior conditioned on exact knowledge of $T\theta$:
+/// $S_c = S (I - Q Q^\top)$ with $Q$ an orthonormal basis of the columns of $B = S^\top T^\top$,
+/// so that $S_c S_c^\top = \Sigma - \Sigma T^\top (T \Sigma T^\top)^{-1} T \Sigma$.
+fn condition_on_selection6(
     selection: MatRef<'_, f64>,
     factor: &Matrix6<f64>,
-    name: &'static str,
-) -> Result<f64, FisherError> {
+) -> Result<Matrix6<f64>, FisherError> {
     let k = selection.nrows();
     let t = Matrix6::from_fn(|r, c| if r < k { selection[(r, c)] } else { 0.0 });
-    let mut gram = symmetric_product(&(t * factor));
-    for r in k..DIM6 {
-        gram[(r, r)] = 1.0;
+    let b = factor.transpose() * t.transpose();
+    let mut q = Matrix6::<f64>::zeros();
+    for col in 0..k {
+        let mut v = b.column(col).into_owned();
+        let norm0 = v.norm();
+        // Two passes of modified Gram-Schmidt ("twice is enough").
+        for _ in 0..2 {
+            for p in 0..col {
+                let d = q.column(p).dot(&v);
+                v -= q.column(p) * d;
+            }
+        }
+        let norm = v.norm();
+        if !(norm > TASK_RANK_REL_TOL * norm0 && norm.is_finite()) {
+            return Err(rank_deficient(col, norm, norm0));
+        }
+        q.set_column(col, &(v / norm));
     }
-    let l = llt6(&gram).map_err(|(pivot, value)| FisherError::NotPositiveDefinite {
-        matrix: name,
-        pivot,
-        pivot_value: Some(value),
-    })?;
-    Ok((0..k).map(|i| l[(i, i)].ln()).sum())
+    Ok(factor * (Matrix6::identity() - q * q.transpose()))
+}
+
+/// The dynamic counterpart of [`condition_on_selection6`].
+fn condition_on_selection(
+    selection: MatRef<'_, f64>,
+    factor: MatRef<'_, f64>,
+) -> Result<Mat<f64>, FisherError> {
+    let n = factor.nrows();
+    let k = selection.nrows();
+    let b = factor.transpose() * selection.transpose();
+    let mut q = Mat::<f64>::zeros(n, k);
+    for col in 0..k {
+        let mut v: Vec<f64> = (0..n).map(|r| b[(r, col)]).collect();
+        let norm0 = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for _ in 0..2 {
+            for p in 0..col {
+                let d: f64 = (0..n).map(|r| q[(r, p)] * v[r]).sum();
+                for (r, x) in v.iter_mut().enumerate() {
+                    *x -= q[(r, p)] * d;
+                }
+            }
+        }
+        let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if !(norm > TASK_RANK_REL_TOL * norm0 && norm.is_finite()) {
+            return Err(rank_deficient(col, norm, norm0));
+        }
+        for (r, x) in v.iter().enumerate() {
+            q[(r, col)] = x / norm;
+        }
+    }
+    let qqt = q.as_ref() * q.transpose();
+    let projector = Mat::from_fn(n, n, |r, c| if r == c { 1.0 } else { 0.0 } - qqt[(r, c)]);
+    Ok(factor * projector)
+}
+
+fn rank_deficient(row: usize, norm: f64, norm0: f64) -> FisherError {
+    FisherError::NotPositiveDefinite {
+        matrix: "T sigma T^T",
+        pivot: row,
+        pivot_value: Some(if norm0 > 0.0 {
+            (norm / norm0).powi(2)
+        } else {
+            0.0
+        }),
+    }
 }
 
 /// $\lambda_{\max}(W^{1/2} S S^\top W^{1/2})$ on the dynamic path.

@@ -62,7 +62,7 @@ mod prior;
 mod prior6;
 mod validate;
 
-pub use criteria::Criterion;
+pub use criteria::{Criterion, TASK_RANK_REL_TOL};
 pub use error::FisherError;
 pub use prior::{GaussianPrior, Information, measurement_space_gain_nats};
 pub use prior6::{GaussianPrior6, Information6, ViewScore6};

@@ -220,6 +220,10 @@ impl GaussianPrior6 {
         Ok(Self { factor })
     }
 
+    pub(crate) fn from_factor_unchecked(factor: Matrix6<f64>) -> Self {
+        Self { factor }
+    }
+
     /// The stored square root $S$, $\Sigma = S S^\top$ (lower triangular until the first update).
     ///
     /// # Example

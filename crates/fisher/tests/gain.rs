@@ -462,6 +462,39 @@ fn task_criterion_with_full_selection_is_the_d_gain_and_ignores_row_mixing() {
 }
 
 #[test]
+fn tiny_task_gain_keeps_relative_precision() {
+    // Diagonal prior with small variances (logdet of the translation block ~ -83) and a tiny
+    // measurement of x only: the task gain on translation is exactly 1/2 ln(1 + q), which a
+    // difference of logdets could not resolve (1e-18 against 83).
+    let sigma = Matrix6::from_diagonal(&Vector6::new(1e-12, 4e-12, 1e-14, 1e-6, 1e-6, 1e-6));
+    let sigma_z = 1e3;
+    let j = Information6::try_from_scalar_measurement(&Vector6::x(), sigma_z).unwrap();
+    let q = 1e-12 / (sigma_z * sigma_z);
+    let mut t = Mat::<f64>::zeros(3, 6);
+    for i in 0..3 {
+        t[(i, i)] = 1.0;
+    }
+    let task = Criterion::Task { selection: t };
+    let prior = prior6(&sigma);
+    assert_relative_eq!(
+        task.gain6(&prior, &j).unwrap(),
+        0.5 * q.ln_1p(),
+        max_relative = 1e-12
+    );
+    let dynamic = task.gain(&prior.to_dynamic(), &j.into()).unwrap();
+    assert!((0.0..1e-15).contains(&dynamic), "faer path: {dynamic}");
+    // A selection of rotation only learns nothing from it.
+    let mut rot = Mat::<f64>::zeros(3, 6);
+    for i in 0..3 {
+        rot[(i, 3 + i)] = 1.0;
+    }
+    let none = Criterion::Task { selection: rot }
+        .gain6(&prior, &j)
+        .unwrap();
+    assert!(none.abs() < 1e-30, "{none}");
+}
+
+#[test]
 fn a_and_e_criteria_match_brute_force() {
     let mut rng = rng(19);
     let sigma = random_spd6(&mut rng, 0.3);
