@@ -643,6 +643,21 @@ fn bad_inputs_are_errors_that_name_the_problem() {
         Err(FisherError::NotPositiveDefinite { .. })
     ));
 
+    // The measurement-space form accepts a singular prior but not an indefinite one.
+    let indefinite = faer::mat![[1.0, 0.0], [0.0, -0.5]];
+    let h2 = faer::mat![[1.0, 1.0]];
+    match measurement_space_gain_nats(indefinite.as_ref(), h2.as_ref(), faer::mat![[1.0]].as_ref())
+    {
+        Err(FisherError::NotPositiveSemidefinite {
+            matrix: "sigma",
+            min_eigenvalue,
+            ..
+        }) => {
+            assert_relative_eq!(min_eigenvalue, -0.5, max_relative = 1e-12);
+        }
+        other => panic!("expected NotPositiveSemidefinite, got {other:?}"),
+    }
+
     // Finite but extreme inputs that overflow are errors, not NaN or inf.
     let huge = prior6(&Matrix6::from_diagonal_element(1e300));
     let j = info6(&Matrix6::from_diagonal_element(1e300));
