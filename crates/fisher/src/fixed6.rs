@@ -46,8 +46,9 @@ pub(crate) fn llt6(a: &Matrix6<f64>) -> Result<Matrix6<f64>, PivotFailure> {
 
 /// Cholesky factor $C$ of $I + K$ (lower triangle of `k` read) and $\tfrac12 \log\det(I+K)$.
 ///
-/// Pivot $j$ is $1 + e_j$ with $e_j = k_{jj} - \sum_{m<j} c_{jm}^2$; the log is taken as
-/// $\tfrac12 \operatorname{ln1p}(e_j)$, so no precision is lost to the leading 1. For PSD $K$ every
+/// Pivot $j$ is $1 + e_j$ with $e_j = k_{jj} - \sum_{m<j} c_{jm}^2$; the determinant minus one,
+/// $\prod_j (1 + e_j) - 1$, is accumulated without ever adding the leading 1, and the log is one
+/// $\tfrac12 \operatorname{ln1p}$ of it, so no precision is lost for small gains. For PSD $K$ every
 /// Schur complement of $I + K$ is at least 1, i.e. $e_j \ge 0$; a negative $e_j$ can only come from
 /// rounding or from the negative eigenvalues that [`PSD_REL_TOL`](crate::PSD_REL_TOL) tolerates in
 /// $J$, and is clamped to 0 so that the gain is never negative and the posterior never exceeds the
@@ -55,7 +56,10 @@ pub(crate) fn llt6(a: &Matrix6<f64>) -> Result<Matrix6<f64>, PivotFailure> {
 #[inline]
 pub(crate) fn llt_identity_plus6(k: &Matrix6<f64>) -> Result<(Matrix6<f64>, f64), PivotFailure> {
     let mut c = Matrix6::zeros();
-    let mut half_logdet = 0.0;
+    // det(I + K) - 1 = prod(1 + e_j) - 1, accumulated as p <- p + e + p e so that small values
+    // keep their relative precision; one ln_1p at the end instead of one per pivot.
+    let mut pivots_minus_one = [0.0; DIM6];
+    let mut det_minus_one = 0.0_f64;
     for j in 0..DIM6 {
         let mut e = k[(j, j)];
         for m in 0..j {
@@ -65,7 +69,8 @@ pub(crate) fn llt_identity_plus6(k: &Matrix6<f64>) -> Result<(Matrix6<f64>, f64)
             return Err((j, 1.0 + e));
         }
         let e = e.max(0.0);
-        half_logdet += 0.5 * e.ln_1p();
+        pivots_minus_one[j] = e;
+        det_minus_one += e + det_minus_one * e;
         let c_jj = (1.0 + e).sqrt();
         c[(j, j)] = c_jj;
         let inv = 1.0 / c_jj;
@@ -77,6 +82,12 @@ pub(crate) fn llt_identity_plus6(k: &Matrix6<f64>) -> Result<(Matrix6<f64>, f64)
             c[(i, j)] = s * inv;
         }
     }
+    let half_logdet = if det_minus_one.is_finite() {
+        0.5 * det_minus_one.ln_1p()
+    } else {
+        // The determinant overflowed: sum the logs of the pivots instead.
+        pivots_minus_one.iter().map(|e| 0.5 * e.ln_1p()).sum()
+    };
     Ok((c, half_logdet))
 }
 

@@ -267,8 +267,8 @@ impl GaussianPrior6 {
     /// Cholesky factor $C$ of $I + S^\top J S$ and $\tfrac12 \log\det$ of it.
     #[inline]
     fn factor_update(&self, j: &Information6) -> Result<(Matrix6<f64>, f64), FisherError> {
+        // Only the lower triangle of K is read by the factorisation.
         let k = self.factor.transpose() * (j.matrix * self.factor);
-        let k = (k + k.transpose()) * 0.5;
         match llt_identity_plus6(&k) {
             Ok((c, half_logdet)) if half_logdet.is_finite() => Ok((c, half_logdet)),
             _ => Err(FisherError::NonFiniteResult {
