@@ -1,9 +1,11 @@
 //! Hand-written 6x6 Cholesky kernels for the per-view hot path.
 //!
 //! The benchmark `benches/gain.rs` compares these with nalgebra's `Matrix6::cholesky` and with
-//! faer's `llt` on a 6x6 matrix; they are the fastest of the three (faer is the general engine
-//! for any $n$, see [`GaussianPrior`](crate::GaussianPrior)). Besides speed they do two things the
-//! library versions do not: they report the value of the failing pivot, and
+//! faer's `llt` on a 6x6 matrix: the hand-written kernel and nalgebra's cost the same (within
+//! noise), faer's allocating `llt` about five times as much and faer's in-place factorisation
+//! about twice (faer remains the general engine for any $n$, see
+//! [`GaussianPrior`](crate::GaussianPrior)). The hand-written kernel is kept because it does two
+//! things the library versions do not: it reports the value of the failing pivot, and
 //! [`half_logdet_identity_plus6`] factors $I + K$ without ever forming $1 + k_{jj}$ in floating
 //! point, so a tiny gain keeps its full relative precision.
 
