@@ -45,6 +45,7 @@
 
 mod check;
 mod file;
+mod to_problem;
 mod write;
 
 use std::io::Read;

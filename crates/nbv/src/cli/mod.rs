@@ -5,6 +5,7 @@
 
 mod generate;
 mod input;
+mod rank;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -155,20 +156,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 scene.lambda
             ))
         }
-        Command::Rank(args) => {
-            let _ = (args.format, args.top, args.threads);
-            let _ = input::read_scene(&args.scene)?;
-            Err(CliError::new("rank", "not available yet"))
-        }
-        Command::Select(args) => {
-            let _ = (args.k, args.method, args.threads);
-            let _ = input::read_scene(&args.scene)?;
-            Err(CliError::new("select", "not available yet"))
-        }
-        Command::Bench(args) => {
-            let _ = (args.threads, args.repeat);
-            let _ = input::read_scene(&args.scene)?;
-            Err(CliError::new("bench", "not available yet"))
-        }
+        Command::Rank(args) => rank::rank(&args),
+        Command::Select(args) => rank::select(&args),
+        Command::Bench(args) => rank::bench(&args),
     }
 }

@@ -1,0 +1,272 @@
+//! `nbv rank`, `nbv select` and `nbv bench`: scene in, JSON or a table out.
+
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nbv::problem::ViewProblem;
+use nbv::rank::{RankOptions, Ranking};
+use nbv::select::{SelectOptions, SelectionAlgorithm};
+use serde::Serialize;
+
+use super::input::{read_scene, write_stdout};
+use super::{BenchArgs, CliError, Format, Method, RankArgs, SelectArgs};
+
+/// Version of the JSON documents the CLI prints.
+const OUTPUT_VERSION: u32 = 1;
+
+/// Work (views × points) above which a spinner is worth showing.
+const PROGRESS_MIN_WORK: usize = 200_000;
+
+/// A spinner on stderr while `work` units run, hidden when stderr is not a
+/// terminal (pipes, CI, tests) or the job is small.
+fn spinner(message: &str, work: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() || work < PROGRESS_MIN_WORK {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} [{elapsed}]") {
+        bar.set_style(style);
+    }
+    bar.set_message(message.to_owned());
+    bar.enable_steady_tick(Duration::from_millis(100));
+    bar
+}
+
+fn load_problem(path: &std::path::Path) -> Result<(String, ViewProblem), CliError> {
+    let (name, scene) = read_scene(path)?;
+    let problem = scene
+        .to_problem()
+        .map_err(|e| CliError::new(name.clone(), e))?;
+    Ok((name, problem))
+}
+
+fn threads(t: Option<u16>) -> Option<usize> {
+    t.map(usize::from)
+}
+
+fn work(problem: &ViewProblem) -> usize {
+    problem.candidates().len() * problem.points().len()
+}
+
+#[derive(Serialize)]
+struct RankedJson<'a> {
+    id: &'a str,
+    rank: usize,
+    gain: f64,
+    cost: f64,
+    score: f64,
+    seen: usize,
+    posterior_std: [f64; 6],
+}
+
+#[derive(Serialize)]
+struct RankingJson<'a> {
+    version: u32,
+    prior_entropy: f64,
+    views: Vec<RankedJson<'a>>,
+}
+
+fn to_json(ranking: &Ranking, top: usize) -> Result<String, CliError> {
+    let doc = RankingJson {
+        version: OUTPUT_VERSION,
+        prior_entropy: ranking.prior_entropy_nats,
+        views: ranking
+            .views
+            .iter()
+            .take(top)
+            .enumerate()
+            .map(|(i, v)| RankedJson {
+                id: &v.id,
+                rank: i + 1,
+                gain: v.gain_nats,
+                cost: v.cost,
+                score: v.score,
+                seen: v.seen,
+                posterior_std: v.posterior_std,
+            })
+            .collect(),
+    };
+    json_text(&doc)
+}
+
+fn json_text<T: Serialize>(doc: &T) -> Result<String, CliError> {
+    let mut text = serde_json::to_string_pretty(doc)
+        .map_err(|e| CliError::new("<stdout>", format!("cannot serialise: {e}")))?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// Millimetres per metre and degrees per radian, for the table.
+const MM_PER_M: f64 = 1000.0;
+
+fn to_table(name: &str, ranking: &Ranking, top: usize, lambda: f64) -> String {
+    let max3 = |s: &[f64]| s.iter().copied().fold(0.0_f64, f64::max);
+    let prior_t = max3(&ranking.prior_std[..3]) * MM_PER_M;
+    let prior_r = max3(&ranking.prior_std[3..]).to_degrees();
+    let mut out = format!(
+        "{name}: {} views, lambda {lambda}, prior entropy {:.3} nats, prior max std {prior_t:.2} mm / {prior_r:.3} deg\n",
+        ranking.views.len(),
+        ranking.prior_entropy_nats,
+    );
+    let id_width = ranking
+        .views
+        .iter()
+        .map(|v| v.id.chars().count())
+        .max()
+        .unwrap_or(2)
+        .max(2);
+    out.push_str(&format!(
+        "{:>4}  {:<id_width$}  {:>10}  {:>8}  {:>10}  {:>6}  {:>11}  {:>12}\n",
+        "rank", "id", "gain/nats", "cost", "score", "seen", "max σt/mm", "max σr/deg"
+    ));
+    for (i, v) in ranking.views.iter().take(top).enumerate() {
+        let note = v
+            .not_seen
+            .map(|r| format!("  ({})", r.describe()))
+            .unwrap_or_default();
+        out.push_str(&format!(
+            "{:>4}  {:<id_width$}  {:>10.4}  {:>8.4}  {:>10.4}  {:>6}  {:>11.3}  {:>12.4}{note}\n",
+            i + 1,
+            v.id,
+            v.gain_nats,
+            v.cost,
+            v.score,
+            v.seen,
+            max3(&v.posterior_std[..3]) * MM_PER_M,
+            max3(&v.posterior_std[3..]).to_degrees(),
+        ));
+    }
+    out
+}
+
+pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
+    let (name, problem) = load_problem(&args.scene)?;
+    let bar = spinner("ranking", work(&problem));
+    let ranking = problem
+        .rank(&RankOptions::with_threads(threads(args.threads)))
+        .map_err(|e| CliError::new(name.clone(), e));
+    bar.finish_and_clear();
+    let ranking = ranking?;
+    let top = args.top.unwrap_or(usize::MAX);
+    let text = match args.format {
+        Format::Json => to_json(&ranking, top)?,
+        Format::Table => to_table(&name, &ranking, top, problem.lambda()),
+    };
+    write_stdout(&text)
+}
+
+#[derive(Serialize)]
+struct PickJson<'a> {
+    id: &'a str,
+    marginal_gain: f64,
+    cost: f64,
+    score: f64,
+}
+
+#[derive(Serialize)]
+struct SelectionJson<'a> {
+    version: u32,
+    method: &'static str,
+    selected: Vec<PickJson<'a>>,
+    total_gain: f64,
+    total_cost: f64,
+    total_score: f64,
+    upper_bound: f64,
+    posterior_std: [f64; 6],
+}
+
+pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
+    let (name, problem) = load_problem(&args.scene)?;
+    let (algorithm, method) = match args.method {
+        // Lazy greedy makes exactly the picks of plain greedy, with fewer evaluations.
+        Method::Greedy => (SelectionAlgorithm::LazyGreedy, "greedy"),
+        Method::Distorted => (SelectionAlgorithm::DistortedGreedy, "distorted"),
+    };
+    let options = SelectOptions::new(args.k as usize)
+        .with_algorithm(algorithm)
+        .with_threads(threads(args.threads));
+    let bar = spinner("selecting", work(&problem));
+    let selection = problem
+        .select(&options)
+        .map_err(|e| CliError::new(name.clone(), e));
+    bar.finish_and_clear();
+    let selection = selection?;
+    let doc = SelectionJson {
+        version: OUTPUT_VERSION,
+        method,
+        selected: selection
+            .picks
+            .iter()
+            .map(|p| PickJson {
+                id: &p.id,
+                marginal_gain: p.marginal_gain_nats,
+                cost: p.cost,
+                score: p.marginal_score,
+            })
+            .collect(),
+        total_gain: selection.total_gain_nats,
+        total_cost: selection.total_cost,
+        total_score: selection.total_score,
+        upper_bound: selection.gain_upper_bound_nats,
+        posterior_std: selection.posterior_std,
+    };
+    write_stdout(&json_text(&doc)?)
+}
+
+#[derive(Serialize)]
+struct BenchJson {
+    version: u32,
+    views: usize,
+    points: usize,
+    threads: Option<usize>,
+    repeat: u32,
+    median_seconds: f64,
+    min_seconds: f64,
+    ns_per_view_point: f64,
+}
+
+pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
+    let (name, problem) = load_problem(&args.scene)?;
+    let options = RankOptions::with_threads(threads(args.threads));
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(u64::from(args.repeat)), ProgressDrawTarget::stderr())
+    } else {
+        ProgressBar::hidden()
+    };
+    let mut seconds = Vec::with_capacity(args.repeat as usize);
+    for _ in 0..args.repeat {
+        let start = Instant::now();
+        let ranking = problem
+            .rank(&options)
+            .map_err(|e| CliError::new(name.clone(), e))?;
+        seconds.push(start.elapsed().as_secs_f64());
+        std::hint::black_box(ranking);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    seconds.sort_by(f64::total_cmp);
+    let median_seconds = median(&seconds);
+    let per = (problem.candidates().len() * problem.points().len()).max(1) as f64;
+    let doc = BenchJson {
+        version: OUTPUT_VERSION,
+        views: problem.candidates().len(),
+        points: problem.points().len(),
+        threads: threads(args.threads),
+        repeat: args.repeat,
+        median_seconds,
+        min_seconds: seconds.first().copied().unwrap_or(0.0),
+        ns_per_view_point: median_seconds * 1e9 / per,
+    };
+    write_stdout(&json_text(&doc)?)
+}
+
+/// Median of sorted, non-empty samples (mean of the middle two for even counts).
+fn median(sorted: &[f64]) -> f64 {
+    let n = sorted.len();
+    match n {
+        0 => 0.0,
+        _ if n % 2 == 1 => sorted[n / 2],
+        _ => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
+}
