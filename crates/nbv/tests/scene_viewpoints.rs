@@ -243,3 +243,35 @@ fn invalid_parameters_are_errors() {
         );
     }
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn vec3(range: f64) -> impl Strategy<Value = Vector3<f64>> {
+        (-range..range, -range..range, -range..range).prop_map(|(x, y, z)| Vector3::new(x, y, z))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// For any non-degenerate eye, target and up: a proper rotation, the
+        /// target on the optical axis, and "up" above the principal point.
+        #[test]
+        fn look_at_laws(eye in vec3(2.0), target in vec3(2.0), up in vec3(1.0)) {
+            let forward = target - eye;
+            prop_assume!(forward.norm() > 1e-3 && up.norm() > 1e-3);
+            prop_assume!(forward.normalize().cross(&up.normalize()).norm() > 1e-3);
+            let t = look_at(&Point3::from(eye), &Point3::from(target), &up).expect("non-degenerate");
+            let r = t.rotation_matrix();
+            prop_assert!((r.transpose() * r - nalgebra::Matrix3::identity()).abs().max() < 1e-12);
+            prop_assert!((r.determinant() - 1.0).abs() < 1e-12);
+            let (u, v, depth) = project(&t, &Point3::from(target));
+            prop_assert!((u - 320.0).abs() < 1e-6 && (v - 240.0).abs() < 1e-6);
+            prop_assert!((depth - forward.norm()).abs() < 1e-12);
+            // A small step along up, seen from the camera, moves up in the image.
+            let p_camera = t.inverse().transform_point(&(Point3::from(target) + up.normalize() * 1e-3));
+            prop_assert!(p_camera.y < 0.0);
+        }
+    }
+}
