@@ -292,3 +292,26 @@ fn marginal_gains_shrink_and_sum_to_the_set_gain() {
         max_relative = 1e-10
     );
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config::with_cases(64))]
+
+    /// f is normalised, monotone and submodular: for A ⊆ B and v ∉ B,
+    /// 0 ≤ Δ(v | B) ≤ Δ(v | A).
+    #[test]
+    fn set_gain_is_monotone_and_submodular(seed in 0u64..u64::MAX, n in 3usize..9) {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let problem = random_problem(&mut rng, n, 0.0);
+        proptest::prop_assert_eq!(problem.set_gain_nats(&[]).unwrap(), 0.0);
+        let v = n - 1;
+        let b: Vec<usize> = (0..v).filter(|_| rng.random_range(0..2) == 1).collect();
+        let a: Vec<usize> = b.iter().copied().filter(|_| rng.random_range(0..2) == 1).collect();
+        let gain = |s: &[usize]| problem.set_gain_nats(s).unwrap();
+        let with = |s: &[usize]| { let mut t = s.to_vec(); t.push(v); t };
+        let delta_a = gain(&with(&a)) - gain(&a);
+        let delta_b = gain(&with(&b)) - gain(&b);
+        proptest::prop_assert!(gain(&b) >= gain(&a) - ROUNDING_SLACK);
+        proptest::prop_assert!(delta_b >= -ROUNDING_SLACK);
+        proptest::prop_assert!(delta_b <= delta_a + ROUNDING_SLACK, "Δ(v|B) = {} > Δ(v|A) = {}", delta_b, delta_a);
+    }
+}
