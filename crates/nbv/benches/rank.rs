@@ -7,6 +7,7 @@
 #![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)] // Bench harness.
 
 use std::hint::black_box;
+use std::time::Duration;
 
 use camera::{Camera, ObjectPoints, PinholeIntrinsics};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -112,6 +113,44 @@ fn bench_rank(c: &mut Criterion) {
     group.finish();
 }
 
+/// CPU time (user + system) of the whole process, from `/proc/self/stat`
+/// (Linux; clock ticks of 10 ms). On a machine shared with other jobs, wall
+/// time measures the load as much as the code; CPU time measures the code.
+fn process_cpu_time() -> Duration {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the parenthesised command name; utime and stime are 14 and 15.
+    let after = stat.rsplit_once(')').map_or("", |(_, rest)| rest);
+    let fields: Vec<u64> = after
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .filter_map(|f| f.parse().ok())
+        .collect();
+    let ticks: u64 = fields.iter().sum();
+    Duration::from_millis(ticks * 10)
+}
+
+fn bench_rank_cpu_time(c: &mut Criterion) {
+    let (m, n) = (1000, 10_000);
+    let problem = scene(m, n);
+    let mut group = c.benchmark_group("rank_cpu_time_m1000_n10000");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements((m * n) as u64));
+    for threads in [1usize, 2] {
+        let options = RankOptions::with_threads(Some(threads));
+        group.bench_function(format!("threads_{threads}"), |b| {
+            b.iter_custom(|iters| {
+                let start = process_cpu_time();
+                for _ in 0..iters {
+                    black_box(problem.rank(black_box(&options)).unwrap());
+                }
+                process_cpu_time().saturating_sub(start)
+            })
+        });
+    }
+    group.finish();
+}
+
 fn bench_view_kernel(c: &mut Criterion) {
     let m = 1000;
     let problem = scene(m, 64);
@@ -138,5 +177,11 @@ fn bench_select(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_rank, bench_view_kernel, bench_select);
+criterion_group!(
+    benches,
+    bench_rank,
+    bench_rank_cpu_time,
+    bench_view_kernel,
+    bench_select
+);
 criterion_main!(benches);

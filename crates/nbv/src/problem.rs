@@ -363,7 +363,10 @@ impl ViewProblem {
                     what: format!("candidates[{index}].t_world_camera: {e}"),
                 })?;
         let (j, seen) = match view.pinhole_view() {
-            Some(pinhole) => self.accumulate_pinhole(pinhole),
+            // Runtime CPU-feature dispatch (AVX2/FMA when present): the kernel is
+            // inlined into a function compiled for the detected features. Rust
+            // never contracts a·b + c into an FMA, so results do not depend on it.
+            Some(pinhole) => pulp::Arch::new().dispatch(|| self.accumulate_pinhole(pinhole)),
             None => self.accumulate_general(&view),
         };
         let tally = if seen == 0 {
@@ -398,6 +401,7 @@ impl ViewProblem {
     /// $\sum G^\top G / \sigma^2$ of the reduced Jacobian $G$ in `LANES`
     /// independent partial sums (branch-free: unseen points get weight 0),
     /// then applies $\mathrm{blockdiag}(R_{co}, R_{co})$ once per view.
+    #[inline(always)]
     fn accumulate_pinhole(&self, view: &camera::kernel::PinholeView) -> (Matrix6<f64>, usize) {
         let weight = 1.0 / self.sigma_px;
         let (xs, ys, zs) = (self.points.xs(), self.points.ys(), self.points.zs());
@@ -429,11 +433,19 @@ impl ViewProblem {
                     v[a][lane] = rows.v[a];
                 }
             }
+            // Row u has u[1] = 0 and row v has v[0] = 0 (a_u = (a_uu, 0, a_uz),
+            // a_v = (0, a_vv, a_vz)), so entry (0, 1) is always 0, row 0 only
+            // gets u·u terms and row 1 only v·v terms.
             let mut k = 0;
             for a in 0..6 {
                 for b in a..6 {
                     for lane in 0..LANES {
-                        acc[k][lane] += u[a][lane] * u[b][lane] + v[a][lane] * v[b][lane];
+                        acc[k][lane] += match (a, b) {
+                            (0, 1) => 0.0,
+                            (0, _) => u[a][lane] * u[b][lane],
+                            (1, _) => v[a][lane] * v[b][lane],
+                            _ => u[a][lane] * u[b][lane] + v[a][lane] * v[b][lane],
+                        };
                     }
                     k += 1;
                 }
