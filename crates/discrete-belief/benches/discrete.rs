@@ -3,6 +3,11 @@
 //! (360 states, 12 views) and on a 10^6-state grid (12 views).
 //!
 //! Run with `cargo bench -p discrete-belief --bench discrete`.
+//!
+//! Each benchmark runs twice: `wall/…` with criterion's wall clock, and
+//! `cpu/…` with the benchmark thread's on-CPU time from
+//! `/proc/thread-self/schedstat` (Linux), which stays meaningful when other
+//! jobs share the cores.
 
 // Benchmark setup on fixed, valid inputs: a failure is a bug in the bench.
 #![allow(clippy::unwrap_used)]
@@ -10,6 +15,7 @@
 use std::f64::consts::PI;
 use std::hint::black_box;
 
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{Criterion, criterion_group, criterion_main};
 use discrete_belief::{
     Candidate, DiscreteBelief, FeatureVisibleModel, MyopicPlanner, Observation,
@@ -42,10 +48,44 @@ fn planner(num_states: usize, num_views: usize) -> (MyopicPlanner<f64>, Discrete
     (planner, b)
 }
 
-fn bench(c: &mut Criterion) {
+/// On-CPU time of the calling thread, ns (first field of
+/// `/proc/thread-self/schedstat`).
+struct CpuTime {
+    wall: WallTime,
+}
+
+fn thread_cpu_ns() -> u64 {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap();
+    s.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+impl Measurement for CpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns().saturating_sub(start)
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        self.wall.formatter()
+    }
+}
+
+fn bench<M: Measurement + 'static>(c: &mut Criterion<M>, clock: &str) {
     for (name, n) in [("lesson_360x12", 360usize), ("grid_1e6x12", 1_000_000)] {
         let (p, b) = planner(n, 12);
-        let mut g = c.benchmark_group(name);
+        let mut g = c.benchmark_group(format!("{clock}/{name}"));
         if n > 10_000 {
             g.sample_size(20);
         }
@@ -65,7 +105,7 @@ fn bench(c: &mut Criterion) {
         });
         g.finish();
     }
-    let mut g = c.benchmark_group("grid_1e6x12");
+    let mut g = c.benchmark_group(format!("{clock}/grid_1e6x12"));
     g.sample_size(10);
     g.bench_function("build_12_tables", |bench| {
         let theta = periodic_grid(-PI, PI, 1_000_000).unwrap();
@@ -87,9 +127,24 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group! {
-    name = benches;
-    config = Criterion::default().sample_size(30);
-    targets = bench
+fn bench_wall(c: &mut Criterion) {
+    bench(c, "wall");
 }
-criterion_main!(benches);
+
+fn bench_cpu(c: &mut Criterion<CpuTime>) {
+    bench(c, "cpu");
+}
+
+criterion_group! {
+    name = wall;
+    config = Criterion::default().sample_size(30);
+    targets = bench_wall
+}
+criterion_group! {
+    name = cpu;
+    config = Criterion::default()
+        .sample_size(30)
+        .with_measurement(CpuTime { wall: WallTime });
+    targets = bench_cpu
+}
+criterion_main!(wall, cpu);
