@@ -9,6 +9,127 @@ pub enum NbvError {
     #[error("the candidate set is empty: there is nothing to rank")]
     EmptyCandidates,
 
+    // --- ranking / selection ---
+    /// Two candidates share an id (ids are the tie-break, so they must be unique).
+    #[error("candidate id {id:?} is used twice (candidates {first} and {second})")]
+    DuplicateCandidateId {
+        /// The repeated id.
+        id: String,
+        /// Index of the first candidate with the id.
+        first: usize,
+        /// Index of the second candidate with the id.
+        second: usize,
+    },
+    /// `lambda` (nats per unit cost) is negative, NaN or infinite.
+    #[error("lambda must be finite and non-negative, got {lambda}")]
+    InvalidLambda {
+        /// The rejected value.
+        lambda: f64,
+    },
+    /// `sigma_px` is not a finite positive number.
+    #[error("sigma_px must be finite and positive, got {sigma_px}")]
+    InvalidSigma {
+        /// The rejected value.
+        sigma_px: f64,
+    },
+    /// A weight of the weighted motion cost is negative, NaN or infinite.
+    #[error("cost weight {field} must be finite and non-negative, got {value}")]
+    InvalidCostWeight {
+        /// Which weight (`translation_weight` or `rotation_weight`).
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// The cost model returned NaN or an infinite value for a candidate.
+    #[error("the cost model returned {value} for candidate {id:?}")]
+    NonFiniteCost {
+        /// The candidate's id.
+        id: String,
+        /// The value returned.
+        value: f64,
+    },
+    /// Distorted greedy needs non-negative costs; this candidate's is negative.
+    #[error("distorted greedy needs non-negative costs, candidate {id:?} has cost {value}")]
+    NegativeCost {
+        /// The candidate's id.
+        id: String,
+        /// The cost.
+        value: f64,
+    },
+    /// A candidate pose or the current view contains NaN or an infinite value.
+    #[error("non-finite value in {what}")]
+    NonFinitePose {
+        /// Which pose (e.g. `candidates[3].t_world_camera`).
+        what: String,
+    },
+    /// A view's information matrix contains NaN or an infinite value.
+    #[error("the information matrix of candidate {id:?} (index {index}) is not finite")]
+    NonFiniteInformation {
+        /// The candidate's id.
+        id: String,
+        /// The candidate's index.
+        index: usize,
+    },
+    /// A covariance (prior or posterior) cannot be factored.
+    #[error("covariance rejected: {reason}")]
+    InvalidCovariance {
+        /// Why.
+        reason: String,
+    },
+    /// A candidate index is out of range.
+    #[error("candidate index {index} is out of range for {len} candidates")]
+    IndexOutOfRange {
+        /// The index.
+        index: usize,
+        /// Number of candidates.
+        len: usize,
+    },
+    /// The object has no points, so no view can be informative.
+    #[error("the object has no points")]
+    EmptyObjectPoints,
+    /// The rayon thread pool could not be built.
+    #[error("could not build a pool of {threads} threads: {reason}")]
+    ThreadPool {
+        /// Requested thread count.
+        threads: usize,
+        /// rayon's message.
+        reason: String,
+    },
+
+    // --- scene / CLI ---
+    /// A scene document is malformed or violates the format's rules.
+    ///
+    /// `path` names the offending field the way a reader would write it, e.g.
+    /// `candidates[17].pose.quaternion` (`.` for the document itself).
+    #[error("{path}: {reason}")]
+    SceneField {
+        /// Where in the document the problem is.
+        path: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A look-at camera cannot be built: the view direction is parallel to the
+    /// up vector (or one of them is zero), so "up in the image" is undefined.
+    #[error("cannot orient a camera at {eye:?} looking at {target:?} with up {up:?}: {reason}")]
+    DegenerateLookAt {
+        /// Camera centre, world frame.
+        eye: [f64; 3],
+        /// Point looked at, world frame.
+        target: [f64; 3],
+        /// Requested up direction, world frame.
+        up: [f64; 3],
+        /// Why the frame is undefined.
+        reason: &'static str,
+    },
+    /// A generator or viewpoint-set parameter is out of range.
+    #[error("invalid {parameter}: {reason}")]
+    InvalidParameter {
+        /// The parameter's name as the user gave it (e.g. `--points`).
+        parameter: &'static str,
+        /// Why it was rejected.
+        reason: String,
+    },
+
     // --- estimation / loop ---
     /// A number that must be finite is NaN or infinite.
     #[error("`{field}` holds a NaN or infinite value")]
