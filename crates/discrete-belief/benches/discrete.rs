@@ -55,6 +55,10 @@ struct CpuTime {
 }
 
 fn thread_cpu_ns() -> u64 {
+    // The kernel folds the running slice into the counter only when the
+    // thread passes through the scheduler; yielding first makes the reading
+    // current instead of up to one tick stale.
+    std::thread::yield_now();
     let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap();
     s.split_whitespace().next().unwrap().parse().unwrap()
 }

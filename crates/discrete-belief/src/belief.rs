@@ -148,6 +148,7 @@ impl DiscreteBelief {
     /// $$
     ///
     /// Returns the evidence $p(z \mid a)$ under the prior belief.
+    /// Derivation: `docs/derivations/discrete-active-perception.md`, section 1.
     ///
     /// Never divides by zero: when the observation has zero likelihood under
     /// every state that has positive belief, the update fails with

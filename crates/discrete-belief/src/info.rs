@@ -42,7 +42,7 @@ pub fn predictive_distribution(
 /// $\mathbb{E}_{z \mid a, b}[H(b^z)] = \sum_z p(z \mid a) H(b^z)$ in nats,
 /// computed from its definition: every posterior $b^z$ is formed (without
 /// allocating) and its entropy taken. Outcomes with $p(z \mid a) = 0$ cannot
-/// occur and are skipped.
+/// occur and are skipped. Derivation: `docs/derivations/discrete-active-perception.md`, section 2.
 ///
 /// Errors with [`DiscreteBeliefError::StateCountMismatch`].
 ///
@@ -87,7 +87,7 @@ pub fn expected_posterior_entropy_nats(
 /// Returned exactly as computed (it may be a few ulps below zero for a
 /// useless action); selection uses [`mutual_information_nats`], which is
 /// the same quantity in a form that is non-negative by construction and
-/// much cheaper. The two are tested equal.
+/// much cheaper. The two are tested equal. Derivation: `docs/derivations/discrete-active-perception.md`, section 3.
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -119,7 +119,7 @@ pub fn entropy_reduction_nats(belief: &DiscreteBelief, table: &LikelihoodTable) 
 ///
 /// Cost: $K + 2$ multiply-adds per state, no logarithm per state, no
 /// allocation for $K \le 64$ outcomes. Outcomes with $p(z \mid a) = 0$ are
-/// skipped.
+/// skipped. Derivation: `docs/derivations/discrete-active-perception.md`, section 3.
 ///
 /// Errors with [`DiscreteBeliefError::StateCountMismatch`].
 ///
@@ -218,7 +218,7 @@ pub fn binary_entropy_nats(p: f64) -> Result<f64> {
 /// with $p(z = 1) = \alpha_1 b_1 + \alpha_2 (1 - b_1)$,
 /// $H_1 = h(\alpha_1 b_1 / p(z = 1))$,
 /// $H_0 = h((1 - \alpha_1) b_1 / p(z = 0))$ and $h$ the binary entropy.
-/// Outcomes of zero probability are skipped.
+/// Outcomes of zero probability are skipped. Derivation: `docs/derivations/discrete-active-perception.md`, section 2.
 ///
 /// Errors with [`DiscreteBeliefError::InvalidParameter`] unless all three
 /// arguments lie in $[0, 1]$.

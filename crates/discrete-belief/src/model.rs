@@ -440,6 +440,7 @@ impl<V, T> JointAction<V, T> {
 /// Outcomes: `Look` has the camera's outcomes, `Touch` the finger's, and
 /// `LookAndTouch` the joint outcome $z = z^{\mathrm{vis}} K^{\mathrm{tac}} + z^{\mathrm{tac}}$
 /// (same encoding as [`LikelihoodTable::try_product`](crate::LikelihoodTable::try_product)).
+/// Derivation: `docs/derivations/discrete-active-perception.md`, section 6.
 ///
 /// ```
 /// use approx::assert_relative_eq;

@@ -226,7 +226,8 @@ pub fn score_candidates<A>(
 
 /// Myopic selection: the candidate maximising $I(X; Z \mid a) - \lambda c(a)$,
 /// ties broken by [`argmax_with_tie_rule`] (lowest index within a relative
-/// tolerance of the best).
+/// tolerance of the best). Derivation (myopic POMDP view, ties): `docs/derivations/discrete-active-perception.md`,
+/// section 4.
 ///
 /// Errors as [`score_candidates`].
 ///

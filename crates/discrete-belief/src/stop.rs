@@ -81,6 +81,7 @@ pub trait StoppingRule {
 /// $P_{\mathrm{succ}}(b, \pi) \ge \rho$. Each plan is given by its success
 /// mask over the states. With one plan this is exactly the lesson's
 /// constraint $P_{\mathrm{succ}}(b_T, \pi^{\mathrm{man}}) \ge \rho$.
+/// Derivation: `docs/derivations/discrete-active-perception.md`, section 7.
 ///
 /// ```
 /// use approx::assert_relative_eq;

@@ -193,7 +193,8 @@ impl LikelihoodTable {
     /// $$
     ///
     /// with joint outcome index $z = z_1 K_2 + z_2$ ($K_2$ =
-    /// `other.num_outcomes()`); see [`split_joint_outcome`].
+    /// `other.num_outcomes()`); see [`split_joint_outcome`]. Derivation:
+    /// `docs/derivations/discrete-active-perception.md`, section 6.
     ///
     /// Errors with [`DiscreteBeliefError::StateCountMismatch`] when the two
     /// tables cover different numbers of states.

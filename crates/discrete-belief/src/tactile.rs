@@ -81,6 +81,7 @@ pub fn mass_left_of_probes(
 /// $I = h(F(s_k))$ (binary entropy), largest when $F(s_k)$ is nearest $1/2$.
 /// With a uniform belief on $2^m$ cells and probes on the cell edges, every
 /// median probe halves the support and lowers the entropy by exactly $\log 2$.
+/// Derivation: `docs/derivations/discrete-active-perception.md`, section 5.
 ///
 /// Errors as [`mass_left_of_probes`], plus
 /// [`DiscreteBeliefError::EmptyCandidates`] for no probes.
