@@ -762,3 +762,45 @@ proptest! {
         }
     }
 }
+
+// ------------------------------------------------------------------ with the accumulator
+
+#[test]
+fn accumulated_information_passes_validation_and_matches_the_measurement_space_gain() {
+    // 50 points with random 2x6 pixel Jacobians and random 2x2 noise covariances: the streamed
+    // J = sum H_i^T R_i^-1 H_i must validate, and its state-space gain must equal the
+    // measurement-space gain of the stacked 100x6 H with block-diagonal R.
+    let mut rng = rng(21);
+    let points = 50;
+    let mut acc = fisher::accumulate::InformationAccumulator::new();
+    let mut h_stacked = Mat::<f64>::zeros(2 * points, 6);
+    let mut r_blocks = Mat::<f64>::zeros(2 * points, 2 * points);
+    for p in 0..points {
+        let d_uv_d_xi = nalgebra::Matrix2x6::from_fn(|_, _| normal(&mut rng) * 300.0);
+        let a = nalgebra::Matrix2::from_fn(|_, _| normal(&mut rng));
+        let r = a * a.transpose() + nalgebra::Matrix2::identity() * 0.5;
+        acc.add(&d_uv_d_xi, &r.try_inverse().unwrap());
+        for i in 0..2 {
+            for c in 0..6 {
+                h_stacked[(2 * p + i, c)] = d_uv_d_xi[(i, c)];
+            }
+            for k in 0..2 {
+                r_blocks[(2 * p + i, 2 * p + k)] = r[(i, k)];
+            }
+        }
+    }
+    let j = Information6::try_new(&acc.finish()).unwrap();
+    let sigma = random_spd6(&mut rng, 0.05);
+    let state = prior6(&sigma).gain_nats(&j).unwrap();
+    let measurement = measurement_space_gain_nats(
+        to_faer6(&sigma).as_ref(),
+        h_stacked.as_ref(),
+        r_blocks.as_ref(),
+    )
+    .unwrap();
+    assert!(
+        state > 10.0,
+        "a 50-point view should be informative: {state}"
+    );
+    assert_relative_eq!(state, measurement, max_relative = 1e-11);
+}
