@@ -55,6 +55,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod active;
+pub mod cli_simulate;
 pub mod cost;
 pub mod error;
 pub mod estimate;
