@@ -5,6 +5,7 @@
 
 mod generate;
 mod input;
+mod simulate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -34,6 +35,8 @@ enum Command {
     Generate(generate::GenerateArgs),
     /// Read and validate a scene; print a one-line summary.
     Check(CheckArgs),
+    /// Run the sense → update → stop loop with simulated pixels; print the step log.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Output format of `rank`.
@@ -141,6 +144,7 @@ pub(crate) fn main() -> ExitCode {
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Generate(args) => generate::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
         Command::Check(args) => {
             let (name, scene) = input::read_scene(&args.scene)?;
             let normals = if scene.object.normals_object.is_some() {
