@@ -507,12 +507,13 @@ impl ActiveLoop<'_> {
     }
 }
 
-/// $\tfrac12 \log\det(I + L^\top J L)$, the predicted entropy reduction, from `pose-belief`.
+/// $\tfrac12 \log\det(I + \Sigma J)$, the predicted entropy reduction, from the `fisher` crate.
 fn predicted_gain_nats(belief: &PoseGaussian, j: &nalgebra::Matrix6<f64>) -> Result<f64, NbvError> {
-    belief
-        .entropy_reduction_nats(j)
-        .map_err(|source| NbvError::PoseBelief {
-            context: "predicted gain",
-            source,
-        })
+    let fisher_err = |source: fisher::FisherError| NbvError::InvalidParameter {
+        parameter: "predicted gain",
+        reason: source.to_string(),
+    };
+    let prior = fisher::GaussianPrior6::try_new(belief.covariance()).map_err(fisher_err)?;
+    let info = fisher::Information6::try_new(j).map_err(fisher_err)?;
+    prior.gain_nats(&info).map_err(fisher_err)
 }

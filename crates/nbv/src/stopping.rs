@@ -591,6 +591,33 @@ pub fn monte_carlo_success(
     monte_carlo_success_with(&l, settings, |xi| region.contains(xi))
 }
 
+/// Estimates $P_{\mathrm{succ}} = \mathbb E_b[\mathbf 1\lbrace \text{plan succeeds in } T \rbrace]$ for any
+/// success predicate on the pose, by seeded Monte Carlo over belief samples
+/// $T = \bar T \cdot \mathrm{Exp}(L z)$.
+///
+/// ```
+/// use nalgebra::{Matrix6, Vector6};
+/// use nbv::stopping::{IntervalKind, MonteCarloSettings, monte_carlo_success_pose};
+/// use pose_belief::{PoseGaussian, Se3};
+/// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+/// // The plan succeeds when the object's x offset is within 2 cm (2σ): P = 0.9545.
+/// let mc = MonteCarloSettings { samples: 4000, seed: 5, confidence: 0.999, interval: IntervalKind::Wilson };
+/// let est = monte_carlo_success_pose(&belief, &mc, |t| belief.tangent_of(t)[0].abs() <= 0.02)?;
+/// assert!(est.interval.contains(0.9545));
+/// approx::assert_abs_diff_eq!(est.p_hat, 0.9545, epsilon = 0.02);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn monte_carlo_success_pose(
+    belief: &pose_belief::PoseGaussian,
+    settings: &MonteCarloSettings,
+    mut succeeds: impl FnMut(&pose_belief::Se3) -> bool,
+) -> Result<SuccessEstimate, NbvError> {
+    let mean = *belief.mean();
+    monte_carlo_success_with(belief.cholesky_lower(), settings, |xi| {
+        succeeds(&mean.compose(&pose_belief::Se3::exp(xi)))
+    })
+}
+
 /// Monte Carlo with any success predicate on the tangent error, given the covariance factor.
 pub(crate) fn monte_carlo_success_with(
     l: &Matrix6<f64>,

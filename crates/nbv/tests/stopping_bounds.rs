@@ -235,3 +235,41 @@ fn invalid_regions_are_rejected() {
         SuccessRegion::try_ellipsoid(Matrix6::identity()).unwrap_or_else(|e| panic!("{e}"));
     assert!(gaussian_success_bounds(&cov, &region).is_err());
 }
+
+#[test]
+fn pose_predicate_monte_carlo_agrees_with_the_tangent_box_bounds() {
+    // The plan succeeds when the gripper planned at the mean lands inside a box in its own
+    // frame, evaluated on sampled poses (no tangent shortcut): its MC interval must meet the
+    // Gaussian [lower, upper] computed for the equivalent linear box.
+    let cov = random_covariance(61);
+    let belief = pose_belief::PoseGaussian::try_new(
+        Se3::exp(&Vector6::new(0.3, 0.1, 0.5, 0.2, 0.0, 1.0)),
+        cov,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let g = Se3::from_parts(
+        So3::exp(&Vector3::new(0.0, 0.3, 0.0)),
+        Vector3::new(0.0, 0.02, 0.08),
+    );
+    let half = Vector6::new(0.04, 0.04, 0.04, 0.2, 0.25, 0.3);
+    let region =
+        SuccessRegion::try_box(g.inverse().adjoint(), half).unwrap_or_else(|e| panic!("{e}"));
+    let bounds = gaussian_success_bounds(&cov, &region).unwrap_or_else(|e| panic!("{e}"));
+    let mean = *belief.mean();
+    let est =
+        nbv::stopping::monte_carlo_success_pose(&belief, &mc(62, IntervalKind::Wilson), |t| {
+            let t_gripper_error = g.inverse().compose(&t.inverse()).compose(&mean).compose(&g);
+            let e = t_gripper_error.log();
+            (0..6).all(|i| e[i].abs() <= half[i])
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        est.interval.upper >= bounds.lower && est.interval.lower <= bounds.upper,
+        "MC {:?} vs bounds {bounds:?}",
+        est.interval
+    );
+    assert!(
+        bounds.lower > 0.3 && bounds.upper < 0.999,
+        "test needs a non-trivial region: {bounds:?}"
+    );
+}
