@@ -56,6 +56,7 @@
 //! ```
 
 pub mod active;
+pub mod cli_simulate;
 pub mod cost;
 pub mod error;
 pub mod estimate;
