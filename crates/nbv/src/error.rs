@@ -62,13 +62,15 @@ pub enum NbvError {
         /// Which pose (e.g. `candidates[3].t_world_camera`).
         what: String,
     },
-    /// A view's information matrix contains NaN or an infinite value.
-    #[error("the information matrix of candidate {id:?} (index {index}) is not finite")]
-    NonFiniteInformation {
+    /// A view's information matrix is not finite, symmetric and positive semidefinite.
+    #[error("the information matrix of candidate {id:?} (index {index}) is rejected: {reason}")]
+    InvalidInformation {
         /// The candidate's id.
         id: String,
         /// The candidate's index.
         index: usize,
+        /// Why (from the `fisher` crate's validation).
+        reason: String,
     },
     /// A covariance (prior or posterior) cannot be factored.
     #[error("covariance rejected: {reason}")]

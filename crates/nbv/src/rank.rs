@@ -193,18 +193,20 @@ impl ViewProblem {
                         not_seen: Some(tally),
                     });
                 }
-                let gain_nats = prior.gain_nats(&j);
+                let j = crate::select::validated_information(&ids[index], index, &j)?;
+                let (gain_nats, posterior_std) = prior.score_view(&j)?;
                 if !gain_nats.is_finite() {
-                    return Err(NbvError::NonFiniteInformation {
+                    return Err(NbvError::InvalidInformation {
                         id: ids[index].clone(),
                         index,
+                        reason: format!("the gain is {gain_nats}"),
                     });
                 }
                 Ok(ViewEvaluation {
                     gain_nats,
                     cost,
                     seen,
-                    posterior_std: prior.posterior_std(&j),
+                    posterior_std,
                     not_seen: None,
                 })
             })

@@ -33,6 +33,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+use fisher::{GaussianPrior6, Information6};
 use nalgebra::Matrix6;
 use rayon::prelude::*;
 
@@ -60,7 +61,7 @@ pub struct InformationTerm {
 pub struct InformationProblem {
     prior: PreparedCovariance,
     ids: Vec<String>,
-    information: Vec<Matrix6<f64>>,
+    information: Vec<Information6>,
     costs: Vec<f64>,
     /// `id_rank[v]` is the position of `ids[v]` in ascending id order; it is
     /// the tie-break (smaller id wins) used by every algorithm.
@@ -102,9 +103,7 @@ impl InformationProblem {
         let mut information = Vec::with_capacity(terms.len());
         let mut costs = Vec::with_capacity(terms.len());
         for (index, term) in terms.into_iter().enumerate() {
-            if term.information.iter().any(|x| !x.is_finite()) {
-                return Err(NbvError::NonFiniteInformation { id: term.id, index });
-            }
+            let validated = validated_information(&term.id, index, &term.information)?;
             if !term.cost.is_finite() {
                 return Err(NbvError::NonFiniteCost {
                     id: term.id,
@@ -112,7 +111,7 @@ impl InformationProblem {
                 });
             }
             ids.push(term.id);
-            information.push(term.information);
+            information.push(validated);
             costs.push(term.cost);
         }
         let id_rank = id_ranks(&ids)?;
@@ -214,9 +213,10 @@ impl InformationProblem {
             })?;
             if !*flag {
                 *flag = true;
-                total += self.information[index];
+                total += self.information[index].matrix();
             }
         }
+        let total = validated_information("set", 0, &total)?;
         Ok(self.prior.gain_nats(&total))
     }
 
@@ -294,7 +294,7 @@ impl InformationProblem {
         selected: &[bool],
         parallel: bool,
     ) -> Vec<f64> {
-        let eval = |(j, &in_set): (&Matrix6<f64>, &bool)| {
+        let eval = |(j, &in_set): (&Information6, &bool)| {
             if in_set { 0.0 } else { belief.gain_nats(j) }
         };
         if parallel {
@@ -784,80 +784,74 @@ pub(crate) fn with_threads<R: Send>(
     }
 }
 
-/// A covariance $\Sigma = L L^\top$ prepared for cheap per-view gains:
-/// $\tfrac12 \log\det(I + \Sigma J) = \tfrac12 \log\det(I + L^\top J L)$, the
-/// latter symmetric positive definite for $J \succeq 0$.
+/// A covariance prepared for cheap per-view gains: a thin wrapper over
+/// [`fisher::GaussianPrior6`] (square-root form,
+/// $\tfrac12 \log\det(I + \Sigma J) = \tfrac12 \log\det(I + S^\top J S)$ with
+/// $\Sigma = S S^\top$) that maps its errors into [`NbvError`].
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PreparedCovariance {
-    l: Matrix6<f64>,
+    prior: GaussianPrior6,
 }
 
 impl PreparedCovariance {
     pub(crate) fn new(covariance: &Matrix6<f64>) -> Result<Self, NbvError> {
-        if covariance.iter().any(|x| !x.is_finite()) {
-            return Err(NbvError::InvalidCovariance {
-                reason: "it contains a non-finite entry".into(),
-            });
-        }
-        let asym = (covariance - covariance.transpose()).amax();
-        if asym > SYMMETRY_TOLERANCE * covariance.amax() {
-            return Err(NbvError::InvalidCovariance {
-                reason: format!("it is not symmetric (max |Σ − Σᵀ| = {asym:e})"),
-            });
-        }
-        let symmetric = (covariance + covariance.transpose()) * 0.5;
-        let chol = nalgebra::Cholesky::new(symmetric).ok_or(NbvError::InvalidCovariance {
-            reason: "it is not positive definite".into(),
-        })?;
-        Ok(Self { l: chol.l() })
+        let prior =
+            GaussianPrior6::try_new(covariance).map_err(|e| NbvError::InvalidCovariance {
+                reason: e.to_string(),
+            })?;
+        Ok(Self { prior })
     }
 
-    /// $\tfrac12 \log\det(I + L^\top J L)$ in nats.
-    pub(crate) fn gain_nats(&self, information: &Matrix6<f64>) -> f64 {
-        let m = Matrix6::identity() + self.l.transpose() * information * self.l;
-        nalgebra::Cholesky::new(m).map_or(f64::NAN, |c| {
-            c.l_dirty().diagonal().iter().map(|d| d.ln()).sum()
-        })
+    /// $\tfrac12 \log\det(I + \Sigma J)$ in nats (NaN if the factorisation fails,
+    /// which validated information cannot cause short of overflow).
+    pub(crate) fn gain_nats(&self, information: &Information6) -> f64 {
+        self.prior.gain_nats(information).unwrap_or(f64::NAN)
     }
 
-    /// $\Sigma' = L (I + L^\top J L)^{-1} L^\top$, prepared.
-    pub(crate) fn posterior(&self, information: &Matrix6<f64>) -> Result<Self, NbvError> {
-        let m = Matrix6::identity() + self.l.transpose() * information * self.l;
-        let inv = nalgebra::Cholesky::new(m)
-            .ok_or(NbvError::InvalidCovariance {
-                reason: "I + LᵀJL is not positive definite".into(),
-            })?
-            .inverse();
-        let sigma = self.l * inv * self.l.transpose();
-        Self::new(&((sigma + sigma.transpose()) * 0.5))
+    /// The gain and the posterior standard deviations from one factorisation.
+    pub(crate) fn score_view(
+        &self,
+        information: &Information6,
+    ) -> Result<(f64, [f64; DIM]), NbvError> {
+        let score =
+            self.prior
+                .score_view(information)
+                .map_err(|e| NbvError::InvalidCovariance {
+                    reason: e.to_string(),
+                })?;
+        let mut std = [0.0; DIM];
+        std.copy_from_slice(score.posterior_std.as_slice());
+        Ok((score.gain_nats, std))
     }
 
-    /// Posterior standard deviations $\sqrt{\mathrm{diag}(\Sigma')}$.
-    pub(crate) fn posterior_std(&self, information: &Matrix6<f64>) -> [f64; DIM] {
-        let m = Matrix6::identity() + self.l.transpose() * information * self.l;
-        let mut out = [f64::NAN; DIM];
-        if let Some(c) = nalgebra::Cholesky::new(m) {
-            // diag(L M⁻¹ Lᵀ)_i = ‖G⁻¹ Lᵀ e_i‖² with M = G Gᵀ.
-            let y = c.l_dirty().solve_lower_triangular(&self.l.transpose());
-            if let Some(y) = y {
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o = y.column(i).norm();
-                }
-            }
-        }
-        out
+    /// The posterior after `information`, prepared.
+    pub(crate) fn posterior(&self, information: &Information6) -> Result<Self, NbvError> {
+        let prior = self
+            .prior
+            .posterior(information)
+            .map_err(|e| NbvError::InvalidCovariance {
+                reason: format!("posterior: {e}"),
+            })?;
+        Ok(Self { prior })
     }
 
     /// $\sqrt{\mathrm{diag}(\Sigma)}$.
     pub(crate) fn std(&self) -> [f64; DIM] {
         let mut out = [0.0; DIM];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.l.row(i).norm();
-        }
+        out.copy_from_slice(self.prior.std().as_slice());
         out
     }
 }
 
-/// Relative asymmetry accepted in an input covariance (rounding from a
-/// round trip through text or a product like `L Lᵀ`).
-const SYMMETRY_TOLERANCE: f64 = 1e-9;
+/// Validates a view's information matrix (finite, symmetric, PSD).
+pub(crate) fn validated_information(
+    id: &str,
+    index: usize,
+    j: &Matrix6<f64>,
+) -> Result<Information6, NbvError> {
+    Information6::try_new(j).map_err(|e| NbvError::InvalidInformation {
+        id: id.to_string(),
+        index,
+        reason: e.to_string(),
+    })
+}
