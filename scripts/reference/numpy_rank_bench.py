@@ -11,7 +11,7 @@ then a sort by score. Views are processed in batches, vectorised over views and
 points.
 
 Usage: numpy_rank_bench.py [--points M] [--views N] [--batch B] [--repeat R]
-Prints ns per view-point (best of R runs).
+Prints wall-clock and CPU ns per view-point (best of R runs).
 """
 
 import argparse
@@ -129,13 +129,20 @@ def main():
     cov = np.diag([4e-4, 4e-4, 4e-4, 0.01, 0.01, 0.01])
     cam = (600.0, 600.0, 320.0, 240.0, 640.0, 480.0, 0.05)
     best = math.inf
+    best_cpu = math.inf
     for _ in range(args.repeat):
         t0 = time.perf_counter()
+        c0 = time.process_time()
         gains, _, seen = rank(points, normals, r_wc, eyes, target, cov, cam, 1.0, args.batch)
         best = min(best, time.perf_counter() - t0)
+        # CPU time of the process (all threads): on a shared machine this
+        # measures the code rather than the load.
+        best_cpu = min(best_cpu, time.process_time() - c0)
     vp = args.points * args.views
-    print("numpy %s: M=%d N=%d best of %d: %.3f s = %.1f ns per view-point (max gain %.4f nats, seen %d)"
-          % (np.__version__, args.points, args.views, args.repeat, best, best / vp * 1e9, gains[0], seen[0]))
+    print("numpy %s: M=%d N=%d best of %d: wall %.3f s = %.1f ns per view-point, CPU %.1f ns per view-point"
+          " (max gain %.4f nats, seen %d)"
+          % (np.__version__, args.points, args.views, args.repeat, best, best / vp * 1e9,
+             best_cpu / vp * 1e9, gains[0], seen[0]))
 
 
 if __name__ == "__main__":
