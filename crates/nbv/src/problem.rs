@@ -16,8 +16,9 @@
 use std::fmt;
 use std::sync::Arc;
 
-use camera::{Camera, ObjectPoints, ViewProjector, Visibility};
-use nalgebra::{Matrix6, Point3, Vector3};
+use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
+use fisher::accumulate::view_information;
+use nalgebra::Matrix6;
 
 use crate::select::PreparedCovariance;
 use pose_belief::{PoseGaussian, Se3};
@@ -25,13 +26,6 @@ use pose_belief::{PoseGaussian, Se3};
 use crate::NbvError;
 use crate::cost::{CostModel, WeightedMotionCost};
 use crate::rank::NotSeen;
-
-/// Independent partial sums in the pinhole kernel (a multiple of the SIMD
-/// width, so the compiler can keep each accumulator in a vector register).
-const LANES: usize = 4;
-
-/// Unique entries of a symmetric 6x6 matrix.
-const SYM6: usize = 21;
 
 /// One candidate camera pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,6 +60,8 @@ pub struct ViewProblem {
     candidates: Vec<Candidate>,
     camera: Camera,
     sigma_px: f64,
+    /// `sigma_px` as the camera crate's validated noise model.
+    noise: PixelNoise,
     belief: PoseGaussian,
     prior: PreparedCovariance,
     points: ObjectPoints,
@@ -130,9 +126,8 @@ impl ViewProblem {
         if candidates.is_empty() {
             return Err(NbvError::EmptyCandidates);
         }
-        if !sigma_px.is_finite() || sigma_px <= 0.0 {
-            return Err(NbvError::InvalidSigma { sigma_px });
-        }
+        let noise =
+            PixelNoise::try_new(sigma_px).map_err(|_| NbvError::InvalidSigma { sigma_px })?;
         if points.is_empty() {
             return Err(NbvError::EmptyObjectPoints);
         }
@@ -149,6 +144,7 @@ impl ViewProblem {
             candidates,
             camera,
             sigma_px,
+            noise,
             belief,
             prior,
             points,
@@ -351,7 +347,9 @@ impl ViewProblem {
     }
 
     /// Per-view kernel: $J_v$, the seen count and, when nothing is seen, the
-    /// visibility tally. Allocation-free.
+    /// visibility tally. Allocation-free: projection, visibility, Jacobian and
+    /// accumulation are [`fisher::accumulate::view_information`], the one fused
+    /// kernel over the camera crate's model (runtime AVX2/FMA dispatch).
     pub(crate) fn accumulate(
         &self,
         index: usize,
@@ -362,146 +360,18 @@ impl ViewProblem {
                 .map_err(|e| NbvError::NonFinitePose {
                     what: format!("candidates[{index}].t_world_camera: {e}"),
                 })?;
-        let (j, seen) = match view.pinhole_view() {
-            // Runtime CPU-feature dispatch (AVX2/FMA when present): the kernel is
-            // inlined into a function compiled for the detected features. Rust
-            // never contracts a·b + c into an FMA, so results do not depend on it.
-            Some(pinhole) => pulp::Arch::new().dispatch(|| self.accumulate_pinhole(pinhole)),
-            None => self.accumulate_general(&view),
-        };
-        let tally = if seen == 0 {
-            self.tally(&view)
+        let info = view_information(&view, &self.points, self.noise);
+        let tally = if info.seen == 0 {
+            NotSeen {
+                behind_near: info.behind_near,
+                outside_lens_domain: info.outside_lens_domain,
+                outside_image: info.outside_image,
+                back_facing: info.back_facing,
+            }
         } else {
             NotSeen::default()
         };
-        Ok((j, seen, tally))
-    }
-
-    /// Any lens: the camera crate's projector and Jacobian, point by point.
-    fn accumulate_general(&self, view: &ViewProjector) -> (Matrix6<f64>, usize) {
-        let inv_var = 1.0 / (self.sigma_px * self.sigma_px);
-        let normals = self.points.normals();
-        let (xs, ys, zs) = (self.points.xs(), self.points.ys(), self.points.zs());
-        let mut j = Matrix6::zeros();
-        let mut seen = 0;
-        for i in 0..xs.len() {
-            let p = Point3::new(xs[i], ys[i], zs[i]);
-            let n = normals.map(|c| Vector3::new(c.nx[i], c.ny[i], c.nz[i]));
-            if view.project(&p, n.as_ref()).visibility.is_seen()
-                && let Some(h) = view.d_uv_d_xi_object(&p)
-            {
-                j += h.transpose() * h * inv_var;
-                seen += 1;
-            }
-        }
-        (j, seen)
-    }
-
-    /// Pinhole lens: the camera crate's kernel pieces, fused. Accumulates
-    /// $\sum G^\top G / \sigma^2$ of the reduced Jacobian $G$ in `LANES`
-    /// independent partial sums (branch-free: unseen points get weight 0),
-    /// then applies $\mathrm{blockdiag}(R_{co}, R_{co})$ once per view.
-    #[inline(always)]
-    fn accumulate_pinhole(&self, view: &camera::kernel::PinholeView) -> (Matrix6<f64>, usize) {
-        let weight = 1.0 / self.sigma_px;
-        let (xs, ys, zs) = (self.points.xs(), self.points.ys(), self.points.zs());
-        let normals = self.points.normals();
-        let m = xs.len();
-        let mut acc = [[0.0f64; LANES]; SYM6];
-        let mut seen = [0usize; LANES];
-        // One lane's point: its two reduced rows, weighted (0 when unseen).
-        let lane_rows = |i: usize| {
-            let p_o = [xs[i], ys[i], zs[i]];
-            let p = view.point(p_o);
-            let faces = match normals {
-                Some(c) => view.faces_camera(p_o, [c.nx[i], c.ny[i], c.nz[i]]),
-                None => true,
-            };
-            let visible = p.in_front && view.in_image(&p) && faces;
-            let rows = view.reduced_rows(&p, if visible { weight } else { 0.0 });
-            (rows, visible)
-        };
-        let full = m - m % LANES;
-        for start in (0..full).step_by(LANES) {
-            let mut u = [[0.0f64; LANES]; 6];
-            let mut v = [[0.0f64; LANES]; 6];
-            for lane in 0..LANES {
-                let (rows, visible) = lane_rows(start + lane);
-                seen[lane] += usize::from(visible);
-                for a in 0..6 {
-                    u[a][lane] = rows.u[a];
-                    v[a][lane] = rows.v[a];
-                }
-            }
-            // Row u has u[1] = 0 and row v has v[0] = 0 (a_u = (a_uu, 0, a_uz),
-            // a_v = (0, a_vv, a_vz)), so entry (0, 1) is always 0, row 0 only
-            // gets u·u terms and row 1 only v·v terms.
-            let mut k = 0;
-            for a in 0..6 {
-                for b in a..6 {
-                    for lane in 0..LANES {
-                        acc[k][lane] += match (a, b) {
-                            (0, 1) => 0.0,
-                            (0, _) => u[a][lane] * u[b][lane],
-                            (1, _) => v[a][lane] * v[b][lane],
-                            _ => u[a][lane] * u[b][lane] + v[a][lane] * v[b][lane],
-                        };
-                    }
-                    k += 1;
-                }
-            }
-        }
-        for i in full..m {
-            let lane = i - full;
-            let (rows, visible) = lane_rows(i);
-            seen[lane] += usize::from(visible);
-            let mut k = 0;
-            for a in 0..6 {
-                for b in a..6 {
-                    acc[k][lane] += rows.u[a] * rows.u[b] + rows.v[a] * rows.v[b];
-                    k += 1;
-                }
-            }
-        }
-        let mut g = Matrix6::zeros();
-        let mut k = 0;
-        for a in 0..6 {
-            for b in a..6 {
-                let total: f64 = acc[k].iter().sum();
-                g[(a, b)] = total;
-                g[(b, a)] = total;
-                k += 1;
-            }
-        }
-        let r = view.r_camera_object();
-        let mut block = Matrix6::zeros();
-        for row in 0..3 {
-            for col in 0..3 {
-                block[(row, col)] = r[row][col];
-                block[(row + 3, col + 3)] = r[row][col];
-            }
-        }
-        let j = block.transpose() * g * block;
-        ((j + j.transpose()) * 0.5, seen.iter().sum())
-    }
-
-    /// Why nothing is seen: each point under the first visibility test it fails.
-    fn tally(&self, view: &ViewProjector) -> NotSeen {
-        let normals = self.points.normals();
-        let (xs, ys, zs) = (self.points.xs(), self.points.ys(), self.points.zs());
-        let mut tally = NotSeen::default();
-        for i in 0..xs.len() {
-            let p = Point3::new(xs[i], ys[i], zs[i]);
-            let n = normals.map(|c| Vector3::new(c.nx[i], c.ny[i], c.nz[i]));
-            match view.project(&p, n.as_ref()).visibility {
-                Visibility::Seen => {}
-                Visibility::BehindNear => tally.behind_near += 1,
-                Visibility::OutsideLensDomain => tally.outside_lens_domain += 1,
-                Visibility::OutsideImage => tally.outside_image += 1,
-                Visibility::BackFacing => tally.back_facing += 1,
-            }
-        }
-        tally
+        Ok((info.information, info.seen, tally))
     }
 
     /// Candidate ids, in input order.
