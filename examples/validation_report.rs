@@ -328,7 +328,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     writeln!(md, "## 1. Consistency (NEES)\n")?;
     writeln!(
         md,
-        "Mean NEES $e^\\top \\Sigma^{{-1}} e$ over {TRIALS} trials after each view, information-greedy policy; a consistent belief has mean 6, and the {:.0} % acceptance band for a mean of {TRIALS} χ²₆ values is [{:.3}, {:.3}].\n",
+        "Mean NEES $e^\\top \\Sigma^{{-1}} e$ over {TRIALS} trials after each view, for each policy; a consistent belief has mean 6, and the {:.0} % acceptance band for a mean of {TRIALS} χ²₆ values is [{:.3}, {:.3}].\n",
         CONFIDENCE * 100.0,
         band.0,
         band.1
