@@ -12,7 +12,7 @@
 //!
 //! Derivation: `docs/derivations/estimation-and-stopping.md`, section 2.
 
-use camera::{Camera, ObjectPoints, ViewProjector};
+use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
 use nalgebra::{Matrix6, Vector2, Vector3, Vector6};
 use pose_belief::{PoseGaussian, Se3, So3};
 use serde::{Deserialize, Serialize};
@@ -421,20 +421,13 @@ pub fn view_information(
                 source,
             }
         })?;
-    let mut j = Matrix6::zeros();
-    let mut seen = 0;
-    for i in 0..points.len() {
-        let Some(p) = points.point(i) else { continue };
-        let normal = points.normal(i);
-        if !view.project(&p, normal.as_ref()).visibility.is_seen() {
-            continue;
-        }
-        if let Some(h) = view.d_uv_d_xi_object(&p) {
-            j += h.transpose() * h;
-            seen += 1;
-        }
-    }
-    Ok((j / (sigma_px * sigma_px), seen))
+    let noise = PixelNoise::try_new(sigma_px).map_err(|source| NbvError::CameraModel {
+        context: "view information",
+        source,
+    })?;
+    // The one fused kernel (projection, visibility, Jacobian, accumulation).
+    let info = fisher::accumulate::view_information(&view, points, noise);
+    Ok((info.information, info.seen))
 }
 
 /// Laplace covariance for a pose that came with none (PnP, a learned estimator):

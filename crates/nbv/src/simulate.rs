@@ -6,8 +6,8 @@
 use std::collections::BTreeMap;
 
 use camera::{Camera, ObjectPoints, PinholeIntrinsics, ViewProjector};
-use nalgebra::{Matrix3, Matrix6, Point3, Vector2, Vector3, Vector6};
-use pose_belief::{PoseGaussian, Se3, So3};
+use nalgebra::{Matrix6, Point3, Vector2, Vector3, Vector6};
+use pose_belief::{PoseGaussian, Se3};
 use rand::Rng;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -130,7 +130,8 @@ pub fn simulate_pixels<R: Rng + ?Sized>(
 /// Camera pose at `centre` looking at `target`, image "down" towards world −z (`up` = +z).
 ///
 /// The optical axis $z_c$ points at the target, $y_c$ is the part of world-down orthogonal
-/// to it, $x_c = y_c \times z_c$. Fails when the line of sight is vertical.
+/// to it, $x_c = y_c \times z_c$ ([`crate::viewpoints::look_at`] with up = +z). Fails when
+/// the line of sight is vertical.
 ///
 /// ```
 /// use nalgebra::Vector3;
@@ -142,23 +143,12 @@ pub fn simulate_pixels<R: Rng + ?Sized>(
 /// # Ok::<(), nbv::NbvError>(())
 /// ```
 pub fn look_at(centre: &Vector3<f64>, target: &Vector3<f64>) -> Result<Se3, NbvError> {
-    let z = target - centre;
-    let down = -Vector3::z();
-    let z = z.try_normalize(f64::EPSILON).ok_or(NbvError::NonFinite {
-        field: "look_at: camera centre equals target",
-    })?;
-    let y = (down - z * down.dot(&z))
-        .try_normalize(1e-9)
-        .ok_or(NbvError::NonFinite {
-            field: "look_at: vertical line of sight",
-        })?;
-    let x = y.cross(&z);
-    let r = Matrix3::from_columns(&[x, y, z]);
-    let rotation = So3::try_from_matrix(&r).map_err(|source| NbvError::PoseBelief {
-        context: "look_at rotation",
-        source,
-    })?;
-    Ok(Se3::from_parts(rotation, *centre))
+    // The viewpoint generators' look-at, with world +z as up.
+    crate::viewpoints::look_at(
+        &Point3::from(*centre),
+        &Point3::from(*target),
+        &Vector3::z(),
+    )
 }
 
 /// Everything a simulated loop needs: camera, object points, candidate views, prior, noise.
