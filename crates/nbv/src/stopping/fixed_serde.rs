@@ -21,18 +21,18 @@ pub(crate) mod vec_of_vec6 {
     }
 }
 
-/// `Matrix6` as six rows of six numbers.
+/// `Matrix6` as six rows of six numbers, in pose-belief's one JSON layout
+/// ([`pose_belief::serde_types::Matrix6Json`]).
 pub(crate) mod mat6 {
     use super::*;
+    use pose_belief::serde_types::{Matrix6Json, matrix6_from_json, matrix6_to_json};
 
     pub(crate) fn serialize<S: Serializer>(m: &Matrix6<f64>, s: S) -> Result<S::Ok, S::Error> {
-        let rows: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
-        rows.serialize(s)
+        matrix6_to_json(m).serialize(s)
     }
 
     pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Matrix6<f64>, D::Error> {
-        let rows = <[[f64; 6]; 6]>::deserialize(d)?;
-        Ok(Matrix6::from_fn(|i, j| rows[i][j]))
+        Ok(matrix6_from_json(&Matrix6Json::deserialize(d)?))
     }
 }
 
