@@ -60,7 +60,8 @@ pub enum FisherError {
         /// 0-based index of the first pivot that was not strictly positive.
         pivot: usize,
         /// The value of that pivot (the Schur complement before the square root), when the
-        /// factorisation that failed reports it (the hand-written 6x6 one does; faer's does not).
+        /// factorisation that failed reports it (the 6x6 one, pose-belief's `try_cholesky6`, does;
+        /// faer's does not).
         pivot_value: Option<f64>,
     },
     /// A matrix that must be symmetric positive semidefinite has a clearly negative eigenvalue.
@@ -86,6 +87,17 @@ pub enum FisherError {
         index: usize,
         /// The offending value.
         value: f64,
+    },
+    /// An error from `pose-belief` that has no closer variant here (not produced in practice:
+    /// pose-belief's 6x6 Cholesky fails only with a pivot, which becomes
+    /// [`FisherError::NotPositiveDefinite`]).
+    #[error("{matrix}: {source}")]
+    PoseBelief {
+        /// Which matrix was being processed.
+        matrix: &'static str,
+        /// The underlying error.
+        #[source]
+        source: pose_belief::PoseError,
     },
     /// Finite inputs produced a non-finite result (overflow), e.g. information of order 1e300.
     #[error("{quantity} is not finite (overflow from extreme but finite inputs)")]

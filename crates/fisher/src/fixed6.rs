@@ -1,15 +1,20 @@
 //! Hand-written 6x6 Cholesky kernels for the per-view hot path.
 //!
+//! The plain factorisation $A = L L^\top$ is pose-belief's
+//! [`try_cholesky6`](pose_belief::try_cholesky6), the workspace's one copy; it reports the
+//! failing pivot and its value, and this crate maps that into
+//! [`FisherError::NotPositiveDefinite`] with the pivot unchanged. What is kept here
+//! is [`half_logdet_identity_plus6`], a different factorisation: it factors $I + K$ without ever
+//! forming $1 + k_{jj}$ in floating point, so a tiny gain keeps its full relative precision.
+//!
 //! The benchmark `benches/gain.rs` compares these with nalgebra's `Matrix6::cholesky` and with
-//! faer's `llt` on a 6x6 matrix: the hand-written kernel and nalgebra's cost the same (within
-//! noise), faer's allocating `llt` about five times as much and faer's in-place factorisation
-//! about twice (faer remains the general engine for any $n$, see
-//! [`GaussianPrior`](crate::GaussianPrior)). The hand-written kernel is kept because it does two
-//! things the library versions do not: it reports the value of the failing pivot, and
-//! [`half_logdet_identity_plus6`] factors $I + K$ without ever forming $1 + k_{jj}$ in floating
-//! point, so a tiny gain keeps its full relative precision.
+//! faer's `llt` on a 6x6 matrix (`NBV_BENCH_CPU_TIME=1` prints thread-CPU-time figures): the
+//! plain factorisation took about 57 ns against nalgebra's 117 ns on the development machine,
+//! faer's allocating `llt` costs about five times as much and faer's in-place factorisation about
+//! twice (faer remains the general engine for any $n$, see [`GaussianPrior`](crate::GaussianPrior)).
 
 use nalgebra::Matrix6;
+use pose_belief::PoseError;
 
 use crate::FisherError;
 
@@ -19,31 +24,29 @@ pub const DIM6: usize = 6;
 /// Failed pivot: (0-based index, value of the Schur complement before the square root).
 pub(crate) type PivotFailure = (usize, f64);
 
-/// Lower Cholesky factor of the lower triangle of `a`.
+/// Lower Cholesky factor of the lower triangle of `a` (any positive pivot is accepted), by
+/// [`pose_belief::try_cholesky6`]; a failure becomes [`FisherError::NotPositiveDefinite`] for
+/// `matrix` with the pivot index and value unchanged.
 #[inline]
-pub(crate) fn llt6(a: &Matrix6<f64>) -> Result<Matrix6<f64>, PivotFailure> {
-    let mut l = Matrix6::zeros();
-    for j in 0..DIM6 {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
-        }
-        // `!(d > 0)` also catches NaN.
-        if !(d > 0.0 && d.is_finite()) {
-            return Err((j, d));
-        }
-        let l_jj = d.sqrt();
-        l[(j, j)] = l_jj;
-        let inv = 1.0 / l_jj;
-        for i in (j + 1)..DIM6 {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
-            }
-            l[(i, j)] = s * inv;
-        }
+pub(crate) fn llt6(a: &Matrix6<f64>, matrix: &'static str) -> Result<Matrix6<f64>, FisherError> {
+    pose_belief::try_cholesky6(a, matrix, 0.0).map_err(|e| pivot_error(matrix, e))
+}
+
+/// Maps pose-belief's Cholesky failure into this crate's error, keeping pivot and value.
+#[cold]
+fn pivot_error(matrix: &'static str, error: PoseError) -> FisherError {
+    match error {
+        PoseError::NotPositiveDefinite { pivot, value, .. } => FisherError::NotPositiveDefinite {
+            matrix,
+            pivot,
+            pivot_value: Some(value),
+        },
+        // `try_cholesky6` documents no other failure; pass one through rather than invent a pivot.
+        other => FisherError::PoseBelief {
+            matrix,
+            source: other,
+        },
     }
-    Ok(l)
 }
 
 /// Cholesky factor $C$ of $I + K$ (lower triangle of `k` read) and $\tfrac12 \log\det(I+K)$.
@@ -109,35 +112,6 @@ pub(crate) fn right_solve_lower_transpose6(b: &Matrix6<f64>, c: &Matrix6<f64>) -
     x
 }
 
-/// Lower Cholesky factor $L$ of a symmetric positive definite 6x6 matrix, $A = L L^\top$.
-///
-/// Only the lower triangle of `a` is read. Unlike nalgebra's `Matrix6::cholesky`, the error says
-/// which pivot failed and its value.
-///
-/// # Errors
-/// [`FisherError::NotPositiveDefinite`] with `matrix: "a"`, the 0-based pivot and its value.
-///
-/// # Example
-/// ```
-/// use approx::assert_relative_eq;
-/// use nalgebra::Matrix6;
-/// let a = Matrix6::from_diagonal_element(4.0);
-/// let l = fisher::fixed6::try_cholesky6(&a).unwrap();
-/// assert_relative_eq!((l - Matrix6::from_diagonal_element(2.0)).amax(), 0.0, epsilon = 1e-15);
-///
-/// let mut bad = a;
-/// bad[(3, 3)] = -1.0;
-/// let err = fisher::fixed6::try_cholesky6(&bad).unwrap_err();
-/// assert!(matches!(err, fisher::FisherError::NotPositiveDefinite { pivot: 3, .. }));
-/// ```
-pub fn try_cholesky6(a: &Matrix6<f64>) -> Result<Matrix6<f64>, FisherError> {
-    llt6(a).map_err(|(pivot, value)| FisherError::NotPositiveDefinite {
-        matrix: "a",
-        pivot,
-        pivot_value: Some(value),
-    })
-}
-
 /// $\tfrac12 \log\det(I + K)$ for a symmetric positive semidefinite 6x6 $K$, by a Cholesky
 /// factorisation of $I + K$ that keeps full relative precision when $K$ is tiny.
 ///
@@ -180,7 +154,7 @@ mod tests {
     fn llt6_reproduces_matrix_and_solve_inverts() {
         let b = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 2.0);
         let a = b * b.transpose() + Matrix6::identity();
-        let l = llt6(&a).unwrap();
+        let l = llt6(&a, "a").unwrap();
         assert!((l * l.transpose() - a).amax() < 1e-12);
         // X = B L^{-T}  =>  X L^T = B.
         let x = right_solve_lower_transpose6(&b, &l);
@@ -190,12 +164,34 @@ mod tests {
         approx::assert_relative_eq!(h, 0.5 * a.determinant().ln(), epsilon = 1e-12);
     }
 
+    /// The pivot index and value of pose-belief's failure survive the mapping, including NaN.
     #[test]
-    fn llt6_reports_nan_pivot() {
+    fn llt6_maps_pivot_into_fisher_error() {
         let mut a = Matrix6::<f64>::identity();
         a[(2, 2)] = f64::NAN;
-        let (pivot, value) = llt6(&a).unwrap_err();
-        assert_eq!(pivot, 2);
-        assert!(value.is_nan());
+        match llt6(&a, "sigma") {
+            Err(FisherError::NotPositiveDefinite {
+                matrix: "sigma",
+                pivot: 2,
+                pivot_value: Some(v),
+            }) => assert!(v.is_nan()),
+            other => panic!("unexpected {other:?}"),
+        }
+        // Pivot 4 is 1 - 1.5^2 = -1.25 (rows 1 and 4 too strongly correlated).
+        let mut b = Matrix6::<f64>::identity();
+        b[(4, 1)] = 1.5;
+        b[(1, 4)] = 1.5;
+        assert_eq!(
+            llt6(&b, "sigma"),
+            Err(FisherError::NotPositiveDefinite {
+                matrix: "sigma",
+                pivot: 4,
+                pivot_value: Some(-1.25),
+            })
+        );
+        // Any positive pivot is accepted (no relative threshold on this path).
+        let mut c = Matrix6::<f64>::identity();
+        c[(5, 5)] = 1e-300;
+        approx::assert_relative_eq!(llt6(&c, "sigma").unwrap()[(5, 5)], 1e-150);
     }
 }

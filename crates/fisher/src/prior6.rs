@@ -41,7 +41,7 @@ impl Information6 {
         if max_abs > 0.0 {
             let shift = psd_shift(DIM6, max_abs);
             let shifted = matrix + Matrix6::from_diagonal_element(shift);
-            if llt6(&shifted).is_err() {
+            if llt6(&shifted, NAME).is_err() {
                 let min_eigenvalue = matrix.symmetric_eigenvalues().min();
                 return Err(FisherError::NotPositiveSemidefinite {
                     matrix: NAME,
@@ -212,11 +212,7 @@ impl GaussianPrior6 {
         let get = |r: usize, c: usize| sigma[(r, c)];
         check_finite(NAME, DIM6, DIM6, get)?;
         check_symmetric(NAME, DIM6, get)?;
-        let factor = llt6(sigma).map_err(|(pivot, value)| FisherError::NotPositiveDefinite {
-            matrix: NAME,
-            pivot,
-            pivot_value: Some(value),
-        })?;
+        let factor = llt6(sigma, NAME)?;
         Ok(Self { factor })
     }
 

@@ -91,7 +91,9 @@ pub mod so3;
 
 pub use error::PoseError;
 pub use gaussian::PoseGaussian;
-pub use linalg::{PD_PIVOT_RELATIVE_TOLERANCE, SYMMETRY_RELATIVE_TOLERANCE};
+pub use linalg::{
+    PD_PIVOT_RELATIVE_TOLERANCE, SYMMETRY_RELATIVE_TOLERANCE, pd_pivot_threshold6, try_cholesky6,
+};
 pub use se3::Se3;
 pub use so3::{
     FILE_QUATERNION_NORM_TOLERANCE, FILE_ROTATION_MATRIX_TOLERANCE, STRICT_UNIT_TOLERANCE, So3,
