@@ -72,6 +72,17 @@ pub enum NbvError {
         /// Why (from the `fisher` crate's validation).
         reason: String,
     },
+    /// The information gain of a view or set cannot be computed, although the covariance and
+    /// the information passed validation: their extreme but finite values overflow the
+    /// factorisation of $I + S^\top J S$ (e.g. a covariance of 1e200 and information of 1e200).
+    #[error("the information gain of {view} cannot be computed: {reason}")]
+    GainNotComputable {
+        /// Which view, as a reader would name it: `candidate "a" (index 3)`, or the set of
+        /// candidates.
+        view: String,
+        /// Why (from the `fisher` crate).
+        reason: String,
+    },
     /// A covariance (prior or posterior) cannot be factored.
     #[error("covariance rejected: {reason}")]
     InvalidCovariance {

@@ -193,7 +193,8 @@ impl InformationProblem {
     /// $\tfrac12 \log\det(I + L^\top (\sum_{v \in S} J_v) L)$ (not through the
     /// greedy chain). Repeated indices count once.
     ///
-    /// Errors: an index out of range.
+    /// Errors: an index out of range; [`NbvError::GainNotComputable`] (naming the set) when
+    /// extreme values overflow.
     ///
     /// ```
     /// # use nbv::select::{InformationProblem, InformationTerm};
@@ -217,7 +218,13 @@ impl InformationProblem {
             }
         }
         let total = validated_information("set", 0, &total)?;
-        Ok(self.prior.gain_nats(&total))
+        self.prior.gain_nats(&total, || {
+            let ids: Vec<&str> = (0..self.len())
+                .filter(|&v| seen[v])
+                .map(|v| self.ids[v].as_str())
+                .collect();
+            format!("the set of candidates {ids:?}")
+        })
     }
 
     /// The cost $c(S)$ of a set of views given by index (repeats count once).
@@ -249,9 +256,11 @@ impl InformationProblem {
 
     /// Selects up to `options.k` views; see [`SelectionAlgorithm`].
     ///
-    /// Errors: a thread pool that cannot be built; a posterior covariance
-    /// that stops being positive definite; for distorted greedy, a negative
-    /// cost.
+    /// Errors: a thread pool that cannot be built; a marginal gain that
+    /// cannot be computed ([`NbvError::GainNotComputable`], naming the first
+    /// such candidate in input order, whatever the thread count); a posterior
+    /// covariance that stops being positive definite; for distorted greedy, a
+    /// negative cost.
     ///
     /// ```
     /// use nbv::select::{InformationProblem, InformationTerm, SelectOptions};
@@ -277,7 +286,8 @@ impl InformationProblem {
     fn select_in_pool(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
         let parallel = options.threads != Some(1);
         let k = options.k.min(self.len());
-        let singleton_gains = self.marginal_gains(&self.prior, &vec![false; self.len()], parallel);
+        let singleton_gains =
+            self.marginal_gains(&self.prior, &vec![false; self.len()], parallel)?;
         let run = match options.algorithm {
             SelectionAlgorithm::Greedy => self.greedy(k, parallel)?,
             SelectionAlgorithm::LazyGreedy => self.lazy_greedy(k, &singleton_gains)?,
@@ -287,29 +297,35 @@ impl InformationProblem {
     }
 
     /// Marginal gains of every view w.r.t. `belief`, 0 for views already in
-    /// the set. Collected in input order, so parallel == serial bitwise.
+    /// the set. Collected in input order, so parallel == serial bitwise, and
+    /// a failure reports the first failing view in input order (rayon's own
+    /// `collect` into a `Result` would return an arbitrary one).
     fn marginal_gains(
         &self,
         belief: &PreparedCovariance,
         selected: &[bool],
         parallel: bool,
-    ) -> Vec<f64> {
-        let eval = |(j, &in_set): (&Information6, &bool)| {
-            if in_set { 0.0 } else { belief.gain_nats(j) }
+    ) -> Result<Vec<f64>, NbvError> {
+        let eval = |v: usize| -> Result<f64, NbvError> {
+            if selected[v] {
+                Ok(0.0)
+            } else {
+                self.gain_of(belief, v)
+            }
         };
-        if parallel {
-            self.information
-                .par_iter()
-                .zip(selected.par_iter())
-                .map(eval)
-                .collect()
+        let gains: Vec<Result<f64, NbvError>> = if parallel {
+            (0..self.len()).into_par_iter().map(eval).collect()
         } else {
-            self.information
-                .iter()
-                .zip(selected.iter())
-                .map(eval)
-                .collect()
-        }
+            (0..self.len()).map(eval).collect()
+        };
+        gains.into_iter().collect()
+    }
+
+    /// Marginal gain of candidate `v` w.r.t. `belief`; the error names it.
+    fn gain_of(&self, belief: &PreparedCovariance, v: usize) -> Result<f64, NbvError> {
+        belief.gain_nats(&self.information[v], || {
+            format!("candidate {:?} (index {v})", self.ids[v])
+        })
     }
 
     /// `true` when candidate `a` with value `va` beats `b` with value `vb`:
@@ -325,7 +341,7 @@ impl InformationProblem {
     fn greedy(&self, k: usize, parallel: bool) -> Result<Run, NbvError> {
         let mut run = Run::new(self.prior, self.len());
         for _ in 0..k {
-            let gains = self.marginal_gains(&run.belief, &run.selected, parallel);
+            let gains = self.marginal_gains(&run.belief, &run.selected, parallel)?;
             run.evaluations += self.len() - run.picks.len();
             let mut best: Option<(usize, f64)> = None;
             for (v, &gain) in gains.iter().enumerate() {
@@ -367,7 +383,7 @@ impl InformationProblem {
                 run.pick(self, top.index, top.gain)?;
                 round += 1;
             } else {
-                top.gain = run.belief.gain_nats(&self.information[top.index]);
+                top.gain = self.gain_of(&run.belief, top.index)?;
                 top.score = top.gain - self.lambda * self.costs[top.index];
                 top.round = round;
                 run.evaluations += 1;
@@ -394,7 +410,7 @@ impl InformationProblem {
         for i in 0..k {
             // Weight (1 − 1/k)^(k − i − 1) on the gain in round i.
             let weight = shrink.powi((k - i - 1) as i32);
-            let gains = self.marginal_gains(&run.belief, &run.selected, parallel);
+            let gains = self.marginal_gains(&run.belief, &run.selected, parallel)?;
             run.evaluations += self.len() - run.picks.len();
             let mut best: Option<(usize, f64)> = None;
             for (v, &gain) in gains.iter().enumerate() {
@@ -428,7 +444,7 @@ impl InformationProblem {
         // Bound at A = ∅: f(∅) = 0.
         let (gain_bound_empty, score_bound_empty) = self.top_k_bounds(0.0, singleton_gains, k);
         // Bound at A = the final set.
-        let final_gains = self.marginal_gains(&run.belief, &run.selected, parallel);
+        let final_gains = self.marginal_gains(&run.belief, &run.selected, parallel)?;
         let (gain_bound_final, score_bound_final) =
             self.top_k_bounds(total_gain_nats, &final_gains, k);
         let posterior_std = run.belief.std();
@@ -802,10 +818,22 @@ impl PreparedCovariance {
         Ok(Self { prior })
     }
 
-    /// $\tfrac12 \log\det(I + \Sigma J)$ in nats (NaN if the factorisation fails,
-    /// which validated information cannot cause short of overflow).
-    pub(crate) fn gain_nats(&self, information: &Information6) -> f64 {
-        self.prior.gain_nats(information).unwrap_or(f64::NAN)
+    /// $\tfrac12 \log\det(I + \Sigma J)$ in nats.
+    ///
+    /// Errors: [`NbvError::GainNotComputable`] naming `view()` (built only on
+    /// failure, so the hot path does not allocate) when the factorisation
+    /// fails, which validated inputs cause only by overflow.
+    pub(crate) fn gain_nats(
+        &self,
+        information: &Information6,
+        view: impl FnOnce() -> String,
+    ) -> Result<f64, NbvError> {
+        self.prior
+            .gain_nats(information)
+            .map_err(|e| NbvError::GainNotComputable {
+                view: view(),
+                reason: e.to_string(),
+            })
     }
 
     /// The gain and the posterior standard deviations from one factorisation.

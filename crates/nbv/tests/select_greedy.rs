@@ -274,6 +274,71 @@ fn invalid_problems_are_rejected() {
     ));
 }
 
+/// A covariance and an information matrix that each pass validation (finite, symmetric, SPD /
+/// PSD) but whose product overflows: with $\Sigma = 10^{200} I$ and $J = 10^{200} I$,
+/// $S^\top J S = 10^{400} I$ is infinite. Every algorithm, the upper bound and the set gain must
+/// report an error that names the candidate, never a NaN gain, bound or panic.
+#[test]
+fn overflowing_gain_is_an_error_naming_the_candidate() {
+    const HUGE: f64 = 1e200;
+    let term = |id: &str, scale: f64| InformationTerm {
+        id: id.into(),
+        information: Matrix6::identity() * scale,
+        cost: 0.0,
+    };
+    // "fine": S^T J S = 1e200 I, finite, gain 3 ln(1 + 1e200). "boom": overflows.
+    let terms = vec![
+        term("fine", 1.0),
+        term("boom", HUGE),
+        term("also-fine", 2.0),
+    ];
+    let problem = InformationProblem::new(Matrix6::identity() * HUGE, terms, 0.0).unwrap();
+    approx::assert_relative_eq!(
+        problem.set_gain_nats(&[0]).unwrap(),
+        3.0 * HUGE.ln(),
+        max_relative = 1e-12
+    );
+    let check = |result: Result<f64, nbv::NbvError>, what: &str| match result {
+        Err(nbv::NbvError::GainNotComputable { view, reason }) => {
+            assert!(
+                view.contains("\"boom\"") && view.contains("index 1"),
+                "{what}: {view}"
+            );
+            assert!(reason.contains("not finite"), "{what}: {reason}");
+        }
+        other => panic!("{what}: expected GainNotComputable, got {other:?}"),
+    };
+    for algorithm in [
+        SelectionAlgorithm::Greedy,
+        SelectionAlgorithm::LazyGreedy,
+        SelectionAlgorithm::DistortedGreedy,
+    ] {
+        for threads in [Some(1), Some(2)] {
+            let options = SelectOptions::new(2)
+                .with_algorithm(algorithm)
+                .with_threads(threads);
+            let result = problem.select(&options);
+            let what = format!("{algorithm:?} with {threads:?} threads");
+            check(result.map(|s| s.gain_upper_bound_nats), &what);
+        }
+    }
+    // The set gain names the set.
+    match problem.set_gain_nats(&[0, 1]) {
+        Err(nbv::NbvError::GainNotComputable { view, .. }) => {
+            assert!(
+                view.contains("\"fine\"") && view.contains("\"boom\""),
+                "{view}"
+            );
+        }
+        other => panic!("expected GainNotComputable, got {other:?}"),
+    }
+    let message = problem
+        .select(&SelectOptions::new(1))
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("boom"), "{message}");
+}
+
 #[test]
 fn marginal_gains_shrink_and_sum_to_the_set_gain() {
     let mut rng = StdRng::seed_from_u64(0x31);
