@@ -66,13 +66,16 @@ pub enum FisherError {
     },
     /// A matrix that must be symmetric positive semidefinite has a clearly negative eigenvalue.
     #[error(
-        "{matrix} is not positive semidefinite: smallest eigenvalue {min_eigenvalue:e} is below -{tolerance:e}"
+        "{matrix} is not positive semidefinite: smallest eigenvalue {} is below -{tolerance:e}",
+        describe_eigenvalue(*.min_eigenvalue)
     )]
     NotPositiveSemidefinite {
         /// Which input matrix.
         matrix: &'static str,
-        /// Its smallest eigenvalue.
-        min_eigenvalue: f64,
+        /// Its smallest eigenvalue, when the eigenvalue solver converged (nalgebra's, on the 6x6
+        /// path, always does; faer's reports non-convergence, and then this is `None` rather than
+        /// a made-up NaN).
+        min_eigenvalue: Option<f64>,
         /// The absolute tolerance (see [`PSD_REL_TOL`](crate::PSD_REL_TOL)).
         tolerance: f64,
     },
@@ -105,6 +108,13 @@ pub enum FisherError {
         /// Which computed quantity.
         quantity: &'static str,
     },
+}
+
+fn describe_eigenvalue(value: Option<f64>) -> String {
+    match value {
+        Some(v) => format!("{v:e}"),
+        None => "unknown (the eigenvalue solver did not converge)".to_owned(),
+    }
 }
 
 fn describe_pivot(value: Option<f64>) -> String {

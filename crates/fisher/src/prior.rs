@@ -43,8 +43,8 @@ impl Information {
             if shifted.llt(Side::Lower).is_err() {
                 let min_eigenvalue = matrix
                     .self_adjoint_eigenvalues(Side::Lower)
-                    .map(|ev| ev.into_iter().fold(f64::INFINITY, f64::min))
-                    .unwrap_or(f64::NAN);
+                    .ok()
+                    .map(|ev| ev.into_iter().fold(f64::INFINITY, f64::min));
                 return Err(FisherError::NotPositiveSemidefinite {
                     matrix: NAME,
                     min_eigenvalue,
@@ -503,8 +503,8 @@ pub fn measurement_space_gain_nats(
         if shifted.llt(Side::Lower).is_err() {
             let min_eigenvalue = sigma
                 .self_adjoint_eigenvalues(Side::Lower)
-                .map(|ev| ev.into_iter().fold(f64::INFINITY, f64::min))
-                .unwrap_or(f64::NAN);
+                .ok()
+                .map(|ev| ev.into_iter().fold(f64::INFINITY, f64::min));
             return Err(FisherError::NotPositiveSemidefinite {
                 matrix: "sigma",
                 min_eigenvalue,

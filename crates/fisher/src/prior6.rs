@@ -42,7 +42,7 @@ impl Information6 {
             let shift = psd_shift(DIM6, max_abs);
             let shifted = matrix + Matrix6::from_diagonal_element(shift);
             if llt6(&shifted, NAME).is_err() {
-                let min_eigenvalue = matrix.symmetric_eigenvalues().min();
+                let min_eigenvalue = Some(matrix.symmetric_eigenvalues().min());
                 return Err(FisherError::NotPositiveSemidefinite {
                     matrix: NAME,
                     min_eigenvalue,

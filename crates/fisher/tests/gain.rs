@@ -581,7 +581,10 @@ fn bad_inputs_are_errors_that_name_the_problem() {
     j[(0, 1)] = 2.0;
     j[(1, 0)] = 2.0;
     match Information6::try_new(&j) {
-        Err(FisherError::NotPositiveSemidefinite { min_eigenvalue, .. }) => {
+        Err(FisherError::NotPositiveSemidefinite {
+            min_eigenvalue: Some(min_eigenvalue),
+            ..
+        }) => {
             assert_relative_eq!(min_eigenvalue, -1.0, max_relative = 1e-12);
         }
         other => panic!("expected NotPositiveSemidefinite, got {other:?}"),
@@ -650,7 +653,7 @@ fn bad_inputs_are_errors_that_name_the_problem() {
     {
         Err(FisherError::NotPositiveSemidefinite {
             matrix: "sigma",
-            min_eigenvalue,
+            min_eigenvalue: Some(min_eigenvalue),
             ..
         }) => {
             assert_relative_eq!(min_eigenvalue, -0.5, max_relative = 1e-12);
