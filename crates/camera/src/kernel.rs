@@ -1,10 +1,12 @@
-//! The per-point pieces of the pinhole model as `#[inline(always)]` pure functions
-//! on plain `f64`, for fused kernels that process points in SIMD lanes.
+//! The per-point pieces of the pinhole model as `#[inline(always)]` pure functions,
+//! generic over [`Lanes`]: plain `f64` for one point, or [`SimdLanes`] for a SIMD
+//! register of several points at once.
 //!
-//! [`ViewProjector`](crate::ViewProjector) is built from these same functions, so a
-//! kernel that uses them (such as `fisher::accumulate`) projects exactly like the
-//! rest of the project. Nothing here allocates or branches on data: conditions come
-//! back as `bool`s for the caller to turn into lane masks.
+//! [`ViewProjector`](crate::ViewProjector) is built from these same functions (with
+//! `f64`), so a vectorised kernel that uses them (such as `fisher::accumulate`, with
+//! [`SimdLanes`]) projects exactly like the rest of the project. Nothing here allocates
+//! or branches on data: conditions come back as masks (`bool` for `f64`) and masked
+//! lanes are computed with harmless stand-in values, then weighted out.
 //!
 //! The reduced Jacobian: with $A = \partial (u, v) / \partial p_c$ (2x3) and
 //! $q = R_{co} p_o$,
@@ -17,25 +19,299 @@
 //! so a kernel can accumulate $\sum G^\top G$ per point and apply the rotation once per
 //! view. Derivation: `docs/derivations/projection.md`.
 
+use core::fmt::Debug;
+use core::ops::{Add, BitAnd, Div, Mul, Neg, Not, Sub};
+
+/// The arithmetic of the pinhole kernel, for one point (`f64`, masks are `bool`) or
+/// for a register of points ([`SimdLanes`]).
+///
+/// `mul_add` may or may not be fused (it is fused in [`SimdLanes`] on CPUs with FMA,
+/// and a plain multiply and add for `f64`), so results agree to rounding, not bit for
+/// bit, between the two.
+///
+/// ```
+/// use camera::kernel::Lanes;
+/// let x = 2.0_f64;
+/// assert_eq!(x.mul_add(3.0, 1.0), 7.0);
+/// assert_eq!(f64::select(x.gt(1.0), 5.0, 6.0), 5.0);
+/// assert_eq!(x.splat(4.0), 4.0);
+/// ```
+pub trait Lanes:
+    Copy
+    + Debug
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// Per-lane truth values.
+    type Mask: Copy + Debug + BitAnd<Output = Self::Mask> + Not<Output = Self::Mask>;
+    /// A value with every lane equal to `x` (and the same SIMD token as `self`).
+    fn splat(self, x: f64) -> Self;
+    /// `self * a + b`.
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    /// `self > other`, lane by lane (false where either is NaN).
+    fn gt(self, other: Self) -> Self::Mask;
+    /// `self >= other`, lane by lane.
+    fn ge(self, other: Self) -> Self::Mask;
+    /// `self < other`, lane by lane.
+    fn lt(self, other: Self) -> Self::Mask;
+    /// `if_true` where `mask` holds, else `if_false`, lane by lane.
+    fn select(mask: Self::Mask, if_true: Self, if_false: Self) -> Self;
+}
+
+impl Lanes for f64 {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(self, x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self * a + b
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> bool {
+        self > other
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> bool {
+        self >= other
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn select(mask: bool, if_true: Self, if_false: Self) -> Self {
+        if mask { if_true } else { if_false }
+    }
+}
+
+/// A SIMD register of `f64` lanes (`S::F64_LANES` points) with the token of the
+/// instruction set it was made for, so the operators compile to that set's
+/// instructions inside [`pulp::Simd::vectorize`].
+///
+/// ```
+/// use camera::kernel::{Lanes, SimdLanes};
+/// let simd = pulp::Scalar::new();
+/// let x = SimdLanes::splat_in(simd, 2.0);
+/// assert_eq!(x.mul_add(x, x).to_array(), vec![6.0]);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct SimdLanes<S: pulp::Simd> {
+    simd: S,
+    v: S::f64s,
+}
+
+/// The mask of [`SimdLanes`].
+///
+/// ```
+/// use camera::kernel::{Lanes, SimdLanes};
+/// let simd = pulp::Scalar::new();
+/// let x = SimdLanes::splat_in(simd, 2.0);
+/// let m = !x.gt(x.splat(3.0));
+/// assert_eq!(SimdLanes::select(m, x, x.splat(0.0)).to_array(), vec![2.0]);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct SimdMask<S: pulp::Simd> {
+    simd: S,
+    m: S::m64s,
+}
+
+impl<S: pulp::Simd> SimdLanes<S> {
+    /// Wraps a register.
+    ///
+    /// ```
+    /// let simd = pulp::Scalar::new();
+    /// assert_eq!(camera::kernel::SimdLanes::new(simd, 1.5).to_array(), vec![1.5]);
+    /// ```
+    #[inline(always)]
+    pub fn new(simd: S, v: S::f64s) -> Self {
+        Self { simd, v }
+    }
+
+    /// Every lane equal to `x`.
+    ///
+    /// ```
+    /// let simd = pulp::Scalar::new();
+    /// assert_eq!(camera::kernel::SimdLanes::splat_in(simd, -1.0).to_array(), vec![-1.0]);
+    /// ```
+    #[inline(always)]
+    pub fn splat_in(simd: S, x: f64) -> Self {
+        Self {
+            simd,
+            v: simd.splat_f64s(x),
+        }
+    }
+
+    /// The instruction-set token.
+    ///
+    /// ```
+    /// let simd = pulp::Scalar::new();
+    /// let _same: pulp::Scalar = camera::kernel::SimdLanes::splat_in(simd, 3.0).simd();
+    /// ```
+    #[inline(always)]
+    pub fn simd(self) -> S {
+        self.simd
+    }
+
+    /// The register.
+    ///
+    /// ```
+    /// let simd = pulp::Scalar::new();
+    /// assert_eq!(camera::kernel::SimdLanes::splat_in(simd, 3.0).raw(), 3.0);
+    /// ```
+    #[inline(always)]
+    pub fn raw(self) -> S::f64s {
+        self.v
+    }
+
+    /// The lanes, in order (for tests and diagnostics; allocates).
+    ///
+    /// ```
+    /// let simd = pulp::Scalar::new();
+    /// assert_eq!(camera::kernel::SimdLanes::splat_in(simd, 3.0).to_array().len(), 1);
+    /// ```
+    pub fn to_array(self) -> Vec<f64> {
+        bytemuck_f64s::<S>(&self.v)
+    }
+}
+
+/// The lanes of a register (it is plain `f64`s: [`pulp::Simd::f64s`] is `Pod`).
+fn bytemuck_f64s<S: pulp::Simd>(v: &S::f64s) -> Vec<f64> {
+    let mut out = vec![0.0; S::F64_LANES];
+    let (head, _) = S::as_mut_simd_f64s(&mut out);
+    if let Some(dst) = head.first_mut() {
+        *dst = *v;
+    }
+    out
+}
+
+impl<S: pulp::Simd> Add for SimdLanes<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.simd, self.simd.add_f64s(self.v, o.v))
+    }
+}
+
+impl<S: pulp::Simd> Sub for SimdLanes<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.simd, self.simd.sub_f64s(self.v, o.v))
+    }
+}
+
+impl<S: pulp::Simd> Mul for SimdLanes<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self::new(self.simd, self.simd.mul_f64s(self.v, o.v))
+    }
+}
+
+impl<S: pulp::Simd> Div for SimdLanes<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        Self::new(self.simd, self.simd.div_f64s(self.v, o.v))
+    }
+}
+
+impl<S: pulp::Simd> Neg for SimdLanes<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Self::new(self.simd, self.simd.neg_f64s(self.v))
+    }
+}
+
+impl<S: pulp::Simd> BitAnd for SimdMask<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        Self {
+            simd: self.simd,
+            m: self.simd.and_m64s(self.m, o.m),
+        }
+    }
+}
+
+impl<S: pulp::Simd> Not for SimdMask<S> {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        Self {
+            simd: self.simd,
+            m: self.simd.not_m64s(self.m),
+        }
+    }
+}
+
+impl<S: pulp::Simd> Lanes for SimdLanes<S> {
+    type Mask = SimdMask<S>;
+    #[inline(always)]
+    fn splat(self, x: f64) -> Self {
+        Self::splat_in(self.simd, x)
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        Self::new(self.simd, self.simd.mul_add_e_f64s(self.v, a.v, b.v))
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> SimdMask<S> {
+        SimdMask {
+            simd: self.simd,
+            m: self.simd.greater_than_f64s(self.v, other.v),
+        }
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> SimdMask<S> {
+        SimdMask {
+            simd: self.simd,
+            m: self.simd.greater_than_or_equal_f64s(self.v, other.v),
+        }
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> SimdMask<S> {
+        SimdMask {
+            simd: self.simd,
+            m: self.simd.less_than_f64s(self.v, other.v),
+        }
+    }
+    #[inline(always)]
+    fn select(mask: SimdMask<S>, if_true: Self, if_false: Self) -> Self {
+        Self::new(
+            mask.simd,
+            mask.simd.select_f64s(mask.m, if_true.v, if_false.v),
+        )
+    }
+}
+
 /// $f \cdot x + c$: a pixel coordinate from a normalized one.
 ///
 /// ```
 /// approx::assert_relative_eq!(camera::kernel::pixel(500.0, 320.0, 0.1), 370.0);
 /// ```
 #[inline(always)]
-pub fn pixel(focal_px: f64, centre_px: f64, normalized: f64) -> f64 {
-    focal_px * normalized + centre_px
+pub fn pixel<T: Lanes>(focal_px: f64, centre_px: f64, normalized: T) -> T {
+    normalized.mul_add(normalized.splat(focal_px), normalized.splat(centre_px))
 }
 
-/// Whether a pixel lies in $[0, w) \times [0, h)$ (non-short-circuit, for masks).
+/// Whether a pixel lies in $[0, w) \times [0, h)$ (non-short-circuit, a mask).
+/// False for a NaN pixel.
 ///
 /// ```
 /// assert!(camera::kernel::in_image(0.0, 479.5, 640.0, 480.0));
 /// assert!(!camera::kernel::in_image(-1e-9, 10.0, 640.0, 480.0));
 /// ```
 #[inline(always)]
-pub fn in_image(u: f64, v: f64, width_px: f64, height_px: f64) -> bool {
-    (u >= 0.0) & (u < width_px) & (v >= 0.0) & (v < height_px)
+pub fn in_image<T: Lanes>(u: T, v: T, width_px: f64, height_px: f64) -> T::Mask {
+    let zero = u.splat(0.0);
+    u.ge(zero) & u.lt(u.splat(width_px)) & v.ge(zero) & v.lt(u.splat(height_px))
 }
 
 /// Whether a surface normal faces the camera: $n \cdot (c - p) > 0$, all three in
@@ -47,8 +323,10 @@ pub fn in_image(u: f64, v: f64, width_px: f64, height_px: f64) -> bool {
 /// assert!(!faces_camera([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]));
 /// ```
 #[inline(always)]
-pub fn faces_camera(centre: [f64; 3], p: [f64; 3], n: [f64; 3]) -> bool {
-    n[0] * (centre[0] - p[0]) + n[1] * (centre[1] - p[1]) + n[2] * (centre[2] - p[2]) > 0.0
+pub fn faces_camera<T: Lanes>(centre: [f64; 3], p: [T; 3], n: [T; 3]) -> T::Mask {
+    let d = |i: usize| p[i].splat(centre[i]) - p[i];
+    let dot = n[2].mul_add(d(2), n[1].mul_add(d(1), n[0] * d(0)));
+    dot.gt(dot.splat(0.0))
 }
 
 /// Row $i$ of the reduced Jacobian $G$: $[a_i, q \times a_i]$ for a dense row $a_i$ of
@@ -59,7 +337,7 @@ pub fn faces_camera(centre: [f64; 3], p: [f64; 3], n: [f64; 3]) -> bool {
 /// assert_eq!(g, [1.0, 0.0, 0.0, 0.0, 0.0, -1.0]);
 /// ```
 #[inline(always)]
-pub fn reduced_row(a: [f64; 3], q: [f64; 3]) -> [f64; 6] {
+pub fn reduced_row<T: Lanes>(a: [T; 3], q: [T; 3]) -> [T; 6] {
     [
         a[0],
         a[1],
@@ -89,21 +367,22 @@ pub struct PinholeView {
     pub(crate) near_m: f64,
 }
 
-/// One point through the pinhole model (see [`PinholeView::point`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PinholePoint {
+/// One point (or one register of points) through the pinhole model (see
+/// [`PinholeView::point`]).
+#[derive(Debug, Clone, Copy)]
+pub struct PinholePoint<T: Lanes = f64> {
     /// $q = R_{co} p_o$, the rotated point before translation.
-    pub q: [f64; 3],
+    pub q: [T; 3],
     /// Depth $z_c$ along the optical axis, metres.
-    pub depth_m: f64,
+    pub depth_m: T,
     /// Whether `depth_m > near_m`.
-    pub in_front: bool,
+    pub in_front: T::Mask,
     /// $1 / z_c$ when in front, else 1 (a safe stand-in so masked lanes stay finite).
-    pub inv_depth: f64,
+    pub inv_depth: T,
     /// Normalized coordinates $x_c / z_c$, $y_c / z_c$ (with the stand-in depth when not in front).
-    pub normalized: [f64; 2],
+    pub normalized: [T; 2],
     /// The pixel $(u, v)$ (meaningful only when `in_front`).
-    pub uv: [f64; 2],
+    pub uv: [T; 2],
 }
 
 /// The two rows of the reduced Jacobian $G$ of one pinhole point, scaled by a weight.
@@ -111,11 +390,11 @@ pub struct PinholePoint {
 /// Structural zeros: `u[1] == 0` and `v[0] == 0` always (the pinhole
 /// $A$ has $\partial u / \partial y_c = \partial v / \partial x_c = 0$); kernels may skip them.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PinholeRows {
+pub struct PinholeRows<T = f64> {
     /// Row of $u$: $w [a_u, q \times a_u]$.
-    pub u: [f64; 6],
+    pub u: [T; 6],
     /// Row of $v$: $w [a_v, q \times a_v]$.
-    pub v: [f64; 6],
+    pub v: [T; 6],
 }
 
 impl PinholeView {
@@ -181,20 +460,19 @@ impl PinholeView {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     #[inline(always)]
-    pub fn point(&self, p_object: [f64; 3]) -> PinholePoint {
+    pub fn point<T: Lanes>(&self, p_object: [T; 3]) -> PinholePoint<T> {
         let r = &self.r_camera_object;
         let [x, y, z] = p_object;
-        let q = [
-            r[0][0] * x + r[0][1] * y + r[0][2] * z,
-            r[1][0] * x + r[1][1] * y + r[1][2] * z,
-            r[2][0] * x + r[2][1] * y + r[2][2] * z,
-        ];
+        let c = |v: f64| x.splat(v);
+        let row = |i: usize| z.mul_add(c(r[i][2]), y.mul_add(c(r[i][1]), x * c(r[i][0])));
+        let q = [row(0), row(1), row(2)];
         let t = &self.t_camera_object;
-        let depth_m = q[2] + t[2];
-        let in_front = depth_m > self.near_m;
+        let depth_m = q[2] + c(t[2]);
+        let in_front = depth_m.gt(c(self.near_m));
         // A select, not a branch: lanes behind `near` get a harmless depth of 1.
-        let inv_depth = 1.0 / if in_front { depth_m } else { 1.0 };
-        let normalized = [(q[0] + t[0]) * inv_depth, (q[1] + t[1]) * inv_depth];
+        let one = c(1.0);
+        let inv_depth = one / T::select(in_front, depth_m, one);
+        let normalized = [(q[0] + c(t[0])) * inv_depth, (q[1] + c(t[1])) * inv_depth];
         let uv = [
             pixel(self.fx, self.cx, normalized[0]),
             pixel(self.fy, self.cy, normalized[1]),
@@ -221,7 +499,7 @@ impl PinholeView {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     #[inline(always)]
-    pub fn faces_camera(&self, p_object: [f64; 3], n_object: [f64; 3]) -> bool {
+    pub fn faces_camera<T: Lanes>(&self, p_object: [T; 3], n_object: [T; 3]) -> T::Mask {
         faces_camera(self.centre_object, p_object, n_object)
     }
 
@@ -237,7 +515,7 @@ impl PinholeView {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     #[inline(always)]
-    pub fn in_image(&self, p: &PinholePoint) -> bool {
+    pub fn in_image<T: Lanes>(&self, p: &PinholePoint<T>) -> T::Mask {
         in_image(p.uv[0], p.uv[1], self.width_px, self.height_px)
     }
 
@@ -260,17 +538,18 @@ impl PinholeView {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     #[inline(always)]
-    pub fn reduced_rows(&self, p: &PinholePoint, weight: f64) -> PinholeRows {
-        let a_uu = weight * self.fx * p.inv_depth;
+    pub fn reduced_rows<T: Lanes>(&self, p: &PinholePoint<T>, weight: T) -> PinholeRows<T> {
+        let a_uu = weight * weight.splat(self.fx) * p.inv_depth;
         let a_uz = -a_uu * p.normalized[0];
-        let a_vv = weight * self.fy * p.inv_depth;
+        let a_vv = weight * weight.splat(self.fy) * p.inv_depth;
         let a_vz = -a_vv * p.normalized[1];
         let [qx, qy, qz] = p.q;
+        let zero = weight.splat(0.0);
         PinholeRows {
             // [a_u, q × a_u] with a_u = (a_uu, 0, a_uz).
             u: [
                 a_uu,
-                0.0,
+                zero,
                 a_uz,
                 qy * a_uz,
                 qz * a_uu - qx * a_uz,
@@ -278,7 +557,7 @@ impl PinholeView {
             ],
             // [a_v, q × a_v] with a_v = (0, a_vv, a_vz).
             v: [
-                0.0,
+                zero,
                 a_vv,
                 a_vz,
                 qy * a_vz - qz * a_vv,

@@ -20,10 +20,12 @@
 //! J = \frac{1}{\sigma^2} D^\top \Big( \sum_i G_i^\top G_i \Big) D
 //! $$
 //!
-//! and the rotation is applied once per view. Points are processed in blocks of
-//! [`LANES`] with unseen lanes masked to zero weight rather than branched on, and the
-//! kernel is compiled for AVX2+FMA when the CPU has them (runtime detection through
-//! `pulp`), otherwise as portable scalar code. Cameras with distortion take the
+//! and the rotation is applied once per view. Points are processed a SIMD register at
+//! a time (8 lanes with AVX-512, 4 with AVX2+FMA, chosen at run time through `pulp`;
+//! portable scalar code elsewhere), with unseen lanes masked to zero weight rather
+//! than branched on. The lane count changes the order of the sums, so results agree
+//! across machines to rounding, not bit for bit.
+//! The projection is `camera::kernel`'s, instantiated for SIMD lanes. Cameras with distortion take the
 //! general per-point path; both give the same $J$ as the naive sum.
 //! Derivation: `docs/derivations/projection.md`.
 //!
@@ -46,12 +48,10 @@
 //! # Ok::<(), camera::CameraError>(())
 //! ```
 
-use camera::kernel::PinholeView;
+use camera::kernel::{Lanes, PinholeView, SimdLanes};
 use camera::{ObjectPoints, PixelNoise, ViewProjector, Visibility};
 use nalgebra::{Matrix2, Matrix2x6, Matrix3, Matrix6};
-
-/// Points per block of the fused kernel (one AVX2 register of `f64`s).
-pub const LANES: usize = 4;
+use std::sync::LazyLock;
 
 /// Number of unique entries of a symmetric 6x6 matrix.
 const UNIQUE: usize = 21;
@@ -312,39 +312,23 @@ pub fn view_information_per_point(
     }
 }
 
-/// Multiply-add, fused where the CPU has FMA (the kernel is compiled for it) and
-/// plain elsewhere, where `f64::mul_add` would be a slow library call.
-trait MulAdd {
-    fn mul_add(a: f64, b: f64, c: f64) -> f64;
-}
-
-/// Fused multiply-add (only used inside code compiled with FMA enabled).
-struct Fused;
-/// Separate multiply and add.
-struct Unfused;
-
-impl MulAdd for Fused {
-    #[inline(always)]
-    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
-        a.mul_add(b, c)
-    }
-}
-
-impl MulAdd for Unfused {
-    #[inline(always)]
-    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
-        a * b + c
-    }
-}
-
 /// Per-lane running sums of the fused kernel: the 21 unique entries of
-/// $\sum G^\top G$ and the visibility counts.
+/// $\sum G^\top G$ and the visibility counts (as `f64` sums of 0/1 lane weights,
+/// exact below $2^{53}$ points per lane).
 #[derive(Clone, Copy)]
-struct LaneSums {
-    s: [[f64; LANES]; UNIQUE],
-    seen: [u64; LANES],
-    behind: [u64; LANES],
-    outside: [u64; LANES],
+struct LaneSums<S: pulp::Simd> {
+    s: [S::f64s; UNIQUE],
+    seen: S::f64s,
+    behind: S::f64s,
+    outside: S::f64s,
+}
+
+/// The kernel's per-view totals after the lanes are summed.
+struct KernelTotals {
+    upper: [f64; UNIQUE],
+    seen: f64,
+    behind: f64,
+    outside: f64,
 }
 
 /// The fused kernel over one point set, dispatched on CPU features.
@@ -353,155 +337,122 @@ struct PinholeKernel<'a> {
     points: &'a ObjectPoints,
 }
 
+/// Lane indices `0, 1, 2, ...` for the remainder mask (enough for 8-lane registers).
+const IOTA: [f64; 8] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+
 impl pulp::WithSimd for PinholeKernel<'_> {
-    type Output = LaneSums;
+    type Output = KernelTotals;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> LaneSums {
-        self.run::<Fused>()
-    }
-}
-
-impl PinholeKernel<'_> {
-    #[inline(always)]
-    fn run<M: MulAdd>(self) -> LaneSums {
-        let mut sums = LaneSums {
-            s: [[0.0; LANES]; UNIQUE],
-            seen: [0; LANES],
-            behind: [0; LANES],
-            outside: [0; LANES],
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> KernelTotals {
+        let zero = simd.splat_f64s(0.0);
+        let mut sums = LaneSums::<S> {
+            s: [zero; UNIQUE],
+            seen: zero,
+            behind: zero,
+            outside: zero,
         };
         let p = self.points;
-        let (xs, x_tail) = p.xs().as_chunks::<LANES>();
-        let (ys, y_tail) = p.ys().as_chunks::<LANES>();
-        let (zs, z_tail) = p.zs().as_chunks::<LANES>();
+        let (xs, x_tail) = S::as_simd_f64s(p.xs());
+        let (ys, y_tail) = S::as_simd_f64s(p.ys());
+        let (zs, z_tail) = S::as_simd_f64s(p.zs());
         let normals = p.normals().map(|n| {
-            (
-                [
-                    n.nx.as_chunks::<LANES>().0,
-                    n.ny.as_chunks::<LANES>().0,
-                    n.nz.as_chunks::<LANES>().0,
-                ],
-                [
-                    n.nx.as_chunks::<LANES>().1,
-                    n.ny.as_chunks::<LANES>().1,
-                    n.nz.as_chunks::<LANES>().1,
-                ],
-            )
+            let (nx, nx_tail) = S::as_simd_f64s(n.nx);
+            let (ny, ny_tail) = S::as_simd_f64s(n.ny);
+            let (nz, nz_tail) = S::as_simd_f64s(n.nz);
+            ([nx, ny, nz], [nx_tail, ny_tail, nz_tail])
         });
-        const ALL: [bool; LANES] = [true; LANES];
-        let mut staged = [[[0.0; LANES]; STAGED]; CHUNK_BLOCKS];
+        let lanes = |v: S::f64s| SimdLanes::new(simd, v);
+        let all = lanes(zero).splat(1.0);
+        let mut staged = [[zero; STAGED]; CHUNK_BLOCKS];
         let blocks = xs.len().min(ys.len()).min(zs.len());
         let mut start = 0;
         while start < blocks {
             let end = (start + CHUNK_BLOCKS).min(blocks);
             for (slot, b) in staged.iter_mut().zip(start..end) {
-                let pts = [&xs[b], &ys[b], &zs[b]];
-                match &normals {
-                    None => stage::<false>(self.view, pts, None, ALL, slot, &mut sums),
-                    Some((n, _)) => stage::<true>(
-                        self.view,
-                        pts,
-                        Some([&n[0][b], &n[1][b], &n[2][b]]),
-                        ALL,
-                        slot,
-                        &mut sums,
-                    ),
-                }
+                let pts = [lanes(xs[b]), lanes(ys[b]), lanes(zs[b])];
+                let n = normals
+                    .as_ref()
+                    .map(|(n, _)| [lanes(n[0][b]), lanes(n[1][b]), lanes(n[2][b])]);
+                stage(self.view, pts, n, all, slot, &mut sums);
             }
-            accumulate::<M>(&staged[..end - start], &mut sums);
+            accumulate(simd, &staged[..end - start], &mut sums);
             start = end;
         }
         if !x_tail.is_empty() {
-            let (pts, valid) = pad([x_tail, y_tail, z_tail]);
-            let pts = [&pts[0], &pts[1], &pts[2]];
+            let load = |t: &[f64]| lanes(simd.partial_load_f64s(t));
+            let pts = [load(x_tail), load(y_tail), load(z_tail)];
+            let n = normals
+                .as_ref()
+                .map(|(_, t)| [load(t[0]), load(t[1]), load(t[2])]);
+            // 1 in the lanes holding real points, 0 in the zero padding.
+            let iota = load(&IOTA);
+            let valid =
+                SimdLanes::select(iota.lt(iota.splat(x_tail.len() as f64)), all, lanes(zero));
             let slot = &mut staged[0];
-            match &normals {
-                None => stage::<false>(self.view, pts, None, valid, slot, &mut sums),
-                Some((_, tails)) => {
-                    let (ns, _) = pad(*tails);
-                    stage::<true>(
-                        self.view,
-                        pts,
-                        Some([&ns[0], &ns[1], &ns[2]]),
-                        valid,
-                        slot,
-                        &mut sums,
-                    );
-                }
-            }
-            accumulate::<M>(&staged[..1], &mut sums);
+            stage(self.view, pts, n, valid, slot, &mut sums);
+            accumulate(simd, &staged[..1], &mut sums);
         }
-        sums
+        KernelTotals {
+            upper: sums.s.map(|lanes| simd.reduce_sum_f64s(lanes)),
+            seen: simd.reduce_sum_f64s(sums.seen),
+            behind: simd.reduce_sum_f64s(sums.behind),
+            outside: simd.reduce_sum_f64s(sums.outside),
+        }
     }
 }
 
-/// Copies a remainder of fewer than [`LANES`] points into full blocks (padding with
-/// zeros, which stay finite through the kernel) and marks the real lanes.
-#[inline(always)]
-fn pad(tails: [&[f64]; 3]) -> ([[f64; LANES]; 3], [bool; LANES]) {
-    let mut out = [[0.0; LANES]; 3];
-    let mut valid = [false; LANES];
-    for (o, t) in out.iter_mut().zip(tails) {
-        for (dst, src) in o.iter_mut().zip(t) {
-            *dst = *src;
-        }
-    }
-    for (v, _) in valid.iter_mut().zip(tails[0]) {
-        *v = true;
-    }
-    (out, valid)
-}
-
-/// Blocks of [`LANES`] points whose reduced rows are staged on the stack before
-/// accumulation. Staging lets the accumulation loops keep their sums in registers
-/// (there are more sums than AVX2 registers), so each point costs a few stores
-/// instead of a read-modify-write of every sum.
+/// Blocks of lanes whose reduced rows are staged on the stack before accumulation.
+/// Staging lets the accumulation loops keep their sums in registers (there are more
+/// sums than SIMD registers), so each point costs a few stores instead of a
+/// read-modify-write of every sum.
 const CHUNK_BLOCKS: usize = 8;
 
 /// Nonzero entries of the two reduced rows: `u[0], u[2..6], v[1..6]`.
 const STAGED: usize = 10;
 
-/// Projects one block of [`LANES`] points, tests visibility, counts, and stages
-/// the weighted nonzero reduced-row entries (weight 0 for unseen lanes).
+/// Projects one register of points, tests visibility, counts, and stages the
+/// weighted nonzero reduced-row entries (weight 0 for unseen lanes). `valid` is 1
+/// in lanes that hold a point and 0 in padding.
 #[inline(always)]
-fn stage<const NORMALS: bool>(
+fn stage<S: pulp::Simd>(
     view: &PinholeView,
-    p: [&[f64; LANES]; 3],
-    n: Option<[&[f64; LANES]; 3]>,
-    valid: [bool; LANES],
-    slot: &mut [[f64; LANES]; STAGED],
-    sums: &mut LaneSums,
+    p: [SimdLanes<S>; 3],
+    n: Option<[SimdLanes<S>; 3]>,
+    valid: SimdLanes<S>,
+    slot: &mut [S::f64s; STAGED],
+    sums: &mut LaneSums<S>,
 ) {
-    for l in 0..LANES {
-        let p_object = [p[0][l], p[1][l], p[2][l]];
-        let pt = view.point(p_object);
-        let in_image = view.in_image(&pt);
-        let facing = match (NORMALS, n) {
-            (true, Some(n)) => view.faces_camera(p_object, [n[0][l], n[1][l], n[2][l]]),
-            _ => true,
-        };
-        let seen = valid[l] & pt.in_front & in_image & facing;
-        let rows = view.reduced_rows(&pt, if seen { 1.0 } else { 0.0 });
-        let (u, v) = (rows.u, rows.v);
-        let entries = [u[0], u[2], u[3], u[4], u[5], v[1], v[2], v[3], v[4], v[5]];
-        for (dst, e) in slot.iter_mut().zip(entries) {
-            dst[l] = e;
-        }
-        sums.seen[l] += u64::from(seen);
-        sums.behind[l] += u64::from(valid[l] & !pt.in_front);
-        sums.outside[l] += u64::from(valid[l] & pt.in_front & !in_image);
+    let zero = valid.splat(0.0);
+    let pt = view.point(p);
+    let in_image = view.in_image(&pt);
+    let front = SimdLanes::select(pt.in_front, valid, zero);
+    let framed = SimdLanes::select(in_image, front, zero);
+    let seen = match n {
+        Some(n) => SimdLanes::select(view.faces_camera(p, n), framed, zero),
+        None => framed,
+    };
+    let rows = view.reduced_rows(&pt, seen);
+    let (u, v) = (rows.u, rows.v);
+    let entries = [u[0], u[2], u[3], u[4], u[5], v[1], v[2], v[3], v[4], v[5]];
+    for (dst, e) in slot.iter_mut().zip(entries) {
+        *dst = e.raw();
     }
+    sums.seen = (SimdLanes::new(valid.simd(), sums.seen) + seen).raw();
+    sums.behind = (SimdLanes::new(valid.simd(), sums.behind) + valid - front).raw();
+    sums.outside = (SimdLanes::new(valid.simd(), sums.outside) + front - framed).raw();
 }
 
 /// Adds $g_u^\top g_u + g_v^\top g_v$ of staged blocks to the lane sums, in two
 /// passes of ten register-held sums each.
 #[inline(always)]
-fn accumulate<M: MulAdd>(staged: &[[[f64; LANES]; STAGED]], sums: &mut LaneSums) {
+fn accumulate<S: pulp::Simd>(simd: S, staged: &[[S::f64s; STAGED]], sums: &mut LaneSums<S>) {
+    let fma = |acc: S::f64s, x: S::f64s, y: S::f64s| simd.mul_add_e_f64s(x, y, acc);
+    let zero = simd.splat_f64s(0.0);
     // Pass 1: entries with one term, (0, 0), (0, 2..6), (1, 1), (1, 2..6).
-    let mut a = [[0.0; LANES]; 10];
+    let mut a = [zero; 10];
     for g in staged {
-        let [u0, u2, u3, u4, u5, v1, v2, v3, v4, v5] = g;
+        let [u0, u2, u3, u4, u5, v1, v2, v3, v4, v5] = *g;
         let terms = [
             (u0, u0),
             (u0, u2),
@@ -515,13 +466,13 @@ fn accumulate<M: MulAdd>(staged: &[[[f64; LANES]; STAGED]], sums: &mut LaneSums)
             (v1, v5),
         ];
         for (acc, (x, y)) in a.iter_mut().zip(terms) {
-            lanes_fma::<M>(acc, x, y);
+            *acc = fma(*acc, x, y);
         }
     }
     // Pass 2: entries (j, k), 2 ≤ j ≤ k < 6, with a u and a v term.
-    let mut b = [[0.0; LANES]; 10];
+    let mut b = [zero; 10];
     for g in staged {
-        let [_, u2, u3, u4, u5, _, v2, v3, v4, v5] = g;
+        let [_, u2, u3, u4, u5, _, v2, v3, v4, v5] = *g;
         let terms = [
             (u2, u2, v2, v2),
             (u2, u3, v2, v3),
@@ -535,42 +486,16 @@ fn accumulate<M: MulAdd>(staged: &[[[f64; LANES]; STAGED]], sums: &mut LaneSums)
             (u5, u5, v5, v5),
         ];
         for (acc, (x, y, z, w)) in b.iter_mut().zip(terms) {
-            lanes_fma2::<M>(acc, x, y, z, w);
+            *acc = fma(fma(*acc, x, y), z, w);
         }
     }
     // Upper-triangle indices (as in UPPER) of the two passes; entry 1, (0, 1), is 0.
     const PASS1: [usize; 10] = [0, 2, 3, 4, 5, 6, 7, 8, 9, 10];
-    for (&n, acc) in PASS1.iter().zip(a.iter()) {
-        for (s, x) in sums.s[n].iter_mut().zip(acc) {
-            *s += x;
-        }
+    for (&n, acc) in PASS1.iter().zip(a) {
+        sums.s[n] = simd.add_f64s(sums.s[n], acc);
     }
-    for (n, acc) in (11..UNIQUE).zip(b.iter()) {
-        for (s, x) in sums.s[n].iter_mut().zip(acc) {
-            *s += x;
-        }
-    }
-}
-
-/// `s += a ∘ b` lane by lane.
-#[inline(always)]
-fn lanes_fma<M: MulAdd>(s: &mut [f64; LANES], a: &[f64; LANES], b: &[f64; LANES]) {
-    for l in 0..LANES {
-        s[l] = M::mul_add(a[l], b[l], s[l]);
-    }
-}
-
-/// `s += a ∘ b + c ∘ d` lane by lane.
-#[inline(always)]
-fn lanes_fma2<M: MulAdd>(
-    s: &mut [f64; LANES],
-    a: &[f64; LANES],
-    b: &[f64; LANES],
-    c: &[f64; LANES],
-    d: &[f64; LANES],
-) {
-    for l in 0..LANES {
-        s[l] = M::mul_add(c[l], d[l], M::mul_add(a[l], b[l], s[l]));
+    for (n, acc) in (11..UNIQUE).zip(b) {
+        sums.s[n] = simd.add_f64s(sums.s[n], acc);
     }
 }
 
@@ -579,23 +504,13 @@ fn pinhole_information(
     points: &ObjectPoints,
     noise: PixelNoise,
 ) -> ViewInformation {
-    let kernel = PinholeKernel { view, points };
-    #[cfg(target_arch = "x86_64")]
-    let sums = match pulp::x86::V3::try_new() {
-        Some(simd) => pulp::Simd::vectorize(simd, kernel),
-        None => kernel.run::<Unfused>(),
-    };
-    #[cfg(not(target_arch = "x86_64"))]
-    let sums = kernel.run::<Unfused>();
-
-    let mut upper = [0.0; UNIQUE];
-    for (u, lanes) in upper.iter_mut().zip(sums.s.iter()) {
-        *u = lanes.iter().sum::<f64>() * noise.inverse_variance();
-    }
+    let totals = dispatch(PinholeKernel { view, points });
+    let upper = totals.upper.map(|u| u * noise.inverse_variance());
     let reduced = symmetric_from_upper(&upper);
-    let seen = sums.seen.iter().sum::<u64>() as usize;
-    let behind_near = sums.behind.iter().sum::<u64>() as usize;
-    let outside_image = sums.outside.iter().sum::<u64>() as usize;
+    // The counts are sums of 0/1 weights, exact integers in f64.
+    let seen = totals.seen as usize;
+    let behind_near = totals.behind as usize;
+    let outside_image = totals.outside as usize;
     ViewInformation {
         information: rotate_congruence(&reduced, &view.r_camera_object()),
         seen,
@@ -604,6 +519,17 @@ fn pinhole_information(
         outside_image,
         back_facing: points.len() - seen - behind_near - outside_image,
     }
+}
+
+/// Runs the kernel with the widest instruction set this CPU has (runtime detection
+/// through `pulp`; portable scalar code where there is no SIMD support).
+///
+/// The detection runs once per process: `pulp::Arch::new` queries a dozen CPU
+/// features, which costs more than a small view's whole kernel.
+#[inline(always)]
+fn dispatch(kernel: PinholeKernel<'_>) -> KernelTotals {
+    static ARCH: LazyLock<pulp::Arch> = LazyLock::new(pulp::Arch::new);
+    ARCH.dispatch(kernel)
 }
 
 /// $D^\top S D$ with $D = \mathrm{blockdiag}(R, R)$, block by block.
@@ -756,27 +682,34 @@ mod tests {
     }
 
     #[test]
-    fn scalar_kernel_matches_dispatched_kernel() {
+    fn every_instruction_set_gives_the_same_information() {
         let mut rng = StdRng::seed_from_u64(7);
         let camera = Camera::pinhole(intrinsics(), 0.2).unwrap();
-        for normals in [false, true] {
-            let (t_wc, t_wo, points) = scene(&mut rng, 37, normals);
+        // 37 and 5 points leave remainders for 4- and 8-lane registers; 3 has no full block.
+        for (m, normals) in [(37, false), (37, true), (5, true), (3, false)] {
+            let (t_wc, t_wo, points) = scene(&mut rng, m, normals);
             let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
             let pv = view.pinhole_view().unwrap();
-            let scalar = PinholeKernel {
+            let kernel = || PinholeKernel {
                 view: pv,
                 points: &points,
+            };
+            let mut results = vec![
+                pulp::Simd::vectorize(pulp::Scalar::new(), kernel()),
+                dispatch(kernel()),
+            ];
+            #[cfg(target_arch = "x86_64")]
+            if let Some(simd) = pulp::x86::V3::try_new() {
+                results.push(pulp::Simd::vectorize(simd, kernel()));
             }
-            .run::<Unfused>();
-            let fused = PinholeKernel {
-                view: pv,
-                points: &points,
-            }
-            .run::<Fused>();
-            assert_eq!(scalar.seen, fused.seen);
-            for (a, b) in scalar.s.iter().zip(fused.s.iter()) {
-                for (x, y) in a.iter().zip(b) {
-                    assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0));
+            let naive =
+                view_information_per_point(&view, &points, PixelNoise::try_new(1.0).unwrap());
+            for r in &results {
+                assert_eq!(r.seen as usize, naive.seen);
+                assert_eq!(r.behind as usize, naive.behind_near);
+                assert_eq!(r.outside as usize, naive.outside_image);
+                for (x, y) in r.upper.iter().zip(&results[0].upper) {
+                    assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{x} vs {y}");
                 }
             }
         }

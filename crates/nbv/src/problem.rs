@@ -349,7 +349,7 @@ impl ViewProblem {
     /// Per-view kernel: $J_v$, the seen count and, when nothing is seen, the
     /// visibility tally. Allocation-free: projection, visibility, Jacobian and
     /// accumulation are [`fisher::accumulate::view_information`], the one fused
-    /// kernel over the camera crate's model (runtime AVX2/FMA dispatch).
+    /// kernel over the camera crate's model (runtime AVX-512 or AVX2/FMA dispatch).
     pub(crate) fn accumulate(
         &self,
         index: usize,
