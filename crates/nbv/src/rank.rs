@@ -17,6 +17,9 @@
 //! then sorted, so a parallel run is bit-identical to a serial one.
 //! Derivation: `docs/derivations/view-selection.md`.
 
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use serde::Serialize;
 
 use crate::NbvError;
@@ -45,6 +48,141 @@ impl RankOptions {
     /// ```
     pub fn with_threads(threads: Option<usize>) -> Self {
         Self { threads }
+    }
+}
+
+/// Views a worker scores between two updates of the shared progress counter
+/// (one atomic add and one non-blocking lock attempt per chunk, never per
+/// view). 32 views of 1000 points are about 0.3 ms of work on one core, so a
+/// bar fed from this moves smoothly while the bookkeeping stays far below
+/// the cost of the views themselves.
+pub const PROGRESS_CHUNK_VIEWS: usize = 32;
+
+/// How far a ranking or selection has got: `done` of `total` views scored.
+///
+/// A progress callback (`&(dyn Fn(Progress) + Sync)`, see
+/// [`ViewProblem::rank_with_progress`]) is called from whichever thread
+/// finishes a chunk of [`PROGRESS_CHUNK_VIEWS`] views, never by two threads
+/// at once, with `done` strictly increasing from call to call; the last call
+/// has `done == total` (unless the run fails).
+///
+/// ```
+/// use nbv::rank::Progress;
+/// let p = Progress { done: 250, total: 1000 };
+/// approx::assert_relative_eq!(p.fraction(), 0.25);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Progress {
+    /// Views scored so far.
+    pub done: usize,
+    /// Views to score in all.
+    pub total: usize,
+}
+
+impl Progress {
+    /// `done / total` in `[0, 1]` (1 when `total` is 0).
+    ///
+    /// ```
+    /// use nbv::rank::Progress;
+    /// approx::assert_relative_eq!(Progress { done: 3, total: 4 }.fraction(), 0.75);
+    /// approx::assert_relative_eq!(Progress { done: 0, total: 0 }.fraction(), 1.0);
+    /// ```
+    pub fn fraction(&self) -> f64 {
+        if self.total == 0 {
+            1.0
+        } else {
+            self.done as f64 / self.total as f64
+        }
+    }
+}
+
+/// The shared side of progress reporting: a lock-free counter of finished
+/// views and the callback, guarded so that it sees strictly increasing
+/// counts and is never entered by two threads at once.
+pub(crate) struct ProgressCounter<'a> {
+    callback: &'a (dyn Fn(Progress) + Sync),
+    total: usize,
+    done: AtomicUsize,
+    /// The last `done` handed to the callback.
+    reported: Mutex<usize>,
+}
+
+impl<'a> ProgressCounter<'a> {
+    pub(crate) fn new(callback: &'a (dyn Fn(Progress) + Sync), total: usize) -> Self {
+        Self {
+            callback,
+            total,
+            done: AtomicUsize::new(0),
+            reported: Mutex::new(0),
+        }
+    }
+
+    /// A per-worker tally that adds to this counter once per chunk.
+    pub(crate) fn tally(&self) -> ProgressTally<'_, 'a> {
+        ProgressTally {
+            counter: self,
+            pending: 0,
+        }
+    }
+
+    /// Adds `views` finished views and reports, unless another thread is
+    /// reporting right now (its successor, or [`ProgressCounter::finish`],
+    /// will report this count).
+    fn add(&self, views: usize) {
+        self.done.fetch_add(views, Ordering::Relaxed);
+        if let Ok(mut reported) = self.reported.try_lock() {
+            self.report(&mut reported);
+        }
+    }
+
+    /// Reports the final count; call after every worker has finished.
+    pub(crate) fn finish(&self) {
+        let mut reported = match self.reported.lock() {
+            Ok(guard) => guard,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        self.report(&mut reported);
+    }
+
+    fn report(&self, reported: &mut usize) {
+        // Loads made under the lock see the counter's values in order, so
+        // the callback sees strictly increasing counts.
+        let done = self.done.load(Ordering::Relaxed).min(self.total);
+        if done > *reported {
+            *reported = done;
+            (self.callback)(Progress {
+                done,
+                total: self.total,
+            });
+        }
+    }
+}
+
+/// One worker's finished views not yet added to the shared counter; the
+/// remainder is added when the tally is dropped (end of a rayon split).
+pub(crate) struct ProgressTally<'c, 'a> {
+    counter: &'c ProgressCounter<'a>,
+    pending: usize,
+}
+
+impl ProgressTally<'_, '_> {
+    /// Counts one finished view.
+    #[inline]
+    pub(crate) fn tick(&mut self) {
+        self.pending += 1;
+        if self.pending == PROGRESS_CHUNK_VIEWS {
+            self.counter.add(self.pending);
+            self.pending = 0;
+        }
+    }
+}
+
+impl Drop for ProgressTally<'_, '_> {
+    fn drop(&mut self) {
+        // Never call back into user code while unwinding from a panic.
+        if self.pending > 0 && !std::thread::panicking() {
+            self.counter.add(self.pending);
+        }
     }
 }
 
@@ -176,12 +314,47 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn rank(&self, options: &RankOptions) -> Result<Ranking, NbvError> {
+        self.rank_reporting(options, None)
+    }
+
+    /// [`ViewProblem::rank`], calling `progress` as views are scored (see
+    /// [`Progress`] for the guarantees). The ranking is bit-identical to the
+    /// one without a callback.
+    ///
+    /// ```
+    /// use std::sync::Mutex;
+    /// use nbv::generate::{generate_scene, GenerateOptions};
+    /// use nbv::rank::{Progress, RankOptions};
+    /// let problem = generate_scene(&GenerateOptions { points: 20, views: 100, ..Default::default() })?.to_problem()?;
+    /// let seen = Mutex::new(Vec::new());
+    /// let record = |p: Progress| seen.lock().unwrap().push(p.done);
+    /// let ranking = problem.rank_with_progress(&RankOptions::with_threads(Some(1)), &record)?;
+    /// assert_eq!(ranking, problem.rank(&RankOptions::default())?);
+    /// // Serially: one call per 32 views, then the remainder.
+    /// assert_eq!(*seen.lock().unwrap(), [32, 64, 96, 100]);
+    /// approx::assert_relative_eq!(Progress { done: 96, total: 100 }.fraction(), 0.96);
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn rank_with_progress(
+        &self,
+        options: &RankOptions,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> Result<Ranking, NbvError> {
+        let counter = ProgressCounter::new(progress, self.candidates().len());
+        self.rank_reporting(options, Some(&counter))
+    }
+
+    fn rank_reporting(
+        &self,
+        options: &RankOptions,
+        progress: Option<&ProgressCounter<'_>>,
+    ) -> Result<Ranking, NbvError> {
         let ids = self.ids();
         let parallel = options.threads != Some(1);
         let prior = self.prior();
         let prior_std = prior.std();
         let views = with_threads(options.threads, || {
-            rank_evaluations(&ids, self.lambda(), parallel, |index| {
+            rank_evaluations(&ids, self.lambda(), parallel, progress, |index| {
                 let (j, seen, tally) = self.accumulate(index)?;
                 let cost = self.cost(index)?;
                 if seen == 0 {
@@ -230,25 +403,20 @@ pub(crate) struct ViewEvaluation {
 }
 
 /// Evaluates views `0..ids.len()` with `eval` (serially or on the current
-/// rayon pool), collects them in input order, then sorts them.
+/// rayon pool), collects them in input order, then sorts them. With
+/// `progress`, each worker counts its views and reports once per chunk;
+/// without it the loops are exactly the plain ones.
 pub(crate) fn rank_evaluations<F>(
     ids: &[String],
     lambda: f64,
     parallel: bool,
+    progress: Option<&ProgressCounter<'_>>,
     eval: F,
 ) -> Result<Vec<RankedView>, NbvError>
 where
     F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
 {
-    use rayon::prelude::*;
-    let evaluations: Vec<ViewEvaluation> = if parallel {
-        (0..ids.len())
-            .into_par_iter()
-            .map(&eval)
-            .collect::<Result<_, _>>()?
-    } else {
-        (0..ids.len()).map(&eval).collect::<Result<_, _>>()?
-    };
+    let evaluations = evaluate_all(ids.len(), parallel, progress, eval)?;
     let mut views: Vec<RankedView> = evaluations
         .into_iter()
         .zip(ids)
@@ -266,6 +434,60 @@ where
         .collect();
     sort_ranking(&mut views);
     Ok(views)
+}
+
+/// `eval(0..n)` collected in input order, serially or on the current rayon
+/// pool, with optional progress reporting: only views evaluated without an
+/// error count as done, and the final count is reported on success.
+pub(crate) fn evaluate_all<T, F>(
+    n: usize,
+    parallel: bool,
+    progress: Option<&ProgressCounter<'_>>,
+    eval: F,
+) -> Result<Vec<T>, NbvError>
+where
+    T: Send,
+    F: Fn(usize) -> Result<T, NbvError> + Sync,
+{
+    use rayon::prelude::*;
+    let values = match (parallel, progress) {
+        (true, None) => (0..n)
+            .into_par_iter()
+            .map(&eval)
+            .collect::<Result<_, _>>()?,
+        (false, None) => (0..n).map(&eval).collect::<Result<_, _>>()?,
+        (true, Some(counter)) => (0..n)
+            .into_par_iter()
+            .map_init(
+                || counter.tally(),
+                |tally, index| {
+                    let value = eval(index);
+                    if value.is_ok() {
+                        tally.tick();
+                    }
+                    value
+                },
+            )
+            .collect::<Result<_, _>>()?,
+        (false, Some(counter)) => {
+            let mut tally = counter.tally();
+            let values = (0..n)
+                .map(|index| {
+                    let value = eval(index);
+                    if value.is_ok() {
+                        tally.tick();
+                    }
+                    value
+                })
+                .collect::<Result<_, _>>()?;
+            drop(tally);
+            values
+        }
+    };
+    if let Some(counter) = progress {
+        counter.finish();
+    }
+    Ok(values)
 }
 
 /// Score descending (`total_cmp`), then id ascending.
@@ -296,7 +518,7 @@ mod tests {
             eval(2.0, 0.0),
             eval(5.0, 0.0),
         ];
-        let views = rank_evaluations(&ids, 0.5, false, |i| Ok(values[i])).unwrap();
+        let views = rank_evaluations(&ids, 0.5, false, None, |i| Ok(values[i])).unwrap();
         let order: Vec<&str> = views.iter().map(|v| v.id.as_str()).collect();
         // scores: d 1, b 2, a 2, c 5 → c, then the tie a < b, then d.
         assert_eq!(order, ["c", "a", "b", "d"]);
@@ -308,15 +530,15 @@ mod tests {
     fn parallel_equals_serial() {
         let ids: Vec<String> = (0..500).map(|i| format!("v{i:03}")).collect();
         let f = |i: usize| Ok(eval(((i * 7919) % 101) as f64 / 7.0, (i % 13) as f64 / 3.0));
-        let serial = rank_evaluations(&ids, 0.3, false, f).unwrap();
-        let parallel = rank_evaluations(&ids, 0.3, true, f).unwrap();
+        let serial = rank_evaluations(&ids, 0.3, false, None, f).unwrap();
+        let parallel = rank_evaluations(&ids, 0.3, true, None, f).unwrap();
         assert_eq!(serial, parallel);
     }
 
     #[test]
     fn errors_propagate() {
         let ids: Vec<String> = vec!["a".into(), "b".into()];
-        let r = rank_evaluations(&ids, 0.0, true, |i| {
+        let r = rank_evaluations(&ids, 0.0, true, None, |i| {
             if i == 1 {
                 Err(NbvError::EmptyObjectPoints)
             } else {

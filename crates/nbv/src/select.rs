@@ -39,6 +39,7 @@ use rayon::prelude::*;
 
 use crate::NbvError;
 use crate::problem::ViewProblem;
+use crate::rank::{Progress, ProgressCounter, evaluate_all};
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -485,6 +486,14 @@ impl ViewProblem {
         &self,
         threads: Option<usize>,
     ) -> Result<InformationProblem, NbvError> {
+        self.information_problem_reporting(threads, None)
+    }
+
+    fn information_problem_reporting(
+        &self,
+        threads: Option<usize>,
+        progress: Option<&ProgressCounter<'_>>,
+    ) -> Result<InformationProblem, NbvError> {
         let n = self.candidates().len();
         let term = |index: usize| -> Result<InformationTerm, NbvError> {
             let (information, _, _) = self.accumulate(index)?;
@@ -495,14 +504,9 @@ impl ViewProblem {
             })
         };
         let terms: Vec<InformationTerm> = if threads == Some(1) {
-            (0..n).map(term).collect::<Result<_, _>>()?
+            evaluate_all(n, false, progress, term)?
         } else {
-            with_threads(threads, || {
-                (0..n)
-                    .into_par_iter()
-                    .map(term)
-                    .collect::<Result<Vec<_>, _>>()
-            })??
+            with_threads(threads, || evaluate_all(n, true, progress, term))??
         };
         InformationProblem::new(*self.belief().covariance(), terms, self.lambda())
     }
@@ -536,6 +540,37 @@ impl ViewProblem {
     /// ```
     pub fn select(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
         self.information_problem(options.threads)?.select(options)
+    }
+
+    /// [`ViewProblem::select`], calling `progress` as the candidates' Fisher
+    /// information is accumulated (the views × points part of the work; the
+    /// greedy rounds that follow work on 6 × 6 matrices and are not counted).
+    /// Same guarantees as [`ViewProblem::rank_with_progress`]; the selection
+    /// is bit-identical to the one without a callback.
+    ///
+    /// ```
+    /// use std::sync::atomic::{AtomicUsize, Ordering};
+    /// use nbv::generate::{generate_scene, GenerateOptions};
+    /// use nbv::rank::Progress;
+    /// use nbv::select::SelectOptions;
+    /// let problem = generate_scene(&GenerateOptions { points: 20, views: 50, ..Default::default() })?.to_problem()?;
+    /// let last = AtomicUsize::new(0);
+    /// let options = SelectOptions::new(3).with_threads(Some(2));
+    /// let selection = problem.select_with_progress(&options, &|p: Progress| last.store(p.done, Ordering::Relaxed))?;
+    /// assert_eq!(last.load(Ordering::Relaxed), 50);
+    /// let plain = problem.select(&options)?;
+    /// assert_eq!(selection, plain);
+    /// approx::assert_relative_eq!(selection.total_gain_nats, plain.total_gain_nats);
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn select_with_progress(
+        &self,
+        options: &SelectOptions,
+        progress: &(dyn Fn(Progress) + Sync),
+    ) -> Result<Selection, NbvError> {
+        let counter = ProgressCounter::new(progress, self.candidates().len());
+        self.information_problem_reporting(options.threads, Some(&counter))?
+            .select(options)
     }
 }
 

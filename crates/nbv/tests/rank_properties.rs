@@ -9,12 +9,14 @@ use camera::{Camera, ObjectPoints, PinholeIntrinsics};
 use nalgebra::{Matrix2, Matrix6, Point3, Vector3};
 use nbv::NbvError;
 use nbv::problem::{Candidate, ViewProblem};
-use nbv::rank::RankOptions;
+use nbv::rank::{PROGRESS_CHUNK_VIEWS, Progress, RankOptions, Ranking};
 use nbv::select::{SelectOptions, SelectionAlgorithm};
 use pose_belief::{PoseGaussian, Se3, So3};
 use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 fn pinhole() -> Camera {
     Camera::pinhole(
@@ -143,33 +145,160 @@ fn parallel_equals_serial_bitwise() {
     }
 }
 
+/// Records progress reports, failing if the callback is ever entered by two
+/// threads at once.
+#[derive(Default)]
+struct Recorder {
+    reports: Mutex<Vec<Progress>>,
+    inside: AtomicBool,
+}
+
+impl Recorder {
+    fn record(&self, p: Progress) {
+        assert!(
+            !self.inside.swap(true, Ordering::SeqCst),
+            "callback re-entered"
+        );
+        self.reports.lock().unwrap().push(p);
+        self.inside.store(false, Ordering::SeqCst);
+    }
+
+    /// Checks the reports and returns them: strictly increasing `done`, the
+    /// same `total` throughout, the last one complete.
+    fn checked(self, total: usize) -> Vec<usize> {
+        let reports = self.reports.into_inner().unwrap();
+        assert!(!reports.is_empty());
+        assert!(reports.iter().all(|p| p.total == total), "{reports:?}");
+        let done: Vec<usize> = reports.iter().map(|p| p.done).collect();
+        assert!(done.windows(2).all(|w| w[0] < w[1]), "{done:?}");
+        assert_eq!(done.last(), Some(&total));
+        done
+    }
+}
+
+fn assert_rankings_bitwise_equal(a: &Ranking, b: &Ranking) {
+    assert_eq!(a, b);
+    for (x, y) in a.views.iter().zip(&b.views) {
+        assert_eq!(x.gain_nats.to_bits(), y.gain_nats.to_bits());
+        assert_eq!(x.score.to_bits(), y.score.to_bits());
+        for (s, t) in x.posterior_std.iter().zip(&y.posterior_std) {
+            assert_eq!(s.to_bits(), t.to_bits());
+        }
+    }
+}
+
+#[test]
+fn rank_progress_is_monotone_complete_and_changes_nothing() {
+    let views = 300;
+    let problem = common::sphere_scene(30, views, true)
+        .with_lambda(0.2)
+        .unwrap();
+    for threads in [Some(1), Some(2)] {
+        let options = RankOptions::with_threads(threads);
+        let plain = problem.rank(&options).unwrap();
+        let recorder = Recorder::default();
+        let hooked = problem
+            .rank_with_progress(&options, &|p| recorder.record(p))
+            .unwrap();
+        assert_rankings_bitwise_equal(&plain, &hooked);
+        let done = recorder.checked(views);
+        if threads == Some(1) {
+            // Serially: every full chunk, then the remainder.
+            let expected: Vec<usize> = (PROGRESS_CHUNK_VIEWS..views)
+                .step_by(PROGRESS_CHUNK_VIEWS)
+                .chain([views])
+                .collect();
+            assert_eq!(done, expected);
+        }
+    }
+}
+
+#[test]
+fn select_progress_is_monotone_complete_and_changes_nothing() {
+    let views = 200;
+    let problem = common::sphere_scene(30, views, true)
+        .with_lambda(0.1)
+        .unwrap();
+    for threads in [Some(1), Some(2)] {
+        for algorithm in [
+            SelectionAlgorithm::Greedy,
+            SelectionAlgorithm::LazyGreedy,
+            SelectionAlgorithm::DistortedGreedy,
+        ] {
+            let options = SelectOptions::new(4)
+                .with_algorithm(algorithm)
+                .with_threads(threads);
+            let plain = problem.select(&options).unwrap();
+            let recorder = Recorder::default();
+            let hooked = problem
+                .select_with_progress(&options, &|p| recorder.record(p))
+                .unwrap();
+            assert_eq!(plain, hooked, "{algorithm:?} {threads:?}");
+            assert_eq!(
+                plain.total_gain_nats.to_bits(),
+                hooked.total_gain_nats.to_bits()
+            );
+            assert_eq!(plain.picks.len(), 4);
+            recorder.checked(views);
+        }
+    }
+}
+
+#[test]
+fn progress_of_a_failing_run_stops_short() {
+    // A cost model that fails on the last view only: the error comes back,
+    // and the callback, which has seen the earlier chunks, never claims that
+    // every view was scored.
+    let base = common::sphere_scene(10, 100, true);
+    let last = *base
+        .candidates()
+        .last()
+        .unwrap()
+        .t_world_camera
+        .translation();
+    let problem = base.with_cost_model(move |t: &Se3, _: Option<&Se3>| {
+        if *t.translation() == last {
+            f64::NAN
+        } else {
+            0.0
+        }
+    });
+    for threads in [Some(1), Some(2)] {
+        let recorder = Recorder::default();
+        let result = problem
+            .rank_with_progress(&RankOptions::with_threads(threads), &|p| recorder.record(p));
+        assert!(matches!(result, Err(NbvError::NonFiniteCost { .. })));
+        let reports = recorder.reports.into_inner().unwrap();
+        assert!(reports.iter().all(|p| p.done < p.total), "{reports:?}");
+        if threads == Some(1) {
+            let done: Vec<usize> = reports.iter().map(|p| p.done).collect();
+            // Views 0..=98 scored, view 99 failed.
+            assert_eq!(done, [32, 64, 96, 99]);
+        }
+    }
+}
+
 #[test]
 fn shuffling_candidates_or_points_changes_only_the_order() {
-    let base = common::sphere_scene(80, 60, true)
-        .with_current_view(Some(Se3::identity()))
+    let mut scene = common::sphere_scene_file(80, 60, true);
+    scene.current_view = Some(Se3::identity());
+    scene.lambda = 0.3;
+    let reference = scene
+        .to_problem()
         .unwrap()
-        .with_lambda(0.3)
+        .rank(&RankOptions::default())
         .unwrap();
-    let reference = base.rank(&RankOptions::default()).unwrap();
     let mut rng = StdRng::seed_from_u64(5);
 
     // Candidates: per-view numbers are computed identically, so bitwise equal.
-    let mut candidates = base.candidates().to_vec();
-    candidates.shuffle(&mut rng);
-    let shuffled = ViewProblem::try_new(
-        candidates,
-        *base.camera(),
-        base.sigma_px(),
-        *base.belief(),
-        base.points().clone(),
-    )
-    .unwrap()
-    .with_current_view(base.current_view().copied())
-    .unwrap()
-    .with_lambda(base.lambda())
-    .unwrap();
-    let again = shuffled.rank(&RankOptions::default()).unwrap();
-    let strip = |r: &nbv::rank::Ranking| -> Vec<(String, u64, u64, usize)> {
+    let mut shuffled = scene.clone();
+    shuffled.candidates.shuffle(&mut rng);
+    let again = shuffled
+        .to_problem()
+        .unwrap()
+        .rank(&RankOptions::default())
+        .unwrap();
+    let strip = |r: &Ranking| -> Vec<(String, u64, u64, usize)> {
         r.views
             .iter()
             .map(|v| {
@@ -184,32 +313,22 @@ fn shuffling_candidates_or_points_changes_only_the_order() {
     };
     assert_eq!(strip(&reference), strip(&again));
 
-    // Points: sums change order, so equal to rounding.
-    let pts = base.points();
-    let normals = pts.normals().unwrap();
-    let mut order: Vec<usize> = (0..pts.len()).collect();
+    // Points (with their normals): sums change order, so equal to rounding.
+    let mut order: Vec<usize> = (0..scene.object.points_object.len()).collect();
     order.shuffle(&mut rng);
-    let pick = |col: &[f64]| order.iter().map(|&i| col[i]).collect::<Vec<f64>>();
-    let points = ObjectPoints::from_columns(
-        pick(pts.xs()),
-        pick(pts.ys()),
-        pick(pts.zs()),
-        Some([pick(normals.nx), pick(normals.ny), pick(normals.nz)]),
-    )
-    .unwrap();
-    let shuffled = ViewProblem::try_new(
-        base.candidates().to_vec(),
-        *base.camera(),
-        base.sigma_px(),
-        *base.belief(),
-        points,
-    )
-    .unwrap()
-    .with_current_view(base.current_view().copied())
-    .unwrap()
-    .with_lambda(base.lambda())
-    .unwrap();
-    let again = shuffled.rank(&RankOptions::default()).unwrap();
+    let mut shuffled = scene.clone();
+    let normals = scene.object.normals_object.as_ref().unwrap();
+    shuffled.object.points_object = order
+        .iter()
+        .map(|&i| scene.object.points_object[i])
+        .collect();
+    shuffled.object.normals_object = Some(order.iter().map(|&i| normals[i]).collect());
+    let again = shuffled
+        .to_problem()
+        .unwrap()
+        .rank(&RankOptions::default())
+        .unwrap();
+    assert!(order.iter().enumerate().any(|(i, &j)| i != j));
     for v in &again.views {
         let r = reference.views.iter().find(|r| r.id == v.id).unwrap();
         approx::assert_relative_eq!(

@@ -1,11 +1,11 @@
 //! `nbv rank`, `nbv select` and `nbv bench`: scene in, JSON or a table out.
 
 use std::io::IsTerminal;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nbv::problem::ViewProblem;
-use nbv::rank::{RankOptions, Ranking};
+use nbv::rank::{Progress, RankOptions, Ranking};
 use nbv::select::{SelectOptions, SelectionAlgorithm};
 use serde::Serialize;
 
@@ -15,22 +15,33 @@ use super::{BenchArgs, CliError, Format, Method, RankArgs, SelectArgs};
 /// Version of the JSON documents the CLI prints.
 const OUTPUT_VERSION: u32 = 1;
 
-/// Work (views × points) above which a spinner is worth showing.
+/// Work (views × points) above which a progress bar is worth showing.
 const PROGRESS_MIN_WORK: usize = 200_000;
 
-/// A spinner on stderr while `work` units run, hidden when stderr is not a
-/// terminal (pipes, CI, tests) or the job is small.
-fn spinner(message: &str, work: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() || work < PROGRESS_MIN_WORK {
-        return ProgressBar::hidden();
+/// How often the bar redraws at most, per second (indicatif's rate limit).
+const PROGRESS_REFRESH_HZ: u8 = 15;
+
+/// A bar of views done / total on stderr, or `None` when stderr is not a
+/// terminal (pipes, CI, tests) or the job is small; then the library runs its
+/// plain path without a progress callback.
+fn progress_bar(message: &str, views: usize, work: usize, terminal: bool) -> Option<ProgressBar> {
+    if !terminal || work < PROGRESS_MIN_WORK {
+        return None;
     }
-    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
-    if let Ok(style) = ProgressStyle::with_template("{spinner} {msg} [{elapsed}]") {
-        bar.set_style(style);
+    let target = ProgressDrawTarget::stderr_with_hz(PROGRESS_REFRESH_HZ);
+    let bar = ProgressBar::with_draw_target(Some(views as u64), target);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg} [{bar:40}] {pos}/{len} views [{elapsed_precise} < {eta}]",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
     }
     bar.set_message(message.to_owned());
-    bar.enable_steady_tick(Duration::from_millis(100));
-    bar
+    Some(bar)
+}
+
+/// Moves `bar` to the reported count (called per chunk from rayon workers).
+fn update(bar: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
+    move |p: Progress| bar.set_position(p.done as u64)
 }
 
 fn load_problem(path: &std::path::Path) -> Result<(String, ViewProblem), CliError> {
@@ -45,8 +56,16 @@ fn threads(t: Option<u16>) -> Option<usize> {
     t.map(usize::from)
 }
 
+fn views(problem: &ViewProblem) -> usize {
+    problem.candidates().len()
+}
+
 fn work(problem: &ViewProblem) -> usize {
-    problem.candidates().len() * problem.points().len()
+    views(problem).saturating_mul(problem.points().len())
+}
+
+fn stderr_is_terminal() -> bool {
+    std::io::stderr().is_terminal()
 }
 
 #[derive(Serialize)]
@@ -142,12 +161,21 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, lambda: f64) -> String {
 
 pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
     let (name, problem) = load_problem(&args.scene)?;
-    let bar = spinner("ranking", work(&problem));
-    let ranking = problem
-        .rank(&RankOptions::with_threads(threads(args.threads)))
-        .map_err(|e| CliError::new(name.clone(), e));
-    bar.finish_and_clear();
-    let ranking = ranking?;
+    let options = RankOptions::with_threads(threads(args.threads));
+    let ranking = match progress_bar(
+        "ranking",
+        views(&problem),
+        work(&problem),
+        stderr_is_terminal(),
+    ) {
+        Some(bar) => {
+            let ranking = problem.rank_with_progress(&options, &update(&bar));
+            bar.finish_and_clear();
+            ranking
+        }
+        None => problem.rank(&options),
+    }
+    .map_err(|e| CliError::new(name.clone(), e))?;
     let top = args.top.unwrap_or(usize::MAX);
     let text = match args.format {
         Format::Json => to_json(&ranking, top)?,
@@ -186,12 +214,20 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
     let options = SelectOptions::new(args.k as usize)
         .with_algorithm(algorithm)
         .with_threads(threads(args.threads));
-    let bar = spinner("selecting", work(&problem));
-    let selection = problem
-        .select(&options)
-        .map_err(|e| CliError::new(name.clone(), e));
-    bar.finish_and_clear();
-    let selection = selection?;
+    let selection = match progress_bar(
+        "selecting",
+        views(&problem),
+        work(&problem),
+        stderr_is_terminal(),
+    ) {
+        Some(bar) => {
+            let selection = problem.select_with_progress(&options, &update(&bar));
+            bar.finish_and_clear();
+            selection
+        }
+        None => problem.select(&options),
+    }
+    .map_err(|e| CliError::new(name.clone(), e))?;
     let doc = SelectionJson {
         version: OUTPUT_VERSION,
         method,
@@ -229,7 +265,7 @@ struct BenchJson {
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
     let (name, problem) = load_problem(&args.scene)?;
     let options = RankOptions::with_threads(threads(args.threads));
-    let bar = if std::io::stderr().is_terminal() {
+    let bar = if stderr_is_terminal() {
         ProgressBar::with_draw_target(Some(u64::from(args.repeat)), ProgressDrawTarget::stderr())
     } else {
         ProgressBar::hidden()
@@ -268,5 +304,33 @@ fn median(sorted: &[f64]) -> f64 {
         0 => 0.0,
         _ if n % 2 == 1 => sorted[n / 2],
         _ => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bar_only_on_a_terminal_and_for_long_runs() {
+        assert!(progress_bar("ranking", 10_000, 10_000_000, false).is_none());
+        assert!(progress_bar("ranking", 10, PROGRESS_MIN_WORK - 1, true).is_none());
+        let bar = progress_bar("ranking", 10_000, 10_000_000, true).unwrap();
+        assert_eq!(bar.length(), Some(10_000));
+        assert_eq!(bar.position(), 0);
+        let callback = update(&bar);
+        callback(Progress {
+            done: 4_096,
+            total: 10_000,
+        });
+        assert_eq!(bar.position(), 4_096);
+        bar.finish_and_clear();
+    }
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        approx::assert_relative_eq!(median(&[1.0, 2.0, 7.0]), 2.0);
+        approx::assert_relative_eq!(median(&[1.0, 2.0, 4.0, 7.0]), 3.0);
+        approx::assert_relative_eq!(median(&[]), 0.0);
     }
 }
