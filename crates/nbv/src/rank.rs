@@ -456,32 +456,28 @@ where
             .map(&eval)
             .collect::<Result<_, _>>()?,
         (false, None) => (0..n).map(&eval).collect::<Result<_, _>>()?,
-        (true, Some(counter)) => (0..n)
-            .into_par_iter()
-            .map_init(
-                || counter.tally(),
-                |tally, index| {
-                    let value = eval(index);
-                    if value.is_ok() {
-                        tally.tick();
-                    }
-                    value
-                },
-            )
-            .collect::<Result<_, _>>()?,
-        (false, Some(counter)) => {
-            let mut tally = counter.tally();
-            let values = (0..n)
-                .map(|index| {
-                    let value = eval(index);
-                    if value.is_ok() {
-                        tally.tick();
-                    }
-                    value
-                })
-                .collect::<Result<_, _>>()?;
-            drop(tally);
-            values
+        (parallel, Some(counter)) => {
+            // Only views evaluated without an error count as done.
+            let counted = |tally: &mut ProgressTally<'_, '_>, index: usize| {
+                let value = eval(index);
+                if value.is_ok() {
+                    tally.tick();
+                }
+                value
+            };
+            if parallel {
+                (0..n)
+                    .into_par_iter()
+                    .map_init(|| counter.tally(), counted)
+                    .collect::<Result<_, _>>()?
+            } else {
+                let mut tally = counter.tally();
+                let values = (0..n)
+                    .map(|index| counted(&mut tally, index))
+                    .collect::<Result<_, _>>()?;
+                drop(tally);
+                values
+            }
         }
     };
     if let Some(counter) = progress {

@@ -44,6 +44,24 @@ fn update(bar: &ProgressBar) -> impl Fn(Progress) + Sync + '_ {
     move |p: Progress| bar.set_position(p.done as u64)
 }
 
+/// Runs `plain`, or `hooked` with a callback that moves a bar when
+/// [`progress_bar`] decides one is worth drawing.
+fn with_progress<T>(
+    message: &str,
+    problem: &ViewProblem,
+    plain: impl FnOnce() -> T,
+    hooked: impl FnOnce(&(dyn Fn(Progress) + Sync)) -> T,
+) -> T {
+    match progress_bar(message, views(problem), work(problem), stderr_is_terminal()) {
+        Some(bar) => {
+            let out = hooked(&update(&bar));
+            bar.finish_and_clear();
+            out
+        }
+        None => plain(),
+    }
+}
+
 fn load_problem(path: &std::path::Path) -> Result<(String, ViewProblem), CliError> {
     let (name, scene) = read_scene(path)?;
     let problem = scene
@@ -162,19 +180,12 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, lambda: f64) -> String {
 pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
     let (name, problem) = load_problem(&args.scene)?;
     let options = RankOptions::with_threads(threads(args.threads));
-    let ranking = match progress_bar(
+    let ranking = with_progress(
         "ranking",
-        views(&problem),
-        work(&problem),
-        stderr_is_terminal(),
-    ) {
-        Some(bar) => {
-            let ranking = problem.rank_with_progress(&options, &update(&bar));
-            bar.finish_and_clear();
-            ranking
-        }
-        None => problem.rank(&options),
-    }
+        &problem,
+        || problem.rank(&options),
+        |progress| problem.rank_with_progress(&options, progress),
+    )
     .map_err(|e| CliError::new(name.clone(), e))?;
     let top = args.top.unwrap_or(usize::MAX);
     let text = match args.format {
@@ -214,19 +225,12 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
     let options = SelectOptions::new(args.k as usize)
         .with_algorithm(algorithm)
         .with_threads(threads(args.threads));
-    let selection = match progress_bar(
+    let selection = with_progress(
         "selecting",
-        views(&problem),
-        work(&problem),
-        stderr_is_terminal(),
-    ) {
-        Some(bar) => {
-            let selection = problem.select_with_progress(&options, &update(&bar));
-            bar.finish_and_clear();
-            selection
-        }
-        None => problem.select(&options),
-    }
+        &problem,
+        || problem.select(&options),
+        |progress| problem.select_with_progress(&options, progress),
+    )
     .map_err(|e| CliError::new(name.clone(), e))?;
     let doc = SelectionJson {
         version: OUTPUT_VERSION,
