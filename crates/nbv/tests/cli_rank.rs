@@ -200,3 +200,39 @@ fn bad_scene_fails_every_command_with_the_field() {
         );
     }
 }
+
+#[test]
+fn no_progress_bar_when_stderr_is_not_a_terminal() {
+    // 500 × 500 = 250 000 view·points: large enough for a bar on a terminal
+    // (the CLI's threshold is 200 000), but stderr is a pipe here.
+    let scene = std::env::temp_dir().join(format!("nbv-cli-progress-{}.json", std::process::id()));
+    let scene_arg = scene.to_str().expect("utf-8 path");
+    let out = run(&[
+        "generate", "--shape", "box", "--points", "500", "--views", "500", "--seed", "3", "-o",
+        scene_arg,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for args in [
+        vec!["rank", scene_arg, "--format", "json", "--threads", "2"],
+        vec!["select", scene_arg, "--k", "3", "--threads", "2"],
+    ] {
+        let out = run(&args);
+        assert!(out.status.success(), "{args:?}");
+        assert!(
+            out.stderr.is_empty(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let doc: Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
+        assert_eq!(doc["version"], 1);
+    }
+    let ranked: Value =
+        serde_json::from_slice(&run(&["rank", scene_arg, "--format", "json"]).stdout)
+            .expect("stdout is JSON");
+    assert_eq!(ranked["views"].as_array().map(Vec::len), Some(500));
+    std::fs::remove_file(&scene).expect("scratch file removed");
+}

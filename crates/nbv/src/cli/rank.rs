@@ -30,9 +30,9 @@ fn progress_bar(message: &str, views: usize, work: usize, terminal: bool) -> Opt
     }
     let target = ProgressDrawTarget::stderr_with_hz(PROGRESS_REFRESH_HZ);
     let bar = ProgressBar::with_draw_target(Some(views as u64), target);
-    if let Ok(style) = ProgressStyle::with_template(
-        "{msg} [{bar:40}] {pos}/{len} views [{elapsed_precise} < {eta}]",
-    ) {
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg} [{wide_bar}] {pos}/{len} views [{elapsed}, eta {eta}]")
+    {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_message(message.to_owned());
