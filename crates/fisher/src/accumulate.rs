@@ -522,15 +522,33 @@ fn pinhole_information(
 }
 
 /// Runs the kernel with the widest instruction set this CPU has (runtime detection
-/// through `pulp`; portable scalar code where there is no SIMD support).
+/// through `pulp`; portable scalar code where there is no SIMD support), except that
+/// views of fewer than [`WIDE_MIN_POINTS`] points use AVX2 where the CPU has AVX-512.
 ///
 /// The detection runs once per process: `pulp::Arch::new` queries a dozen CPU
 /// features, which costs more than a small view's whole kernel.
 #[inline(always)]
 fn dispatch(kernel: PinholeKernel<'_>) -> KernelTotals {
     static ARCH: LazyLock<pulp::Arch> = LazyLock::new(pulp::Arch::new);
+    #[cfg(target_arch = "x86_64")]
+    {
+        static V3: LazyLock<Option<pulp::x86::V3>> = LazyLock::new(pulp::x86::V3::try_new);
+        if kernel.points.len() < WIDE_MIN_POINTS
+            && let Some(simd) = *V3
+        {
+            return pulp::Simd::vectorize(simd, kernel);
+        }
+    }
     ARCH.dispatch(kernel)
 }
+
+/// Below this many points per view the 4-lane AVX2 kernel beats the 8-lane AVX-512
+/// one. Measured on this project's 2-core Xeon (CPU time per view, `M` points):
+/// AVX-512 about 600 ns + 3.0 ns·M, AVX2 about 140 ns + 4.1 ns·M, crossing near
+/// M = 420. Where the AVX-512 fixed cost comes from is not known (it is not the
+/// dispatch, which costs ~20 ns, nor the zeroing of the staging buffer). Both paths
+/// give the same information to rounding.
+const WIDE_MIN_POINTS: usize = 400;
 
 /// $D^\top S D$ with $D = \mathrm{blockdiag}(R, R)$, block by block.
 fn rotate_congruence(s: &Matrix6<f64>, r_rows: &[[f64; 3]; 3]) -> Matrix6<f64> {
@@ -685,8 +703,9 @@ mod tests {
     fn every_instruction_set_gives_the_same_information() {
         let mut rng = StdRng::seed_from_u64(7);
         let camera = Camera::pinhole(intrinsics(), 0.2).unwrap();
-        // 37 and 5 points leave remainders for 4- and 8-lane registers; 3 has no full block.
-        for (m, normals) in [(37, false), (37, true), (5, true), (3, false)] {
+        // 37, 5 and 403 points leave remainders for 4- and 8-lane registers; 3 has no
+        // full block; 403 is past WIDE_MIN_POINTS, so `dispatch` takes the widest set.
+        for (m, normals) in [(37, false), (37, true), (5, true), (3, false), (403, true)] {
             let (t_wc, t_wo, points) = scene(&mut rng, m, normals);
             let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
             let pv = view.pinhole_view().unwrap();
@@ -699,8 +718,13 @@ mod tests {
                 dispatch(kernel()),
             ];
             #[cfg(target_arch = "x86_64")]
-            if let Some(simd) = pulp::x86::V3::try_new() {
-                results.push(pulp::Simd::vectorize(simd, kernel()));
+            {
+                if let Some(simd) = pulp::x86::V3::try_new() {
+                    results.push(pulp::Simd::vectorize(simd, kernel()));
+                }
+                if let Some(simd) = pulp::x86::V4::try_new() {
+                    results.push(pulp::Simd::vectorize(simd, kernel()));
+                }
             }
             let naive =
                 view_information_per_point(&view, &points, PixelNoise::try_new(1.0).unwrap());
