@@ -299,8 +299,10 @@ impl InformationProblem {
 
     /// Marginal gains of every view w.r.t. `belief`, 0 for views already in
     /// the set. Collected in input order, so parallel == serial bitwise, and
-    /// a failure reports the first failing view in input order (rayon's own
-    /// `collect` into a `Result` would return an arbitrary one).
+    /// a failure reports the first failing view in input order, as a serial
+    /// run does: rayon's `collect` into a `Result` returns an arbitrary
+    /// failure, so on failure the views are re-evaluated serially (the
+    /// success path pays nothing for this).
     fn marginal_gains(
         &self,
         belief: &PreparedCovariance,
@@ -314,12 +316,14 @@ impl InformationProblem {
                 self.gain_of(belief, v)
             }
         };
-        let gains: Vec<Result<f64, NbvError>> = if parallel {
-            (0..self.len()).into_par_iter().map(eval).collect()
-        } else {
-            (0..self.len()).map(eval).collect()
-        };
-        gains.into_iter().collect()
+        if parallel {
+            let gains: Result<Vec<f64>, NbvError> =
+                (0..self.len()).into_par_iter().map(eval).collect();
+            if gains.is_ok() {
+                return gains;
+            }
+        }
+        (0..self.len()).map(eval).collect()
     }
 
     /// Marginal gain of candidate `v` w.r.t. `belief`; the error names it.

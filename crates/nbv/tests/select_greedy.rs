@@ -286,12 +286,15 @@ fn overflowing_gain_is_an_error_naming_the_candidate() {
         information: Matrix6::identity() * scale,
         cost: 0.0,
     };
-    // "fine": S^T J S = 1e200 I, finite, gain 3 ln(1 + 1e200). "boom": overflows.
-    let terms = vec![
+    // "fine": S^T J S = 1e200 I, finite, gain 3 ln(1 + 1e200). "boom" and "boom-too" overflow;
+    // the first in input order is the one reported, whatever the thread count.
+    let mut terms = vec![
         term("fine", 1.0),
         term("boom", HUGE),
         term("also-fine", 2.0),
     ];
+    terms.extend((0..64).map(|i| term(&format!("filler-{i:02}"), 0.5)));
+    terms.push(term("boom-too", HUGE));
     let problem = InformationProblem::new(Matrix6::identity() * HUGE, terms, 0.0).unwrap();
     approx::assert_relative_eq!(
         problem.set_gain_nats(&[0]).unwrap(),
@@ -313,7 +316,7 @@ fn overflowing_gain_is_an_error_naming_the_candidate() {
         SelectionAlgorithm::LazyGreedy,
         SelectionAlgorithm::DistortedGreedy,
     ] {
-        for threads in [Some(1), Some(2)] {
+        for threads in [Some(1), Some(2), Some(4)] {
             let options = SelectOptions::new(2)
                 .with_algorithm(algorithm)
                 .with_threads(threads);
