@@ -206,8 +206,8 @@ pub enum NbvError {
         /// Index of the measurement.
         measurement: usize,
     },
-    /// A measured point cannot be projected at a Gauss–Newton iterate (behind the near plane
-    /// or outside the lens domain).
+    /// A measured point cannot be projected at the pose where a cost is evaluated (behind the
+    /// near plane or outside the lens domain).
     #[error(
         "measurement {measurement} (point {point_index}) cannot be projected at the current pose estimate (behind the near plane or outside the lens domain)"
     )]
@@ -216,6 +216,23 @@ pub enum NbvError {
         measurement: usize,
         /// The point index.
         point_index: usize,
+    },
+    /// None of the measured points can be projected at the prior mean, so the update has
+    /// nothing to start from.
+    #[error(
+        "none of the {measurements} measured points can be projected at the prior mean (all behind the near plane or outside the lens domain)"
+    )]
+    NoProjectableMeasurements {
+        /// Measurements given.
+        measurements: usize,
+    },
+    /// A probability or confidence level is not strictly between 0 and 1.
+    #[error("`{field}` must lie strictly between 0 and 1, got {value}")]
+    InvalidProbability {
+        /// Which field.
+        field: &'static str,
+        /// The value given.
+        value: f64,
     },
     /// The points seen do not determine the pose (singular information without a prior).
     #[error(

@@ -117,18 +117,67 @@ pub struct UpdateReport {
     pub iterations: usize,
     /// Whether the step fell below the tolerance before the iteration cap.
     pub converged: bool,
-    /// Measurements used.
+    /// Measurements used at the solution (those whose point projects there).
     pub measurements_used: usize,
-    /// Root mean square pixel residual at the solution (per axis, pixels).
+    /// Measurements left out at the prior mean, the first iterate, because their point could
+    /// not be projected there (behind the near plane or outside the lens domain).
+    pub points_dropped_initial: usize,
+    /// Measurements left out at the solution for the same reason (not in the posterior).
+    pub points_dropped: usize,
+    /// Root mean square pixel residual at the solution over the measurements used (per axis,
+    /// pixels).
     pub rms_residual_px: f64,
 }
 
-/// Weighted normal equations and cost at one iterate.
+/// Weighted normal equations and cost at one iterate, over the measurements whose points can
+/// be projected there.
 struct Linearised {
     a: Matrix6<f64>,
     g: Vector6<f64>,
     cost: f64,
     sum_sq_px: f64,
+    /// Measurements used (projectable at this iterate).
+    used: usize,
+    /// Measurements dropped because their point cannot be projected at this iterate.
+    dropped: usize,
+    /// The first dropped measurement, as (measurement index, point index).
+    first_dropped: Option<(usize, usize)>,
+}
+
+impl Linearised {
+    /// Whether `self` (a trial iterate) is no worse than `current`: fewer dropped points wins
+    /// outright (bringing a point back in front of the camera is progress even though its
+    /// residual adds to the cost); with as many dropped, the cost must not rise.
+    fn no_worse_than(&self, current: &Self) -> bool {
+        match self.dropped.cmp(&current.dropped) {
+            std::cmp::Ordering::Less => true,
+            std::cmp::Ordering::Greater => false,
+            std::cmp::Ordering::Equal => {
+                self.cost <= current.cost * (1.0 + COST_INCREASE_REL_TOL) + COST_INCREASE_ABS_TOL
+            }
+        }
+    }
+}
+
+/// Relative slack when comparing costs of two iterates (rounding in a sum of squares).
+const COST_INCREASE_REL_TOL: f64 = 1e-12;
+/// Absolute slack when comparing costs (so that a zero cost compares as not increased).
+const COST_INCREASE_ABS_TOL: f64 = 1e-300;
+
+/// The IRLS weight of one point under Huber's loss on its residual norm: $w = 1$ for
+/// $\Vert r \Vert \le \kappa$ and $w = \kappa / \Vert r \Vert$ beyond, with $\kappa$ =
+/// `huber_px` (`None`: plain least squares, $w = 1$). The belief update uses these weights
+/// both for the Gauss–Newton steps and in the reported information; see the derivation,
+/// section 2.1 of `docs/derivations/estimation-and-stopping.md`.
+///
+/// ```
+/// use nbv::estimate::huber_weight;
+/// approx::assert_relative_eq!(huber_weight(2.0, Some(3.0)), 1.0);
+/// approx::assert_relative_eq!(huber_weight(12.0, Some(3.0)), 0.25);
+/// approx::assert_relative_eq!(huber_weight(12.0, None), 1.0);
+/// ```
+pub fn huber_weight(residual_px: f64, huber_px: Option<f64>) -> f64 {
+    huber(residual_px, huber_px).0
 }
 
 /// Huber weight and loss for residual norm `s` (pixels), threshold `k`: returns (w, ρ(s²)).
@@ -161,7 +210,8 @@ fn check_measurements(
     Ok(())
 }
 
-/// Builds $A$, $g$ and the cost at `t_world_object` (see the derivation, section 2).
+/// Builds $A$, $g$ and the cost at `t_world_object` (see the derivation, section 2), leaving
+/// out (and counting) measurements whose point cannot be projected at this iterate.
 #[allow(clippy::too_many_arguments)]
 fn linearise(
     prior: &PoseGaussian,
@@ -188,6 +238,9 @@ fn linearise(
             }
         })?;
     let mut sum_sq_px = 0.0;
+    let mut used = 0;
+    let mut dropped = 0;
+    let mut first_dropped = None;
     for (i, m) in measurements.iter().enumerate() {
         let p = points
             .point(m.point_index)
@@ -196,10 +249,12 @@ fn linearise(
                 point_index: m.point_index,
                 points: points.len(),
             })?;
-        let jac = view.jacobians(&p).ok_or(NbvError::PointNotProjectable {
-            measurement: i,
-            point_index: m.point_index,
-        })?;
+        let Some(jac) = view.jacobians(&p) else {
+            dropped += 1;
+            first_dropped.get_or_insert((i, m.point_index));
+            continue;
+        };
+        used += 1;
         let r = jac.uv - m.uv;
         let s = r.norm();
         let (w, rho) = huber(s, settings.huber_px);
@@ -215,6 +270,9 @@ fn linearise(
         g,
         cost,
         sum_sq_px,
+        used,
+        dropped,
+        first_dropped,
     })
 }
 
@@ -222,6 +280,9 @@ fn linearise(
 /// `t_world_object`:
 /// $\tfrac12 e^\top \Sigma_0^{-1} e + \tfrac12 \sum_i \rho(\Vert r_i \Vert) / \sigma^2$ with
 /// $e = \mathrm{Log}(\bar T_0^{-1} T)$ and $\rho$ the square or Huber's loss.
+///
+/// Fails with [`NbvError::PointNotProjectable`] when a measured point cannot be projected at
+/// `t_world_object` (the cost is not defined there).
 ///
 /// ```
 /// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
@@ -249,7 +310,7 @@ pub fn map_cost(
 ) -> Result<f64, NbvError> {
     settings.validate()?;
     check_measurements(points, measurements)?;
-    Ok(linearise(
+    let lin = linearise(
         prior,
         &prior.information(),
         camera,
@@ -258,8 +319,14 @@ pub fn map_cost(
         measurements,
         settings,
         t_world_object,
-    )?
-    .cost)
+    )?;
+    match lin.first_dropped {
+        Some((measurement, point_index)) => Err(NbvError::PointNotProjectable {
+            measurement,
+            point_index,
+        }),
+        None => Ok(lin.cost),
+    }
 }
 
 /// Updates a pose belief with measured pixels from one view (iterated EKF / Gauss–Newton).
@@ -271,8 +338,20 @@ pub fn map_cost(
 /// the identity shortcut). The posterior covariance is $A^{-1}$ at the solution, in the
 /// tangent at the new mean. Steps that raise the cost are halved.
 ///
+/// A measurement whose point cannot be projected at an iterate (behind the near plane or
+/// outside the lens domain, which a poor prior mean can cause) is left out of that iterate
+/// and counted ([`UpdateReport::points_dropped_initial`], [`UpdateReport::points_dropped`]);
+/// it rejoins as soon as an iterate projects it. A trial step is accepted when it drops fewer
+/// points than the current iterate, or as many and does not raise the cost.
+///
+/// With Huber's loss the reported information uses the final IRLS weights
+/// ([`huber_weight`]): exactly the least-squares covariance when no residual exceeds the
+/// threshold, and otherwise an approximation whose bias is stated in the derivation,
+/// section 2.1.
+///
 /// Errors: no measurements ([`NbvError::NothingSeen`]), a bad point index, a non-finite pixel,
-/// a point that cannot be projected at an iterate, a Hessian that is not positive definite.
+/// no measured point projectable at the prior mean ([`NbvError::NoProjectableMeasurements`]),
+/// a Hessian that is not positive definite (degenerate view and prior).
 /// See `docs/derivations/estimation-and-stopping.md`.
 ///
 /// ```
@@ -326,6 +405,12 @@ pub fn update_belief(
     };
     let mut t = *prior.mean();
     let mut cur = lin(&t)?;
+    if cur.used == 0 {
+        return Err(NbvError::NoProjectableMeasurements {
+            measurements: measurements.len(),
+        });
+    }
+    let points_dropped_initial = cur.dropped;
     let mut iterations = 0;
     let mut converged = false;
     while iterations < settings.max_iterations {
@@ -346,7 +431,7 @@ pub fn update_belief(
         for _ in 0..=MAX_STEP_HALVINGS {
             let cand = t.compose(&Se3::exp(&step));
             match lin(&cand) {
-                Ok(next) if next.cost <= cur.cost * (1.0 + 1e-12) + 1e-300 => {
+                Ok(next) if next.no_worse_than(&cur) => {
                     accepted = Some((cand, next));
                     break;
                 }
@@ -380,8 +465,10 @@ pub fn update_belief(
         posterior,
         iterations,
         converged,
-        measurements_used: measurements.len(),
-        rms_residual_px: (cur.sum_sq_px / (2.0 * measurements.len() as f64)).sqrt(),
+        measurements_used: cur.used,
+        points_dropped_initial,
+        points_dropped: cur.dropped,
+        rms_residual_px: (cur.sum_sq_px / (2.0 * cur.used as f64)).sqrt(),
     })
 }
 

@@ -349,3 +349,319 @@ fn posterior_covariance_is_in_the_tangent_at_the_new_mean() {
         "test needs a large prior offset"
     );
 }
+
+/// A frontal camera at the world origin and a planar target 1 m ahead with one extra point
+/// 0.9 m in front of the target (0.1 m from the camera at the truth).
+fn near_point_scene() -> (
+    camera::Camera,
+    camera::ObjectPoints,
+    Se3,
+    Vec<PixelMeasurement>,
+) {
+    let camera = camera::Camera::pinhole(
+        camera::PinholeIntrinsics::try_new(600.0, 600.0, 320.0, 240.0, 640, 480)
+            .unwrap_or_else(|e| panic!("{e}")),
+        0.05,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let pts: Vec<Point3<f64>> = [
+        (-0.1, -0.1, 0.0),
+        (0.1, -0.1, 0.0),
+        (0.1, 0.1, 0.02),
+        (-0.1, 0.1, 0.0),
+        (0.0, 0.05, 0.05),
+        (0.01, 0.0, -0.9),
+    ]
+    .iter()
+    .map(|&(x, y, z)| Point3::new(x, y, z))
+    .collect();
+    let points = camera::ObjectPoints::try_new(&pts, None).unwrap_or_else(|e| panic!("{e}"));
+    let truth = Se3::from_translation(Vector3::new(0.0, 0.0, 1.0));
+    let view = camera::ViewProjector::try_new(&camera, &Se3::identity(), &truth)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let z = pts
+        .iter()
+        .enumerate()
+        .map(|(i, p)| PixelMeasurement {
+            point_index: i,
+            uv: view
+                .project(p, None)
+                .uv
+                .unwrap_or_else(|| panic!("point {i} not seen at the truth")),
+        })
+        .collect();
+    (camera, points, truth, z)
+}
+
+#[test]
+fn a_point_behind_the_near_plane_at_the_prior_mean_is_dropped_then_rejoins() {
+    let (camera, points, truth, z) = near_point_scene();
+    // Prior mean 10 cm short: the extra point sits at depth 0.0 m, behind the 0.05 m near
+    // plane, so the first iterate cannot project it.
+    let mean = Se3::from_translation(Vector3::new(0.0, 0.0, 0.9));
+    let prior = PoseGaussian::try_new(
+        mean,
+        Matrix6::from_diagonal(&Vector6::new(0.01, 0.01, 0.01, 0.04, 0.04, 0.04)),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let p_far = points.point(5).unwrap_or_else(|| panic!("no point 5"));
+    assert!(mean.transform_point(&p_far).z < 0.05);
+    let settings = UpdateSettings::new(0.5);
+    let out = update_belief(&prior, &camera, &Se3::identity(), &points, &z, &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(out.points_dropped_initial, 1);
+    assert_eq!(out.points_dropped, 0);
+    assert_eq!(out.measurements_used, 6);
+    assert!(out.converged);
+    // Noise-free pixels and a prior of σ = 0.1 m: the MAP is within 0.1 mm of the truth.
+    let err = truth.inverse().compose(out.posterior.mean()).log();
+    assert!(err.norm() < 1e-4, "error {err}");
+    // The solution is a stationary point of the full objective (all six points): central
+    // differences of the cost along each tangent axis vanish relative to the curvature.
+    let info = out.posterior.information();
+    for i in 0..6 {
+        let mut d = Vector6::zeros();
+        d[i] = FD_STEP;
+        let c = |sign: f64| {
+            map_cost(
+                &prior,
+                &camera,
+                &Se3::identity(),
+                &points,
+                &z,
+                &settings,
+                &out.posterior.mean().compose(&Se3::exp(&(d * sign))),
+            )
+            .unwrap_or_else(|e| panic!("{e}"))
+        };
+        let grad = (c(1.0) - c(-1.0)) / (2.0 * FD_STEP);
+        assert!(
+            grad.abs() < 1e-4 * info[(i, i)].sqrt(),
+            "grad[{i}] = {grad}"
+        );
+    }
+    // The cost itself is undefined where a point cannot be projected, and says which.
+    let r = map_cost(
+        &prior,
+        &camera,
+        &Se3::identity(),
+        &points,
+        &z,
+        &settings,
+        &mean,
+    );
+    assert!(
+        matches!(
+            r,
+            Err(NbvError::PointNotProjectable {
+                measurement: 5,
+                point_index: 5
+            })
+        ),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn a_point_that_never_projects_is_left_out_of_the_posterior() {
+    let (camera, points, _truth, mut z) = near_point_scene();
+    // Claim the extra point was seen, but put the object where it stays behind the camera:
+    // 0.85 m ahead with a tight prior, so every iterate has the point at depth < 0.
+    let mean = Se3::from_translation(Vector3::new(0.0, 0.0, 0.85));
+    let prior =
+        PoseGaussian::try_new(mean, Matrix6::identity() * 1e-6).unwrap_or_else(|e| panic!("{e}"));
+    z[5].uv = Vector2::new(321.0, 239.0);
+    let settings = UpdateSettings::new(0.5);
+    let with = update_belief(&prior, &camera, &Se3::identity(), &points, &z, &settings)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let without = update_belief(
+        &prior,
+        &camera,
+        &Se3::identity(),
+        &points,
+        &z[..5],
+        &settings,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(with.points_dropped_initial, 1);
+    assert_eq!(with.points_dropped, 1);
+    assert_eq!(with.measurements_used, 5);
+    assert_eq!(without.points_dropped, 0);
+    // Same objective at every iterate, so bit-identical results.
+    assert_eq!(with.posterior, without.posterior);
+    assert_eq!(with.rms_residual_px, without.rms_residual_px);
+}
+
+#[test]
+fn no_projectable_point_at_the_prior_mean_is_an_error() {
+    let (camera, points, _truth, z) = near_point_scene();
+    // The object 2 m behind the camera: nothing projects.
+    let prior = PoseGaussian::try_new(
+        Se3::from_translation(Vector3::new(0.0, 0.0, -2.0)),
+        Matrix6::identity() * 1e-4,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let r = update_belief(
+        &prior,
+        &camera,
+        &Se3::identity(),
+        &points,
+        &z,
+        &UpdateSettings::new(1.0),
+    );
+    assert!(
+        matches!(
+            r,
+            Err(NbvError::NoProjectableMeasurements { measurements: 6 })
+        ),
+        "{r:?}"
+    );
+    let msg = r.map(|_| ()).unwrap_err().to_string();
+    assert!(msg.contains("none of the 6 measured points"), "{msg}");
+}
+
+#[test]
+fn huber_below_its_threshold_is_least_squares_exactly() {
+    let s = scene();
+    let t_wc = view(&s, "near-high-1");
+    let truth = Se3::exp(&Vector6::new(0.01, 0.005, 0.0, 0.0, 0.03, 0.0));
+    let mut rng = StdRng::seed_from_u64(16);
+    let z = simulate_pixels(&s.camera, &t_wc, &truth, &s.points, s.sigma_px, &mut rng)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let ls = update_belief(
+        &s.prior,
+        &s.camera,
+        &t_wc,
+        &s.points,
+        &z,
+        &UpdateSettings::new(s.sigma_px),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    // A threshold above every residual at every iterate: every weight is 1 and the loss is
+    // the square, so the whole computation, covariance included, is the same bit for bit.
+    let hub = update_belief(
+        &s.prior,
+        &s.camera,
+        &t_wc,
+        &s.points,
+        &z,
+        &UpdateSettings::new(s.sigma_px).with_huber_px(1e6),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(ls.posterior, hub.posterior);
+    assert_eq!(ls.iterations, hub.iterations);
+}
+
+#[test]
+fn huber_information_weights_an_outlier_by_threshold_over_residual() {
+    let s = scene();
+    let t_wc = view(&s, "near-high-1");
+    let truth = Se3::exp(&Vector6::new(0.01, 0.005, 0.0, 0.0, 0.03, 0.0));
+    let mut rng = StdRng::seed_from_u64(6);
+    let mut z = simulate_pixels(&s.camera, &t_wc, &truth, &s.points, s.sigma_px, &mut rng)
+        .unwrap_or_else(|e| panic!("{e}"));
+    z[0].uv += Vector2::new(60.0, -45.0);
+    let kappa_px = 3.0;
+    let out = update_belief(
+        &s.prior,
+        &s.camera,
+        &t_wc,
+        &s.points,
+        &z,
+        &UpdateSettings::new(s.sigma_px).with_huber_px(kappa_px),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    // Rebuild A at the solution from its definition (derivation, section 2):
+    // J_r⁻ᵀ Σ₀⁻¹ J_r⁻¹ + Σ_i w_i H_iᵀ H_i / σ², with w_i = min(1, κ / |r_i|).
+    let mean = *out.posterior.mean();
+    let e = s.prior.tangent_of(&mean);
+    let jinv = Se3::right_jacobian_inverse(&e);
+    let prior_term = jinv.transpose() * s.prior.information() * jinv;
+    let proj =
+        camera::ViewProjector::try_new(&s.camera, &t_wc, &mean).unwrap_or_else(|e| panic!("{e}"));
+    let inv_var = 1.0 / (s.sigma_px * s.sigma_px);
+    let mut a = prior_term;
+    let mut a_unit_weights = prior_term;
+    let mut outlier_weight = f64::NAN;
+    for (i, m) in z.iter().enumerate() {
+        let p = s
+            .points
+            .point(m.point_index)
+            .unwrap_or_else(|| panic!("point"));
+        let jac = proj.jacobians(&p).unwrap_or_else(|| panic!("point {i}"));
+        let r_px = (jac.uv - m.uv).norm();
+        let w = if r_px > kappa_px {
+            kappa_px / r_px
+        } else {
+            1.0
+        };
+        assert_eq!(w, nbv::estimate::huber_weight(r_px, Some(kappa_px)));
+        if i == 0 {
+            // The outlier stays far beyond the threshold at the solution.
+            assert!(r_px > 10.0 * kappa_px, "outlier residual {r_px}");
+            outlier_weight = w;
+        } else {
+            assert!(r_px < kappa_px, "inlier {i} residual {r_px}");
+        }
+        let hth = jac.d_uv_d_xi_object.transpose() * jac.d_uv_d_xi_object * inv_var;
+        a += hth * w;
+        a_unit_weights += hth;
+    }
+    assert!(outlier_weight < 0.1);
+    let reported = out.posterior.information();
+    let scale = reported.amax();
+    assert_relative_eq!(
+        reported.as_slice(),
+        a.as_slice(),
+        epsilon = 1e-9 * scale,
+        max_relative = 1e-8
+    );
+    // Counting the outlier at full weight would be visibly different.
+    assert!((a_unit_weights - reported).amax() > 1e-3 * scale);
+}
+
+#[test]
+fn huber_with_a_small_threshold_on_gaussian_pixels_errs_on_the_conservative_side() {
+    // With κ = σ about 60 % of genuine Gaussian residual norms exceed κ and are weighted
+    // κ/|r| in the information, while the estimate itself is nearly as good as least
+    // squares: the reported covariance is larger than least squares' and the NEES lower
+    // (the conservative side; derivation, section 2.1). Paired over the same seeded trials
+    // (measured: mean NEES 6.44 least squares, 5.99 Huber, paired standard error 0.074).
+    let s = scene();
+    let t_wc = view(&s, "far-high-3");
+    let weak = PoseGaussian::try_new(*s.prior.mean(), s.prior.covariance() * 4.0)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let n = 300;
+    let mut rng = StdRng::seed_from_u64(3);
+    let (mut sum_ls, mut diffs) = (0.0, Vec::with_capacity(n));
+    for _ in 0..n {
+        let truth = draw_truth(&weak, &mut rng);
+        let z = simulate_pixels(&s.camera, &t_wc, &truth, &s.points, s.sigma_px, &mut rng)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let nees = |settings: UpdateSettings| {
+            update_belief(&weak, &s.camera, &t_wc, &s.points, &z, &settings)
+                .unwrap_or_else(|e| panic!("{e}"))
+                .posterior
+                .mahalanobis_squared(&truth)
+        };
+        let ls = nees(UpdateSettings::new(s.sigma_px));
+        let hub = nees(UpdateSettings::new(s.sigma_px).with_huber_px(s.sigma_px));
+        sum_ls += ls;
+        diffs.push(hub - ls);
+    }
+    let nf = n as f64;
+    let mean_diff = diffs.iter().sum::<f64>() / nf;
+    let sd_diff = (diffs.iter().map(|d| (d - mean_diff).powi(2)).sum::<f64>() / (nf - 1.0)).sqrt();
+    // Least squares is consistent (99.9 % two-sided band) ...
+    let (lo, hi) = (
+        chi_square_quantile(0.0005, 6 * n),
+        chi_square_quantile(0.9995, 6 * n),
+    );
+    assert!(lo <= sum_ls && sum_ls <= hi, "least squares ΣNEES {sum_ls}");
+    // ... and the small-threshold Huber NEES is lower, by more than 5 standard errors of
+    // the paired difference.
+    assert!(
+        mean_diff < -5.0 * sd_diff / nf.sqrt(),
+        "mean NEES difference {mean_diff} (sd {sd_diff})"
+    );
+}
