@@ -8,6 +8,12 @@
 //! [`StoppingRule`] whether to commit. The returned [`LoopLog`]
 //! has one [`StepLog`] per view.
 //!
+//! A view's cost is its own fixed [`CandidateView::cost`] plus, when the loop has a motion
+//! cost model ([`ActiveLoop::motion_cost`], any [`CostModel`]: the weighted
+//! translation + rotation cost or a closure), the cost of moving there from where the camera
+//! is now — the pose of the last view taken, or [`ActiveLoop::t_world_camera_start`] before
+//! the first. Both the gain − λ·cost policy and the cost budget see this cost.
+//!
 //! Derivation: `docs/derivations/estimation-and-stopping.md`, sections 1 and 5.
 
 use camera::{Camera, ObjectPoints};
@@ -17,18 +23,20 @@ use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::NbvError;
+use crate::cost::CostModel;
 use crate::estimate::{PixelMeasurement, UpdateSettings, update_belief, view_information};
 use crate::simulate::simulate_pixels;
 use crate::stopping::{LoopProgress, StopReason, StoppingRule};
 
-/// A candidate camera pose the robot can move to, with the cost of using it.
+/// A candidate camera pose the robot can move to, with a fixed cost of using it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CandidateView {
     /// The view's identifier.
     pub id: String,
     /// The camera pose (camera-frame coordinates to world).
     pub t_world_camera: Se3,
-    /// The cost of taking this view (any consistent unit, e.g. seconds of motion).
+    /// The fixed cost of taking this view wherever the camera is (any consistent unit, e.g.
+    /// seconds of capture); the loop adds its motion cost, if any, on top.
     pub cost: f64,
 }
 
@@ -39,7 +47,7 @@ pub struct ViewScore {
     pub candidate: usize,
     /// Predicted information gain at the current belief, nats.
     pub gain_nats: f64,
-    /// The view's cost.
+    /// The view's cost from where the camera is now: its fixed cost plus the motion cost.
     pub cost: f64,
     /// Points the view is predicted to see at the current mean.
     pub points_seen: usize,
@@ -346,10 +354,14 @@ pub struct StepLog {
     pub entropy_before_nats: f64,
     /// Entropy after the update, nats.
     pub entropy_after_nats: f64,
-    /// The view's cost.
+    /// The view's cost as charged: its fixed cost plus the motion cost from the previous
+    /// camera pose.
     pub cost: f64,
     /// Pixels measured.
     pub measurements: usize,
+    /// Measurements the update left out because their point could not be projected at the
+    /// solution (see [`crate::estimate::UpdateReport::points_dropped`]).
+    pub points_dropped: usize,
     /// Gauss–Newton iterations (0 when nothing was seen and the belief was kept).
     pub iterations: usize,
     /// Whether Gauss–Newton converged.
@@ -377,8 +389,33 @@ pub struct LoopLog {
     pub final_belief: PoseGaussian,
 }
 
-/// The loop's fixed inputs: camera, object points, candidates and update settings.
-#[derive(Debug, Clone)]
+/// The loop's fixed inputs: camera, object points, candidates, update settings and the
+/// motion cost.
+///
+/// ```
+/// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+/// use nalgebra::{Point3, Vector3};
+/// use nbv::active::{ActiveLoop, CandidateView};
+/// use nbv::cost::WeightedMotionCost;
+/// use nbv::estimate::UpdateSettings;
+/// use pose_belief::{Matrix6, PoseGaussian, Se3};
+/// let camera = Camera::pinhole(PinholeIntrinsics::try_new(600.0, 600.0, 320.0, 240.0, 640, 480)?, 0.05)?;
+/// let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 1.0)], None)?;
+/// let at = |x: f64| Se3::from_translation(Vector3::new(x, 0.0, 0.0));
+/// let candidates = [CandidateView { id: "right".into(), t_world_camera: at(0.3), cost: 0.1 }];
+/// let motion = WeightedMotionCost::new(1.0, 1.0)?;
+/// let active = ActiveLoop {
+///     motion_cost: Some(&motion),
+///     t_world_camera_start: Some(at(-0.1)),
+///     ..ActiveLoop::new(&camera, &points, &candidates, UpdateSettings::new(1.0))
+/// };
+/// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+/// let scores = active.score_views(&belief, &[false], f64::INFINITY, active.t_world_camera_start.as_ref())?;
+/// // Fixed 0.1 plus 0.4 m of travel.
+/// approx::assert_relative_eq!(scores[0].cost, 0.5, epsilon = 1e-15);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone)]
 pub struct ActiveLoop<'a> {
     /// The camera.
     pub camera: &'a Camera,
@@ -392,24 +429,124 @@ pub struct ActiveLoop<'a> {
     pub allow_repeats: bool,
     /// Hard cap on steps, whatever the stopping rule says.
     pub max_steps: usize,
+    /// Cost of moving the camera to a candidate from its current pose, added to the
+    /// candidate's fixed cost (`None`: fixed costs only). Called as
+    /// `cost(candidate.t_world_camera, current)`.
+    pub motion_cost: Option<&'a dyn CostModel>,
+    /// The camera's pose before the first view (e.g. a scene's `current_view`); `None` when
+    /// unknown, in which case the cost model decides (the weighted cost charges nothing).
+    pub t_world_camera_start: Option<Se3>,
 }
 
-impl ActiveLoop<'_> {
-    /// Predicted gain and visible-point count of every available view at `belief`.
+impl std::fmt::Debug for ActiveLoop<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ActiveLoop")
+            .field("camera", self.camera)
+            .field("points", &self.points.len())
+            .field("candidates", &self.candidates.len())
+            .field("update", &self.update)
+            .field("allow_repeats", &self.allow_repeats)
+            .field("max_steps", &self.max_steps)
+            .field("motion_cost", &self.motion_cost.is_some())
+            .field("t_world_camera_start", &self.t_world_camera_start)
+            .finish()
+    }
+}
+
+/// Default step cap of [`ActiveLoop::new`].
+pub const DEFAULT_LOOP_MAX_STEPS: usize = 64;
+
+impl<'a> ActiveLoop<'a> {
+    /// A loop with fixed view costs only, no repeats and [`DEFAULT_LOOP_MAX_STEPS`]; set the
+    /// other fields with struct update syntax.
     ///
-    /// Views already taken (unless repeats are allowed) and views whose cost would exceed
-    /// `remaining_cost` are left out.
+    /// ```
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// use nalgebra::Point3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(600.0, 600.0, 320.0, 240.0, 640, 480)?, 0.05)?;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 1.0)], None)?;
+    /// let active = nbv::active::ActiveLoop::new(&camera, &points, &[], nbv::estimate::UpdateSettings::new(1.0));
+    /// assert!(active.motion_cost.is_none());
+    /// assert_eq!(active.max_steps, nbv::active::DEFAULT_LOOP_MAX_STEPS);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn new(
+        camera: &'a Camera,
+        points: &'a ObjectPoints,
+        candidates: &'a [CandidateView],
+        update: UpdateSettings,
+    ) -> Self {
+        Self {
+            camera,
+            points,
+            candidates,
+            update,
+            allow_repeats: false,
+            max_steps: DEFAULT_LOOP_MAX_STEPS,
+            motion_cost: None,
+            t_world_camera_start: None,
+        }
+    }
+
+    /// The cost of candidate `index` with the camera at `current`: its fixed cost plus the
+    /// motion cost. Errors when the index is out of range or the cost is NaN or infinite.
+    ///
+    /// ```
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// use nalgebra::{Point3, Vector3};
+    /// use nbv::active::{ActiveLoop, CandidateView};
+    /// use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(600.0, 600.0, 320.0, 240.0, 640, 480)?, 0.05)?;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 1.0)], None)?;
+    /// let c = [CandidateView { id: "up".into(), t_world_camera: Se3::from_translation(Vector3::new(0.0, -0.2, 0.0)), cost: 1.0 }];
+    /// // A closure as the motion cost: 10 per metre of height change.
+    /// let lift = |v: &Se3, cur: Option<&Se3>| cur.map_or(0.0, |c| 10.0 * (v.translation().y - c.translation().y).abs());
+    /// let active = ActiveLoop { motion_cost: Some(&lift),
+    ///     ..ActiveLoop::new(&camera, &points, &c, nbv::estimate::UpdateSettings::new(1.0)) };
+    /// approx::assert_relative_eq!(active.view_cost(0, Some(&Se3::identity()))?, 3.0, epsilon = 1e-12);
+    /// approx::assert_relative_eq!(active.view_cost(0, None)?, 1.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn view_cost(&self, index: usize, current: Option<&Se3>) -> Result<f64, NbvError> {
+        let c = self
+            .candidates
+            .get(index)
+            .ok_or(NbvError::IndexOutOfRange {
+                index,
+                len: self.candidates.len(),
+            })?;
+        let motion = self
+            .motion_cost
+            .map_or(0.0, |m| m.cost(&c.t_world_camera, current));
+        let cost = c.cost + motion;
+        if !cost.is_finite() {
+            return Err(NbvError::NonFiniteCost {
+                id: c.id.clone(),
+                value: cost,
+            });
+        }
+        Ok(cost)
+    }
+
+    /// Predicted gain, cost from `current` and visible-point count of every available view at
+    /// `belief`.
+    ///
+    /// Views already taken (unless repeats are allowed) and views whose cost from `current`
+    /// would exceed `remaining_cost` are left out.
     pub fn score_views(
         &self,
         belief: &PoseGaussian,
         taken: &[bool],
         remaining_cost: f64,
+        current: Option<&Se3>,
     ) -> Result<Vec<ViewScore>, NbvError> {
         let mut scores = Vec::with_capacity(self.candidates.len());
         for (i, c) in self.candidates.iter().enumerate() {
-            if (!self.allow_repeats && taken.get(i).copied().unwrap_or(false))
-                || c.cost > remaining_cost
-            {
+            if !self.allow_repeats && taken.get(i).copied().unwrap_or(false) {
+                continue;
+            }
+            let cost = self.view_cost(i, current)?;
+            if cost > remaining_cost {
                 continue;
             }
             let (j, seen) = view_information(
@@ -423,7 +560,7 @@ impl ActiveLoop<'_> {
             scores.push(ViewScore {
                 candidate: i,
                 gain_nats,
-                cost: c.cost,
+                cost,
                 points_seen: seen,
             });
         }
@@ -434,7 +571,8 @@ impl ActiveLoop<'_> {
     /// or `max_steps` is reached.
     ///
     /// A view in which nothing is measured keeps the belief unchanged (logged with zero
-    /// measurements).
+    /// measurements). Costs are charged from the camera's pose before each move: the start
+    /// pose, then the previous view's.
     pub fn run(
         &self,
         prior: &PoseGaussian,
@@ -448,6 +586,7 @@ impl ActiveLoop<'_> {
         let mut taken = vec![false; self.candidates.len()];
         let mut steps = Vec::new();
         let cost_budget = stop.cost_budget().unwrap_or(f64::INFINITY);
+        let mut current = self.t_world_camera_start;
         let stop_reason = loop {
             if let Some(reason) = stop.check(belief.covariance(), &progress)? {
                 break reason;
@@ -457,7 +596,12 @@ impl ActiveLoop<'_> {
                     views_taken: progress.views_taken,
                 };
             }
-            let scores = self.score_views(&belief, &taken, cost_budget - progress.total_cost)?;
+            let scores = self.score_views(
+                &belief,
+                &taken,
+                cost_budget - progress.total_cost,
+                current.as_ref(),
+            )?;
             let Some(pick) = policy.choose(self.candidates, &scores) else {
                 break StopReason::NoViewsLeft;
             };
@@ -465,8 +609,8 @@ impl ActiveLoop<'_> {
             let view = &self.candidates[score.candidate];
             let measurements = sensor.observe(view)?;
             let entropy_before = belief.entropy_nats();
-            let (iterations, converged) = if measurements.is_empty() {
-                (0, true)
+            let (iterations, converged, points_dropped) = if measurements.is_empty() {
+                (0, true, 0)
             } else {
                 let out = update_belief(
                     &belief,
@@ -477,19 +621,21 @@ impl ActiveLoop<'_> {
                     &self.update,
                 )?;
                 belief = out.posterior;
-                (out.iterations, out.converged)
+                (out.iterations, out.converged, out.points_dropped)
             };
             taken[score.candidate] = true;
+            current = Some(view.t_world_camera);
             progress.views_taken += 1;
-            progress.total_cost += view.cost;
+            progress.total_cost += score.cost;
             steps.push(StepLog {
                 step: steps.len() + 1,
                 view_id: view.id.clone(),
                 predicted_gain_nats: score.gain_nats,
                 entropy_before_nats: entropy_before,
                 entropy_after_nats: belief.entropy_nats(),
-                cost: view.cost,
+                cost: score.cost,
                 measurements: measurements.len(),
+                points_dropped,
                 iterations,
                 converged,
                 error_after: truth.map(|t| PoseErrorLog::of(&belief, &t)),

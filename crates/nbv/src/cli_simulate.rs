@@ -1,23 +1,26 @@
 //! The library side of `nbv simulate`: parsed inputs in, a serialisable report out.
 //!
-//! [`simulate_scene`] turns a [`Scene`] into a [`LoopScene`] (camera, points, candidates
-//! with their motion cost from the scene's current view), runs [`run_simulation`] and returns
+//! [`simulate_scene`] turns a [`Scene`] into a [`LoopScene`] (camera, points, candidates,
+//! and the scene's motion cost, charged from wherever the camera is), runs [`run_simulation`] and returns
 //! the per-trial step logs and summary. [`parse_policy`] and [`parse_stop`] read the command
-//! line's `--policy` and `--stop` values; [`format_table`] prints a report for people.
+//! line's `--policy` and `--stop` values (with [`parse_stop_in_gripper`] when a gripper frame
+//! is given, [`parse_gripper_pose`] for its pose and [`parse_stop_json`] for a rule file);
+//! [`format_table`] prints a report for people.
 
 use std::fmt::Write as _;
 
 use camera::{BrownConrady, Camera, Distortion, ObjectPoints, PinholeIntrinsics};
-use nalgebra::Vector6;
+use nalgebra::{Matrix6, Vector6};
 use pose_belief::Se3;
 
 use crate::NbvError;
 use crate::active::{CandidateView, PolicySpec};
-use crate::cost::{CostModel, WeightedMotionCost};
+use crate::cost::WeightedMotionCost;
 use crate::scene::Scene;
 use crate::simulate::{LoopScene, SimulationReport, SimulationSpec, TruthSpec, run_simulation};
 use crate::stopping::{
     DirectionGroup, DirectionStdRule, StoppingRule, SuccessEstimator, SuccessRegion, SuccessRule,
+    d_gripper_d_object,
 };
 
 /// Default hard cap on steps per trial.
@@ -49,8 +52,9 @@ fn camera_error(source: camera::CameraError) -> NbvError {
     }
 }
 
-/// The loop's inputs from a scene file: candidate costs are the scene's motion cost from its
-/// `current_view` (computed once, not updated as the camera moves).
+/// The loop's inputs from a scene file: candidates have no fixed cost, and each move costs the
+/// scene's weighted motion cost (`cost.translation_weight`, `cost.rotation_weight`) from where
+/// the camera is — the scene's `current_view` before the first view, then the last view taken.
 ///
 /// ```
 /// let json = r#"{
@@ -69,8 +73,10 @@ fn camera_error(source: camera::CameraError) -> NbvError {
 /// let scene = nbv::scene::Scene::from_json_str(json)?;
 /// let loop_scene = nbv::cli_simulate::loop_scene_from_scene(&scene)?;
 /// assert_eq!(loop_scene.candidates.len(), 1);
-/// // No current view in the file: the motion cost is 0.
 /// approx::assert_relative_eq!(loop_scene.candidates[0].cost, 0.0);
+/// // No current view in the file: the loop starts with no known camera pose.
+/// assert!(loop_scene.t_world_camera_start.is_none());
+/// assert!(loop_scene.motion_cost.is_some());
 /// approx::assert_relative_eq!(loop_scene.sigma_px, 1.0);
 /// # Ok::<(), nbv::NbvError>(())
 /// ```
@@ -99,7 +105,7 @@ pub fn loop_scene_from_scene(scene: &Scene) -> Result<LoopScene, NbvError> {
         .map(|c| CandidateView {
             id: c.id.clone(),
             t_world_camera: c.t_world_camera,
-            cost: cost_model.cost(&c.t_world_camera, scene.current_view.as_ref()),
+            cost: 0.0,
         })
         .collect();
     Ok(LoopScene {
@@ -108,6 +114,8 @@ pub fn loop_scene_from_scene(scene: &Scene) -> Result<LoopScene, NbvError> {
         candidates,
         prior: scene.object.belief,
         sigma_px: scene.camera.pixel_sigma_px,
+        motion_cost: Some(cost_model),
+        t_world_camera_start: scene.current_view,
     })
 }
 
@@ -208,7 +216,7 @@ pub fn parse_policy(s: &str) -> Result<PolicySpec, NbvError> {
 /// Parses `--stop`: one or more of `views:N`, `cost:C`, `std:T_M,R_RAD` (every translation
 /// std ≤ `T_M` metres and every rotation std ≤ `R_RAD`), `psucc:RHO:H1,...,H6` (Gaussian lower
 /// bound of P(|ξ_i| ≤ H_i for all i) ≥ RHO, box in the object tangent), joined by `+`
-/// (stop when any holds).
+/// (stop when any holds). Same as [`parse_stop_in_gripper`] without a gripper.
 ///
 /// ```
 /// use nbv::cli_simulate::parse_stop;
@@ -221,7 +229,36 @@ pub fn parse_policy(s: &str) -> Result<PolicySpec, NbvError> {
 /// # Ok::<(), nbv::NbvError>(())
 /// ```
 pub fn parse_stop(s: &str) -> Result<StoppingRule, NbvError> {
+    parse_stop_in_gripper(s, None)
+}
+
+/// Parses `--stop` (syntax as in [`parse_stop`]) with the task frame of a gripper fixed at
+/// `t_object_gripper` on the object, when given: the `psucc` box half-widths are then the
+/// gripper's own tangent error (translation along the gripper's axes, metres, then rotation
+/// about them, radians) and `std` bounds the standard deviations along the gripper's axes.
+/// The object tangent covariance is mapped with $\mathrm{Ad}(T_{og}^{-1})$
+/// ([`d_gripper_d_object`]). Every rule goes through the validated `try_` constructors.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use nbv::cli_simulate::parse_stop_in_gripper;
+/// use nbv::stopping::{StoppingRule, SuccessRegion};
+/// use pose_belief::Se3;
+/// let t_og = Se3::from_translation(Vector3::new(0.0, 0.0, 0.08));
+/// let r = parse_stop_in_gripper("psucc:0.9:0.001,0.001,0.001,0.01,0.01,0.01", Some(&t_og))?;
+/// let StoppingRule::SuccessProbability(rule) = r else { panic!("not psucc") };
+/// let SuccessRegion::Box { d_box_d_xi, .. } = rule.region else { panic!("not a box") };
+/// // Object roll moves the gripper 8 cm above it sideways: d ρ_y / d φ_x = −0.08.
+/// approx::assert_relative_eq!(d_box_d_xi[(1, 3)], -0.08, epsilon = 1e-15);
+/// assert!(parse_stop_in_gripper("psucc:1.5:1,1,1,1,1,1", Some(&t_og)).is_err());
+/// # Ok::<(), nbv::NbvError>(())
+/// ```
+pub fn parse_stop_in_gripper(
+    s: &str,
+    t_object_gripper: Option<&Se3>,
+) -> Result<StoppingRule, NbvError> {
     const P: &str = "--stop";
+    let d_task_d_xi = t_object_gripper.map_or_else(Matrix6::identity, d_gripper_d_object);
     let mut rules = Vec::new();
     for part in s.split('+') {
         let (head, tail) = part.trim().split_once(':').unwrap_or((part.trim(), ""));
@@ -232,21 +269,27 @@ pub fn parse_stop(s: &str) -> Result<StoppingRule, NbvError> {
                     .parse()
                     .map_err(|_| bad(P, format!("`views:{tail}` needs a whole number")))?,
             },
-            "cost" => StoppingRule::MaxCost {
-                cost: number(P, tail)?,
-            },
+            "cost" => StoppingRule::try_max_cost(number(P, tail)?)?,
             "std" => {
                 let (t, r) = tail
                     .split_once(',')
                     .ok_or_else(|| bad(P, "`std:` needs TRANSLATION_M,ROTATION_RAD"))?;
                 let unit = |i: usize| Vector6::from_fn(|r, _| if r == i { 1.0 } else { 0.0 });
+                let translation: Vec<_> = (0..3).map(unit).collect();
+                let rotation: Vec<_> = (3..6).map(unit).collect();
                 let groups = vec![
-                    DirectionGroup::try_new(
+                    DirectionGroup::gripper_axes(
                         "translation",
-                        (0..3).map(unit).collect(),
+                        &d_task_d_xi,
+                        &translation,
                         number(P, t)?,
                     )?,
-                    DirectionGroup::try_new("rotation", (3..6).map(unit).collect(), number(P, r)?)?,
+                    DirectionGroup::gripper_axes(
+                        "rotation",
+                        &d_task_d_xi,
+                        &rotation,
+                        number(P, r)?,
+                    )?,
                 ];
                 StoppingRule::DirectionStd(DirectionStdRule::try_new(groups)?)
             }
@@ -264,21 +307,11 @@ pub fn parse_stop(s: &str) -> Result<StoppingRule, NbvError> {
                         format!("`psucc:` needs 6 half-widths, got {}", h.len()),
                     ));
                 }
-                let rho = number(P, rho)?;
-                if !(rho > 0.0 && rho < 1.0) {
-                    return Err(bad(
-                        P,
-                        format!("`psucc:` probability {rho} must lie in (0, 1)"),
-                    ));
-                }
-                StoppingRule::SuccessProbability(Box::new(SuccessRule {
-                    region: SuccessRegion::try_box(
-                        nalgebra::Matrix6::identity(),
-                        Vector6::from_column_slice(&h),
-                    )?,
-                    min_probability: rho,
-                    estimator: SuccessEstimator::GaussianLowerBound,
-                }))
+                StoppingRule::SuccessProbability(Box::new(SuccessRule::try_new(
+                    SuccessRegion::try_box(d_task_d_xi, Vector6::from_column_slice(&h))?,
+                    number(P, rho)?,
+                    SuccessEstimator::GaussianLowerBound,
+                )?))
             }
             _ => {
                 return Err(bad(
@@ -290,11 +323,66 @@ pub fn parse_stop(s: &str) -> Result<StoppingRule, NbvError> {
             }
         });
     }
-    Ok(if rules.len() == 1 {
-        rules.remove(0)
+    if rules.len() == 1 {
+        Ok(rules.remove(0))
     } else {
-        StoppingRule::AnyOf { rules }
+        StoppingRule::try_any_of(rules)
+    }
+}
+
+/// Parses a stopping rule from JSON (the serialised [`StoppingRule`], e.g. a file given to
+/// `--stop-file`), through the same validated constructors as code; errors name the place in
+/// the document and the field.
+///
+/// ```
+/// use nbv::cli_simulate::parse_stop_json;
+/// use nbv::stopping::StoppingRule;
+/// let r = parse_stop_json(r#"{"kind": "any_of", "rules": [{"kind": "max_views", "views": 4},
+///                                                        {"kind": "max_cost", "cost": 2.5}]}"#)?;
+/// assert_eq!(r.cost_budget(), Some(2.5));
+/// let err = parse_stop_json(r#"{"kind": "max_cost", "cost": -1}"#).unwrap_err().to_string();
+/// assert!(err.contains("max_cost cost"), "{err}");
+/// # Ok::<(), nbv::NbvError>(())
+/// ```
+pub fn parse_stop_json(text: &str) -> Result<StoppingRule, NbvError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        bad("stop rule file", format!("at `{path}`: {}", e.inner()))
     })
+}
+
+/// Parses a gripper pose `T_object_gripper` written `TX,TY,TZ,QW,QX,QY,QZ`: translation in
+/// metres, then a Hamilton unit quaternion, scalar first (the project's file convention;
+/// the quaternion is checked and normalised as pose files are).
+///
+/// ```
+/// use nbv::cli_simulate::parse_gripper_pose;
+/// let t = parse_gripper_pose("0,0,0.08, 0.7071068,0,0,0.7071068")?;
+/// approx::assert_relative_eq!(t.translation().z, 0.08);
+/// // 90° about z: the gripper's x axis is the object's y axis.
+/// approx::assert_relative_eq!((t.rotation_matrix() * nalgebra::Vector3::x()).y, 1.0, epsilon = 1e-7);
+/// assert!(parse_gripper_pose("0,0,0.08,2,0,0,0").is_err());
+/// # Ok::<(), nbv::NbvError>(())
+/// ```
+pub fn parse_gripper_pose(s: &str) -> Result<Se3, NbvError> {
+    const P: &str = "--gripper";
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|w| number(P, w))
+        .collect::<Result<_, _>>()?;
+    let [tx, ty, tz, w, x, y, z] = v[..] else {
+        return Err(bad(
+            P,
+            format!("needs 7 numbers TX,TY,TZ,QW,QX,QY,QZ, got {}", v.len()),
+        ));
+    };
+    let json = pose_belief::serde_types::PoseJson {
+        translation: [tx, ty, tz],
+        quaternion: Some(pose_belief::serde_types::QuaternionJson { w, x, y, z }),
+        rotation: None,
+    };
+    Se3::try_from(json).map_err(|e| bad(P, e.to_string()))
 }
 
 /// A people-readable rendering: the first trial's step log, then the summary.

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::NbvError;
 use crate::active::{ActiveLoop, CandidateView, LoopLog, PolicySpec, SimulatedSensor};
+use crate::cost::{CostModel, WeightedMotionCost};
 use crate::estimate::{PixelMeasurement, UpdateSettings};
 use crate::stopping::StoppingRule;
 use crate::stopping::stats::chi_square_quantile;
@@ -158,12 +159,18 @@ pub struct LoopScene {
     pub camera: Camera,
     /// The object's points (object frame), with normals for back-face culling.
     pub points: ObjectPoints,
-    /// The candidate views.
+    /// The candidate views (with their fixed costs).
     pub candidates: Vec<CandidateView>,
     /// The prior belief on `T_world_object`.
     pub prior: PoseGaussian,
     /// Pixel noise per axis (pixels).
     pub sigma_px: f64,
+    /// Motion cost from the camera's current pose, added to each view's fixed cost (`None`:
+    /// fixed costs only). For any other [`crate::cost::CostModel`], e.g. a closure, build an
+    /// [`ActiveLoop`] directly.
+    pub motion_cost: Option<WeightedMotionCost>,
+    /// The camera's pose before the first view.
+    pub t_world_camera_start: Option<Se3>,
 }
 
 /// Half extents of the standard scene's box object, metres (a 16 × 10 × 6 cm box).
@@ -182,7 +189,7 @@ impl LoopScene {
     /// A 16 × 10 × 6 cm box at the world origin with 4 points on each face (outward normals,
     /// so each view sees only the faces turned to it); a 640 × 480 camera with
     /// $f = 600$ px and $\sigma = 1$ px; 32 candidate views on a hemisphere (radii 0.4 m and
-    /// 0.6 m, elevations 20° and 55°, 8 azimuths), each costing 1. The views with ids
+    /// 0.6 m, elevations 20° and 55°, 8 azimuths), each costing 1 (fixed; no motion cost). The views with ids
     /// `ring-0` … `ring-7` are the fixed ring (0.6 m, 20°), in azimuth order. Prior: mean at
     /// the origin, standard deviations 2 cm and 0.1 rad.
     ///
@@ -268,6 +275,8 @@ impl LoopScene {
             candidates,
             prior,
             sigma_px: 1.0,
+            motion_cost: None,
+            t_world_camera_start: None,
         })
     }
 
@@ -458,12 +467,11 @@ pub fn run_simulation(
     let mut update = UpdateSettings::new(scene.sigma_px);
     update.huber_px = spec.huber_px;
     let active = ActiveLoop {
-        camera: &scene.camera,
-        points: &scene.points,
-        candidates: &scene.candidates,
-        update,
         allow_repeats: spec.allow_repeats,
         max_steps: spec.max_steps,
+        motion_cost: scene.motion_cost.as_ref().map(|m| m as &dyn CostModel),
+        t_world_camera_start: scene.t_world_camera_start,
+        ..ActiveLoop::new(&scene.camera, &scene.points, &scene.candidates, update)
     };
     let mut trials = Vec::with_capacity(spec.trials);
     for i in 0..spec.trials {

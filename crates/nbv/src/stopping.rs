@@ -15,6 +15,7 @@
 //! project's convention $\xi = [\rho; \phi]$, $T = \bar T \cdot \mathrm{Exp}(\xi)$.
 //! Derivations: `docs/derivations/estimation-and-stopping.md`.
 
+mod checked;
 mod fixed_serde;
 pub mod stats;
 
@@ -46,6 +47,50 @@ pub(crate) fn covariance_factor(
         .ok_or(NbvError::NotPositiveDefinite { what })
 }
 
+/// The map $\mathrm{Ad}(T_{og}^{-1})$ from the object's tangent error $\xi$ to the tangent
+/// error of a gripper fixed at `t_object_gripper` on the object (right perturbation on both,
+/// translation first): planning at $\bar T T_{og}$ for an object really at
+/// $\bar T \mathrm{Exp}(\xi)$ leaves the gripper at
+/// $T_{og} \mathrm{Exp}(-\mathrm{Ad}(T_{og}^{-1}) \xi)$ relative to the true object's grasp
+/// frame (derivation, section 4.2).
+///
+/// ```
+/// use nalgebra::{Vector3, Vector6};
+/// use pose_belief::Se3;
+/// let t_og = Se3::from_translation(Vector3::new(0.0, 0.0, 0.1));
+/// let m = nbv::stopping::d_gripper_d_object(&t_og);
+/// // With no relative rotation, ρ_g = ρ + φ × t_og: an object roll of 0.01 rad moves a
+/// // gripper 0.1 m above the object by −1 mm along its y axis.
+/// let e = m * Vector6::new(0.0, 0.0, 0.0, 0.01, 0.0, 0.0);
+/// approx::assert_relative_eq!(e[1], -0.001, epsilon = 1e-15);
+/// approx::assert_relative_eq!(e[3], 0.01, epsilon = 1e-15);
+/// ```
+pub fn d_gripper_d_object(t_object_gripper: &pose_belief::Se3) -> Matrix6<f64> {
+    t_object_gripper.inverse().adjoint()
+}
+
+/// The covariance of the gripper's tangent error (see [`d_gripper_d_object`]) for an object
+/// tangent covariance `covariance_object`: $\mathrm{Ad}(T_{og}^{-1}) \Sigma \mathrm{Ad}(T_{og}^{-1})^\top$,
+/// computed by pose-belief's [`pose_belief::covariance::right_from_left`] (the object's error
+/// acts on $T_{og}$ from the left).
+///
+/// ```
+/// use nalgebra::{Matrix6, Vector3, Vector6};
+/// use pose_belief::Se3;
+/// let t_og = Se3::from_translation(Vector3::new(0.0, 0.0, 0.1));
+/// let mut cov = Matrix6::zeros();
+/// cov[(3, 3)] = 1e-4; // object roll, 0.01 rad standard deviation
+/// let g = nbv::stopping::gripper_tangent_covariance(&t_og, &cov);
+/// // 1 mm standard deviation sideways at the gripper.
+/// approx::assert_relative_eq!(g[(1, 1)].sqrt(), 0.001, epsilon = 1e-15);
+/// ```
+pub fn gripper_tangent_covariance(
+    t_object_gripper: &pose_belief::Se3,
+    covariance_object: &Matrix6<f64>,
+) -> Matrix6<f64> {
+    pose_belief::covariance::right_from_left(t_object_gripper, covariance_object)
+}
+
 /// A named group of tangent directions (the columns of $W$) and the largest standard deviation
 /// allowed along any unit combination of them.
 ///
@@ -54,6 +99,7 @@ pub(crate) fn covariance_factor(
 /// columns that map the tangent to other coordinates (e.g. a gripper's closing axis, see
 /// [`DirectionGroup::gripper_axes`]) it is the worst standard deviation in those coordinates.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "checked::DirectionGroupFile")]
 pub struct DirectionGroup {
     name: String,
     #[serde(with = "fixed_serde::vec_of_vec6")]
@@ -195,6 +241,7 @@ pub struct DirectionGroupStatus {
 
 /// Standard deviation along task-critical directions below thresholds (all groups).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "checked::DirectionStdRuleFile")]
 pub struct DirectionStdRule {
     groups: Vec<DirectionGroup>,
 }
@@ -284,7 +331,11 @@ impl DirectionStdRule {
 /// $-\mathrm{Ad}(T_{og}^{-1}) \xi$; so tolerance boxes in the gripper frame are linear in
 /// $\xi$ and the Gaussian bounds below need no further linearisation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    try_from = "checked::SuccessRegionFile"
+)]
 pub enum SuccessRegion {
     /// $\lvert (M \xi)_i \rvert \le h_i$ for every `i` with a finite half-width
     /// (`f64::INFINITY` leaves a coordinate unconstrained). $M$ is typically
@@ -342,6 +393,31 @@ impl SuccessRegion {
             d_box_d_xi,
             half_widths,
         })
+    }
+
+    /// A tolerance box in the frame of a gripper fixed at `t_object_gripper` on the object:
+    /// $\lvert (\mathrm{Ad}(T_{og}^{-1}) \xi)_i \rvert \le h_i$, i.e. the gripper's own tangent
+    /// error (translation in the gripper frame first, metres, then rotation, radians) inside
+    /// `half_widths` (checked as in [`SuccessRegion::try_box`]). The map is
+    /// [`d_gripper_d_object`]; see section 4.2 of `docs/derivations/estimation-and-stopping.md`.
+    ///
+    /// ```
+    /// use nalgebra::{Vector3, Vector6};
+    /// use pose_belief::Se3;
+    /// // A gripper 10 cm above the object: a 0.01 rad roll error of the object moves the
+    /// // gripper by 1 mm sideways in its own frame.
+    /// let t_og = Se3::from_translation(Vector3::new(0.0, 0.0, 0.1));
+    /// let b = nbv::stopping::SuccessRegion::try_gripper_box(&t_og, Vector6::new(
+    ///     0.0011, 0.0011, 0.0011, 0.02, 0.02, 0.02))?;
+    /// assert!(b.contains(&Vector6::new(0.0, 0.0, 0.0, 0.01, 0.0, 0.0)));
+    /// assert!(!b.contains(&Vector6::new(0.0, 0.0, 0.0, 0.012, 0.0, 0.0)));
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn try_gripper_box(
+        t_object_gripper: &pose_belief::Se3,
+        half_widths: Vector6<f64>,
+    ) -> Result<Self, NbvError> {
+        Self::try_box(d_gripper_d_object(t_object_gripper), half_widths)
     }
 
     /// An ellipsoid $\xi^\top A \xi \le 1$, checked: `a` finite, symmetric positive definite.
@@ -542,7 +618,10 @@ pub enum IntervalKind {
 }
 
 /// Settings for a seeded Monte Carlo estimate of $P_{\mathrm{succ}}$.
+///
+/// Build with [`MonteCarloSettings::try_new`]; files go through it too.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "checked::MonteCarloSettingsFile")]
 pub struct MonteCarloSettings {
     /// Number of belief samples.
     pub samples: u64,
@@ -552,6 +631,49 @@ pub struct MonteCarloSettings {
     pub confidence: f64,
     /// Which binomial interval to report.
     pub interval: IntervalKind,
+}
+
+impl MonteCarloSettings {
+    /// Checked settings: at least one sample, `confidence` strictly between 0 and 1.
+    ///
+    /// ```
+    /// use nbv::stopping::{IntervalKind, MonteCarloSettings};
+    /// let s = MonteCarloSettings::try_new(1000, 7, 0.99, IntervalKind::Wilson)?;
+    /// approx::assert_relative_eq!(s.confidence, 0.99);
+    /// assert!(MonteCarloSettings::try_new(0, 7, 0.99, IntervalKind::Wilson).is_err());
+    /// assert!(MonteCarloSettings::try_new(10, 7, 1.0, IntervalKind::Wilson).is_err());
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn try_new(
+        samples: u64,
+        seed: u64,
+        confidence: f64,
+        interval: IntervalKind,
+    ) -> Result<Self, NbvError> {
+        let s = Self {
+            samples,
+            seed,
+            confidence,
+            interval,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    fn validate(&self) -> Result<(), NbvError> {
+        if self.samples == 0 {
+            return Err(NbvError::InvalidThreshold {
+                field: "monte carlo samples",
+                value: 0.0,
+            });
+        }
+        if !(self.confidence > 0.0 && self.confidence < 1.0) {
+            return Err(NbvError::InvalidConfidence {
+                confidence: self.confidence,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// A Monte Carlo estimate of a success probability.
@@ -665,7 +787,10 @@ pub enum SuccessEstimator {
 }
 
 /// $P_{\mathrm{succ}} \ge \rho$ for a success region in the tangent at the belief's mean.
+///
+/// Build with [`SuccessRule::try_new`]; files go through it too.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "checked::SuccessRuleFile")]
 pub struct SuccessRule {
     /// Where the plan succeeds.
     pub region: SuccessRegion,
@@ -676,6 +801,39 @@ pub struct SuccessRule {
 }
 
 impl SuccessRule {
+    /// A checked rule: `min_probability` strictly between 0 and 1, Monte Carlo settings valid.
+    ///
+    /// ```
+    /// use nalgebra::{Matrix6, Vector6};
+    /// use nbv::stopping::{SuccessEstimator, SuccessRegion, SuccessRule};
+    /// let region = SuccessRegion::try_box(Matrix6::identity(), Vector6::repeat(0.01))?;
+    /// let rule = SuccessRule::try_new(region.clone(), 0.95, SuccessEstimator::GaussianLowerBound)?;
+    /// approx::assert_relative_eq!(rule.min_probability, 0.95);
+    /// let err = SuccessRule::try_new(region, 1.5, SuccessEstimator::GaussianLowerBound);
+    /// assert!(err.is_err_and(|e| e.to_string().contains("min_probability")));
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn try_new(
+        region: SuccessRegion,
+        min_probability: f64,
+        estimator: SuccessEstimator,
+    ) -> Result<Self, NbvError> {
+        if !(min_probability > 0.0 && min_probability < 1.0) {
+            return Err(NbvError::InvalidProbability {
+                field: "min_probability",
+                value: min_probability,
+            });
+        }
+        if let SuccessEstimator::MonteCarlo(settings) = &estimator {
+            settings.validate()?;
+        }
+        Ok(Self {
+            region,
+            min_probability,
+            estimator,
+        })
+    }
+
     /// A conservative lower confidence value for $P_{\mathrm{succ}}$ under `covariance`:
     /// the Gaussian lower bound or the Monte Carlo interval's lower end.
     ///
@@ -716,8 +874,16 @@ pub struct LoopProgress {
 }
 
 /// A stopping rule: confidence thresholds, budgets, or a combination.
+///
+/// Read from JSON through the same checks as the `try_` constructors (a negative cost
+/// budget, an empty `any_of`, a probability outside (0, 1), a non-positive threshold are
+/// errors that name the field).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    try_from = "checked::StoppingRuleFile"
+)]
 pub enum StoppingRule {
     /// Stop when all direction groups are below their thresholds.
     DirectionStd(DirectionStdRule),
@@ -771,6 +937,43 @@ pub enum StopReason {
 }
 
 impl StoppingRule {
+    /// A cost budget, checked: positive and finite.
+    ///
+    /// ```
+    /// use nbv::stopping::StoppingRule;
+    /// assert_eq!(StoppingRule::try_max_cost(2.5)?, StoppingRule::MaxCost { cost: 2.5 });
+    /// assert!(StoppingRule::try_max_cost(-1.0).is_err());
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn try_max_cost(cost: f64) -> Result<Self, NbvError> {
+        if !(cost.is_finite() && cost > 0.0) {
+            return Err(NbvError::InvalidThreshold {
+                field: "max_cost cost",
+                value: cost,
+            });
+        }
+        Ok(Self::MaxCost { cost })
+    }
+
+    /// Any of `rules`, checked: at least one rule.
+    ///
+    /// ```
+    /// use nbv::stopping::StoppingRule;
+    /// let r = StoppingRule::try_any_of(vec![StoppingRule::MaxViews { views: 3 }])?;
+    /// assert!(matches!(r, StoppingRule::AnyOf { ref rules } if rules.len() == 1));
+    /// assert!(StoppingRule::try_any_of(vec![]).is_err());
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn try_any_of(rules: Vec<StoppingRule>) -> Result<Self, NbvError> {
+        if rules.is_empty() {
+            return Err(NbvError::InvalidParameter {
+                parameter: "any_of rules",
+                reason: "needs at least one rule".into(),
+            });
+        }
+        Ok(Self::AnyOf { rules })
+    }
+
     /// The tightest cost budget in the rule, if any (views that would exceed what is left of
     /// it are not taken).
     ///

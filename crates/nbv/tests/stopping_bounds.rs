@@ -273,3 +273,231 @@ fn pose_predicate_monte_carlo_agrees_with_the_tangent_box_bounds() {
         "test needs a non-trivial region: {bounds:?}"
     );
 }
+
+#[test]
+fn command_line_gripper_box_agrees_with_monte_carlo_in_the_gripper_frame() {
+    // The rule `nbv simulate --gripper ... --stop psucc:...` builds, checked against a Monte
+    // Carlo that maps every belief sample into the gripper frame explicitly: the gripper is
+    // planned at T̄·T_og, the object is really at T, and the grasp error is
+    // (T·T_og)⁻¹·(T̄·T_og), whose Log must lie in the box.
+    let t_og = nbv::cli_simulate::parse_gripper_pose("0.01,-0.02,0.09,0.9659258,0,0.2588190,0")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let half = [0.006, 0.005, 0.008, 0.05, 0.06, 0.04];
+    let spec = format!(
+        "psucc:0.9:{}",
+        half.iter()
+            .map(|h| h.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    );
+    let rule = nbv::cli_simulate::parse_stop_in_gripper(&spec, Some(&t_og))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let nbv::stopping::StoppingRule::SuccessProbability(rule) = rule else {
+        panic!("not a psucc rule: {rule:?}")
+    };
+    let cov = random_covariance(71) * 0.05;
+    let belief = pose_belief::PoseGaussian::try_new(
+        Se3::exp(&Vector6::new(0.2, -0.1, 0.6, 0.1, 0.4, -0.3)),
+        cov,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let bounds = gaussian_success_bounds(&cov, &rule.region).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        bounds.lower > 0.2 && bounds.upper < 0.99,
+        "test needs a non-trivial region: {bounds:?}"
+    );
+    let mean = *belief.mean();
+    let planned = mean.compose(&t_og);
+    let est =
+        nbv::stopping::monte_carlo_success_pose(&belief, &mc(72, IntervalKind::Wilson), |t| {
+            let e = t.compose(&t_og).inverse().compose(&planned).log();
+            (0..6).all(|i| e[i].abs() <= half[i])
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        est.interval.upper >= bounds.lower && est.interval.lower <= bounds.upper,
+        "MC {:?} vs bounds {bounds:?}",
+        est.interval
+    );
+    // The gripper-frame covariance the box uses is pose-belief's conversion of Σ.
+    let nbv::stopping::SuccessRegion::Box { d_box_d_xi, .. } = &rule.region else {
+        panic!("not a box")
+    };
+    let via_box = d_box_d_xi * cov * d_box_d_xi.transpose();
+    let via_pose_belief = nbv::stopping::gripper_tangent_covariance(&t_og, &cov);
+    assert_relative_eq!(
+        via_box.as_slice(),
+        via_pose_belief.as_slice(),
+        epsilon = 1e-12 * cov.amax()
+    );
+    // Per-axis slab probabilities from the gripper covariance bracket the MC estimate too.
+    for i in 0..6 {
+        let p_i = nbv::stopping::stats::normal_within(half[i] / via_pose_belief[(i, i)].sqrt());
+        assert!(
+            est.interval.lower <= p_i,
+            "axis {i}: slab {p_i} below MC {:?}",
+            est.interval
+        );
+    }
+}
+
+#[test]
+fn command_line_gripper_std_is_the_gripper_frame_standard_deviation() {
+    // `std:T,R` with a gripper bounds the standard deviations along the gripper's axes.
+    let t_og = nbv::cli_simulate::parse_gripper_pose("0,0,0.1,0.7071068,0.7071068,0,0")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let cov = random_covariance(81);
+    let g = nbv::stopping::gripper_tangent_covariance(&t_og, &cov);
+    let worst_t = nalgebra::SymmetricEigen::new(g.fixed_view::<3, 3>(0, 0).into_owned())
+        .eigenvalues
+        .max()
+        .sqrt();
+    let rule = nbv::cli_simulate::parse_stop_in_gripper("std:0.001,0.01", Some(&t_og))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let nbv::stopping::StoppingRule::DirectionStd(rule) = rule else {
+        panic!("not a std rule")
+    };
+    let status = rule.evaluate(&cov);
+    assert_relative_eq!(status[0].worst_std, worst_t, max_relative = 1e-10);
+    // Without the gripper it is the object frame's, which differs here (lever arm).
+    let plain = nbv::cli_simulate::parse_stop("std:0.001,0.01").unwrap_or_else(|e| panic!("{e}"));
+    let nbv::stopping::StoppingRule::DirectionStd(plain) = plain else {
+        panic!("not a std rule")
+    };
+    assert!((plain.evaluate(&cov)[0].worst_std - worst_t).abs() > 1e-3 * worst_t);
+}
+
+fn json_error(json: &str) -> String {
+    match nbv::cli_simulate::parse_stop_json(json) {
+        Ok(rule) => panic!("accepted {json}: {rule:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn rule_files_go_through_the_validated_constructors() {
+    let box_map =
+        "[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]";
+    let psucc = |p: &str, h: &str, est: &str| {
+        format!(
+            r#"{{"kind": "success_probability", "region": {{"kind": "box", "d_box_d_xi": {box_map}, "half_widths": {h}}}, "min_probability": {p}, "estimator": {est}}}"#
+        )
+    };
+    let gauss = r#"{"kind": "gaussian_lower_bound"}"#;
+    let widths = "[0.01, 0.01, 0.01, null, null, null]";
+    // Negative or zero thresholds.
+    let e = json_error(
+        r#"{"kind": "direction_std", "groups": [{"name": "x", "directions": [[1,0,0,0,0,0]], "max_std": -0.5}]}"#,
+    );
+    assert!(e.contains("max_std") && e.contains("-0.5"), "{e}");
+    let e = json_error(r#"{"kind": "max_cost", "cost": -1}"#);
+    assert!(e.contains("max_cost cost"), "{e}");
+    let e = json_error(&psucc(
+        "0.9",
+        "[0.01, -0.01, 0.01, null, null, null]",
+        gauss,
+    ));
+    assert!(e.contains("half_widths[1]"), "{e}");
+    // Probabilities outside (0, 1).
+    for p in ["1.5", "0", "1", "-0.2"] {
+        let e = json_error(&psucc(p, widths, gauss));
+        assert!(e.contains("min_probability"), "{p}: {e}");
+    }
+    let e = json_error(&psucc(
+        "0.9",
+        widths,
+        r#"{"kind": "monte_carlo", "samples": 100, "seed": 1, "confidence": 1.2, "interval": "wilson"}"#,
+    ));
+    assert!(e.contains("confidence"), "{e}");
+    let e = json_error(&psucc(
+        "0.9",
+        widths,
+        r#"{"kind": "monte_carlo", "samples": 0, "seed": 1, "confidence": 0.9, "interval": "wilson"}"#,
+    ));
+    assert!(e.contains("samples"), "{e}");
+    // Structure: an empty any_of, an empty group, a non-positive-definite ellipsoid.
+    let e = json_error(r#"{"kind": "any_of", "rules": []}"#);
+    assert!(e.contains("any_of rules"), "{e}");
+    let e = json_error(r#"{"kind": "direction_std", "groups": []}"#);
+    assert!(e.contains("no directions"), "{e}");
+    let e = json_error(
+        r#"{"kind": "success_probability", "region": {"kind": "ellipsoid", "a": [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,-1]]}, "min_probability": 0.9, "estimator": {"kind": "gaussian_lower_bound"}}"#,
+    );
+    assert!(e.contains("success ellipsoid A"), "{e}");
+    // Nested errors say where they are.
+    let e = json_error(
+        r#"{"kind": "any_of", "rules": [{"kind": "max_views", "views": 2}, {"kind": "max_cost", "cost": -3}]}"#,
+    );
+    assert!(e.contains("max_cost cost") && e.contains("-3"), "{e}");
+    // JSON has no NaN or infinity: such numbers are refused by the reader.
+    let e = json_error(r#"{"kind": "max_cost", "cost": NaN}"#);
+    assert!(e.contains("stop rule file"), "{e}");
+    let e = json_error(r#"{"kind": "max_cost", "cost": 1e999}"#);
+    assert!(e.contains("stop rule file"), "{e}");
+    // A valid rule survives a round trip through its own serialisation.
+    let rule = nbv::stopping::StoppingRule::try_any_of(vec![
+        nbv::stopping::StoppingRule::MaxViews { views: 4 },
+        nbv::stopping::StoppingRule::try_max_cost(3.0).unwrap_or_else(|e| panic!("{e}")),
+        nbv::cli_simulate::parse_stop("psucc:0.95:0.002,0.002,0.002,0.02,0.02,0.02+std:0.001,0.01")
+            .unwrap_or_else(|e| panic!("{e}")),
+    ])
+    .unwrap_or_else(|e| panic!("{e}"));
+    let json = serde_json::to_string(&rule).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        nbv::cli_simulate::parse_stop_json(&json).unwrap_or_else(|e| panic!("{e}")),
+        rule
+    );
+}
+
+#[test]
+fn nan_and_out_of_range_values_in_code_and_on_the_command_line_name_the_field() {
+    use nbv::stopping::{StoppingRule, SuccessEstimator, SuccessRule};
+    let e = DirectionGroup::try_new("x", vec![Vector6::x()], f64::NAN)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("max_std"), "{e}");
+    let region = SuccessRegion::try_box(Matrix6::identity(), Vector6::repeat(0.01))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let e = SuccessRule::try_new(region, f64::NAN, SuccessEstimator::GaussianLowerBound)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("min_probability") && e.contains("NaN"), "{e}");
+    let e = StoppingRule::try_max_cost(f64::NAN)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("max_cost cost"), "{e}");
+    let e = SuccessRegion::try_box(
+        Matrix6::identity(),
+        Vector6::new(0.1, 0.1, f64::NAN, 0.1, 0.1, 0.1),
+    )
+    .map(|_| ())
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("half_widths[2]"), "{e}");
+    let e = MonteCarloSettings::try_new(10, 1, f64::NAN, IntervalKind::Wilson)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("confidence"), "{e}");
+    for (spec, needle) in [
+        ("psucc:NaN:1,1,1,1,1,1", "not a finite number"),
+        ("psucc:1.5:1,1,1,1,1,1", "min_probability"),
+        ("psucc:0.9:1,1,-1,1,1,1", "half_widths[2]"),
+        ("std:-0.001,0.01", "max_std"),
+        ("cost:-4", "max_cost cost"),
+    ] {
+        let e = nbv::cli_simulate::parse_stop(spec)
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(needle), "{spec}: {e}");
+    }
+    let e = nbv::cli_simulate::parse_gripper_pose("0,0,0.1,1,0,0")
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("7 numbers"), "{e}");
+}

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use nbv::cli_simulate::{
-    DEFAULT_MAX_STEPS, SimulateOptions, format_table, parse_policy, parse_stop, simulate_scene,
+    DEFAULT_MAX_STEPS, SimulateOptions, format_table, parse_gripper_pose, parse_policy,
+    parse_stop_in_gripper, parse_stop_json, simulate_scene,
 };
 use pose_belief::Se3;
 
@@ -26,9 +27,21 @@ pub(crate) struct SimulateArgs {
     /// View policy: greedy, gain-cost:LAMBDA, random, fixed:ID,ID,...
     #[arg(long, default_value = "greedy")]
     policy: String,
-    /// Stopping rule(s), joined by '+': views:N, cost:C, std:T_M,R_RAD, psucc:RHO:H1,..,H6.
-    #[arg(long, default_value = "std:0.001,0.01+views:10")]
-    stop: String,
+    /// Stopping rule(s), joined by '+': views:N, cost:C, std:T_M,R_RAD, psucc:RHO:H1,..,H6
+    /// [default: std:0.001,0.01+views:10].
+    #[arg(long, conflicts_with = "stop_file")]
+    stop: Option<String>,
+    /// Stopping rule as JSON (a serialised `nbv::stopping::StoppingRule`), checked like --stop.
+    #[arg(long, value_name = "RULE.json")]
+    stop_file: Option<PathBuf>,
+    /// Gripper frame on the object, `T_object_gripper` as TX,TY,TZ,QW,QX,QY,QZ (metres,
+    /// Hamilton quaternion): the psucc box and the std thresholds are then in this frame.
+    #[arg(long, value_name = "TX,TY,TZ,QW,QX,QY,QZ", conflicts_with_all = ["gripper_file", "stop_file"], allow_hyphen_values = true)]
+    gripper: Option<String>,
+    /// Gripper frame `T_object_gripper` as a JSON pose file (translation + quaternion or
+    /// rotation), instead of --gripper.
+    #[arg(long, value_name = "POSE.json", conflicts_with = "stop_file")]
+    gripper_file: Option<PathBuf>,
     /// Number of trials.
     #[arg(long, value_name = "T", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     trials: u32,
@@ -43,21 +56,40 @@ pub(crate) struct SimulateArgs {
     format: Format,
 }
 
+/// The default of `--stop`.
+const DEFAULT_STOP: &str = "std:0.001,0.01+views:10";
+
+fn read_text(path: &std::path::Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| CliError::new(path.display().to_string(), format!("cannot read: {e}")))
+}
+
+fn read_pose(path: &std::path::Path) -> Result<Se3, CliError> {
+    serde_json::from_str::<Se3>(&read_text(path)?)
+        .map_err(|e| CliError::new(path.display().to_string(), e))
+}
+
 /// Runs the subcommand.
 pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let (_, scene) = read_scene(&args.scene)?;
-    let truth = match &args.true_pose {
-        None => None,
-        Some(path) => {
-            let name = path.display().to_string();
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError::new(name.clone(), format!("cannot read: {e}")))?;
-            Some(serde_json::from_str::<Se3>(&text).map_err(|e| CliError::new(name, e))?)
-        }
+    let truth = args.true_pose.as_deref().map(read_pose).transpose()?;
+    let t_object_gripper = match (&args.gripper, &args.gripper_file) {
+        (Some(s), _) => Some(parse_gripper_pose(s).map_err(|e| CliError::new("--gripper", e))?),
+        (None, Some(path)) => Some(read_pose(path)?),
+        (None, None) => None,
+    };
+    let stop = match &args.stop_file {
+        Some(path) => parse_stop_json(&read_text(path)?)
+            .map_err(|e| CliError::new(path.display().to_string(), e))?,
+        None => parse_stop_in_gripper(
+            args.stop.as_deref().unwrap_or(DEFAULT_STOP),
+            t_object_gripper.as_ref(),
+        )
+        .map_err(|e| CliError::new("--stop", e))?,
     };
     let options = SimulateOptions {
         policy: parse_policy(&args.policy).map_err(|e| CliError::new("--policy", e))?,
-        stop: parse_stop(&args.stop).map_err(|e| CliError::new("--stop", e))?,
+        stop,
         seed: args.seed,
         trials: args.trials as usize,
         huber_px: args.huber_px,
