@@ -405,9 +405,10 @@ pub fn format_table(report: &SimulationReport) -> String {
         let _ = writeln!(out, "trial 1 ({}):", first.policy);
         let _ = writeln!(
             out,
-            "{:>4}  {:<16} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8}",
+            "{:>4}  {:<16} {:>10} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8}",
             "step",
             "view",
+            "cost",
             "gain_nats",
             "H_before",
             "H_after",
@@ -422,9 +423,10 @@ pub fn format_table(report: &SimulationReport) -> String {
             });
             let _ = writeln!(
                 out,
-                "  {:>2}  {:<16} {:>10.3} {:>10.3} {:>10.3} {:>8} {:>10.3} {:>10.3} {:>8.2}",
+                "  {:>2}  {:<16} {:>10.4} {:>10.3} {:>10.3} {:>10.3} {:>8} {:>10.3} {:>10.3} {:>8.2}",
                 s.step,
                 s.view_id,
+                s.cost,
                 s.predicted_gain_nats,
                 s.entropy_before_nats,
                 s.entropy_after_nats,
