@@ -573,6 +573,30 @@ impl<'a> ActiveLoop<'a> {
     /// A view in which nothing is measured keeps the belief unchanged (logged with zero
     /// measurements). Costs are charged from the camera's pose before each move: the start
     /// pose, then the previous view's.
+    ///
+    /// ```
+    /// use nbv::active::{ActiveLoop, InformationGreedy, SimulatedSensor};
+    /// use nbv::cost::WeightedMotionCost;
+    /// use nbv::estimate::UpdateSettings;
+    /// use nbv::stopping::StoppingRule;
+    /// let s = nbv::simulate::LoopScene::standard()?;
+    /// let motion = WeightedMotionCost::new(1.0, 0.0)?;
+    /// let active = ActiveLoop {
+    ///     motion_cost: Some(&motion),
+    ///     t_world_camera_start: Some(s.candidates[0].t_world_camera),
+    ///     ..ActiveLoop::new(&s.camera, &s.points, &s.candidates, UpdateSettings::new(s.sigma_px))
+    /// };
+    /// let mut sensor = SimulatedSensor::new(&s.camera, &s.points, *s.prior.mean(), s.sigma_px, 1);
+    /// let log = active.run(&s.prior, &mut InformationGreedy, &StoppingRule::MaxViews { views: 2 }, &mut sensor)?;
+    /// assert_eq!(log.steps.len(), 2);
+    /// assert!(log.steps[1].entropy_after_nats < log.steps[0].entropy_before_nats);
+    /// // Each view's fixed cost of 1 plus the metres travelled to it.
+    /// let first = s.candidates.iter().find(|c| c.id == log.steps[0].view_id).map(|c| c.t_world_camera);
+    /// let travel = first.map_or(f64::NAN, |t| (t.translation() - s.candidates[0].t_world_camera.translation()).norm());
+    /// approx::assert_relative_eq!(log.steps[0].cost, 1.0 + travel, epsilon = 1e-12);
+    /// approx::assert_relative_eq!(log.total_cost, log.steps[0].cost + log.steps[1].cost);
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
     pub fn run(
         &self,
         prior: &PoseGaussian,
