@@ -58,11 +58,13 @@ pub struct WeightedMotionCost {
 }
 
 impl Default for WeightedMotionCost {
-    /// One unit of cost per metre and one per radian.
+    /// The scene format's defaults ([`crate::scene::DEFAULT_TRANSLATION_WEIGHT`] per
+    /// metre, [`crate::scene::DEFAULT_ROTATION_WEIGHT`] per radian), so a problem built
+    /// in code costs views exactly as a scene file without a `cost` object does.
     fn default() -> Self {
         Self {
-            translation_weight: 1.0,
-            rotation_weight: 1.0,
+            translation_weight: crate::scene::DEFAULT_TRANSLATION_WEIGHT,
+            rotation_weight: crate::scene::DEFAULT_ROTATION_WEIGHT,
         }
     }
 }
@@ -106,7 +108,7 @@ impl WeightedMotionCost {
     ///
     /// ```
     /// use nbv::cost::WeightedMotionCost;
-    /// approx::assert_relative_eq!(WeightedMotionCost::default().rotation_weight(), 1.0);
+    /// approx::assert_relative_eq!(WeightedMotionCost::default().rotation_weight(), 0.0);
     /// ```
     pub fn rotation_weight(&self) -> f64 {
         self.rotation_weight

@@ -374,11 +374,6 @@ impl ViewProblem {
         Ok((info.information, info.seen, tally))
     }
 
-    /// Candidate ids, in input order.
-    pub(crate) fn ids(&self) -> Vec<String> {
-        self.candidates.iter().map(|c| c.id.clone()).collect()
-    }
-
     pub(crate) fn prior(&self) -> &PreparedCovariance {
         &self.prior
     }

@@ -349,7 +349,8 @@ impl ViewProblem {
         options: &RankOptions,
         progress: Option<&ProgressCounter<'_>>,
     ) -> Result<Ranking, NbvError> {
-        let ids = self.ids();
+        // Borrowed, not cloned: each id is copied once, into its `RankedView`.
+        let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
         let parallel = options.threads != Some(1);
         let prior = self.prior();
         let prior_std = prior.std();
@@ -366,11 +367,17 @@ impl ViewProblem {
                         not_seen: Some(tally),
                     });
                 }
-                let j = crate::select::validated_information(&ids[index], index, &j)?;
-                let (gain_nats, posterior_std) = prior.score_view(&j)?;
+                let j = crate::select::validated_information(ids[index], index, &j)?;
+                let (gain_nats, posterior_std) =
+                    prior
+                        .score_view(&j)
+                        .map_err(|e| NbvError::GainNotComputable {
+                            view: format!("candidate {:?} (index {index})", ids[index]),
+                            reason: e.to_string(),
+                        })?;
                 if !gain_nats.is_finite() {
                     return Err(NbvError::InvalidInformation {
-                        id: ids[index].clone(),
+                        id: ids[index].to_string(),
                         index,
                         reason: format!("the gain is {gain_nats}"),
                     });
@@ -406,33 +413,52 @@ pub(crate) struct ViewEvaluation {
 /// rayon pool), collects them in input order, then sorts them. With
 /// `progress`, each worker counts its views and reports once per chunk;
 /// without it the loops are exactly the plain ones.
-pub(crate) fn rank_evaluations<F>(
-    ids: &[String],
+///
+/// With `parallel` the results are also assembled and sorted on the pool: with
+/// 10 000 views the serial tail (an id copy per view and the sort) was several
+/// percent of the whole ranking and capped the two-thread speed-up. The sort is
+/// stable either way, so both paths give the same order.
+pub(crate) fn rank_evaluations<S, F>(
+    ids: &[S],
     lambda: f64,
     parallel: bool,
     progress: Option<&ProgressCounter<'_>>,
     eval: F,
 ) -> Result<Vec<RankedView>, NbvError>
 where
+    S: AsRef<str> + Sync,
     F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
 {
+    use rayon::prelude::*;
     let evaluations = evaluate_all(ids.len(), parallel, progress, eval)?;
-    let mut views: Vec<RankedView> = evaluations
-        .into_iter()
-        .zip(ids)
-        .enumerate()
-        .map(|(index, (e, id))| RankedView {
-            id: id.clone(),
-            index,
-            gain_nats: e.gain_nats,
-            cost: e.cost,
-            score: e.gain_nats - lambda * e.cost,
-            seen: e.seen,
-            posterior_std: e.posterior_std,
-            not_seen: e.not_seen,
-        })
-        .collect();
-    sort_ranking(&mut views);
+    let view = |(index, (e, id)): (usize, (ViewEvaluation, &S))| RankedView {
+        id: id.as_ref().to_string(),
+        index,
+        gain_nats: e.gain_nats,
+        cost: e.cost,
+        score: e.gain_nats - lambda * e.cost,
+        seen: e.seen,
+        posterior_std: e.posterior_std,
+        not_seen: e.not_seen,
+    };
+    let mut views: Vec<RankedView>;
+    if parallel {
+        views = evaluations
+            .into_par_iter()
+            .zip(ids)
+            .enumerate()
+            .map(view)
+            .collect();
+        views.par_sort_by(ranking_order);
+    } else {
+        views = evaluations
+            .into_iter()
+            .zip(ids)
+            .enumerate()
+            .map(view)
+            .collect();
+        views.sort_by(ranking_order);
+    }
     Ok(views)
 }
 
@@ -486,9 +512,9 @@ where
     Ok(values)
 }
 
-/// Score descending (`total_cmp`), then id ascending.
-pub(crate) fn sort_ranking(views: &mut [RankedView]) {
-    views.sort_by(|a, b| b.score.total_cmp(&a.score).then_with(|| a.id.cmp(&b.id)));
+/// The ranking order: score descending (`total_cmp`), then id ascending.
+fn ranking_order(a: &RankedView, b: &RankedView) -> std::cmp::Ordering {
+    b.score.total_cmp(&a.score).then_with(|| a.id.cmp(&b.id))
 }
 
 #[cfg(test)]

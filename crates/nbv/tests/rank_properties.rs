@@ -519,3 +519,27 @@ fn fused_pinhole_kernel_equals_the_general_projector_path() {
     }
     assert!(compared > 40);
 }
+
+/// A belief so wide that `Sᵀ J S` overflows (variance 1e306 against pixel information
+/// of order 1e6) passes every input check, but its gain cannot be computed: ranking says
+/// which candidate failed instead of returning a NaN gain.
+#[test]
+fn rank_names_the_candidate_whose_gain_overflows() {
+    let mut scene = common::sphere_scene_file(50, 3, false);
+    let mean = *scene.object.belief.mean();
+    scene.object.belief =
+        PoseGaussian::try_new(mean, Matrix6::identity() * 1e306).expect("an SPD covariance");
+    let problem = scene.to_problem().expect("every input is valid");
+    for threads in [Some(1), Some(2)] {
+        match problem.rank(&RankOptions::with_threads(threads)) {
+            Err(NbvError::GainNotComputable { view, reason }) => {
+                assert!(
+                    view.starts_with("candidate \"") && view.contains("(index 0)"),
+                    "{view}"
+                );
+                assert!(!reason.is_empty());
+            }
+            other => panic!("expected GainNotComputable, got {other:?}"),
+        }
+    }
+}
