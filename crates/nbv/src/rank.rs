@@ -414,10 +414,9 @@ pub(crate) struct ViewEvaluation {
 /// `progress`, each worker counts its views and reports once per chunk;
 /// without it the loops are exactly the plain ones.
 ///
-/// With `parallel` the results are also assembled and sorted on the pool: with
-/// 10 000 views the serial tail (an id copy per view and the sort) was several
-/// percent of the whole ranking and capped the two-thread speed-up. The sort is
-/// stable either way, so both paths give the same order.
+/// With 10 000 views the serial tail (copying ids, sorting the results) was several
+/// percent of the whole ranking and capped the two-thread speed-up: now only keys
+/// are sorted, and with `parallel` the results are assembled on the pool.
 pub(crate) fn rank_evaluations<S, F>(
     ids: &[S],
     lambda: f64,
@@ -431,34 +430,33 @@ where
 {
     use rayon::prelude::*;
     let evaluations = evaluate_all(ids.len(), parallel, progress, eval)?;
-    let view = |(index, (e, id)): (usize, (ViewEvaluation, &S))| RankedView {
-        id: id.as_ref().to_string(),
-        index,
-        gain_nats: e.gain_nats,
-        cost: e.cost,
-        score: e.gain_nats - lambda * e.cost,
-        seen: e.seen,
-        posterior_std: e.posterior_std,
-        not_seen: e.not_seen,
+    // Sort (score, index) keys, not the ~150-byte results: moving those dominated
+    // the sort. One serial sort for both paths (10 000 keys take well under a
+    // millisecond), so the order cannot depend on the thread count.
+    let mut order: Vec<(f64, usize)> = evaluations
+        .iter()
+        .enumerate()
+        .map(|(index, e)| (e.gain_nats - lambda * e.cost, index))
+        .collect();
+    order.sort_by(|&(sa, a), &(sb, b)| ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref())));
+    let view = |&(score, index): &(f64, usize)| {
+        let e = &evaluations[index];
+        RankedView {
+            id: ids[index].as_ref().to_string(),
+            index,
+            gain_nats: e.gain_nats,
+            cost: e.cost,
+            score,
+            seen: e.seen,
+            posterior_std: e.posterior_std,
+            not_seen: e.not_seen,
+        }
     };
-    let mut views: Vec<RankedView>;
-    if parallel {
-        views = evaluations
-            .into_par_iter()
-            .zip(ids)
-            .enumerate()
-            .map(view)
-            .collect();
-        views.par_sort_by(ranking_order);
+    let views = if parallel {
+        order.par_iter().map(view).collect()
     } else {
-        views = evaluations
-            .into_iter()
-            .zip(ids)
-            .enumerate()
-            .map(view)
-            .collect();
-        views.sort_by(ranking_order);
-    }
+        order.iter().map(view).collect()
+    };
     Ok(views)
 }
 
@@ -477,10 +475,10 @@ where
 {
     use rayon::prelude::*;
     let values = match (parallel, progress) {
-        (true, None) => (0..n)
-            .into_par_iter()
-            .map(&eval)
-            .collect::<Result<_, _>>()?,
+        (true, None) => {
+            let all: Vec<Result<T, NbvError>> = (0..n).into_par_iter().map(&eval).collect();
+            all.into_iter().collect::<Result<_, _>>()?
+        }
         (false, None) => (0..n).map(&eval).collect::<Result<_, _>>()?,
         (parallel, Some(counter)) => {
             // Only views evaluated without an error count as done.
@@ -512,9 +510,10 @@ where
     Ok(values)
 }
 
-/// The ranking order: score descending (`total_cmp`), then id ascending.
-fn ranking_order(a: &RankedView, b: &RankedView) -> std::cmp::Ordering {
-    b.score.total_cmp(&a.score).then_with(|| a.id.cmp(&b.id))
+/// The ranking order of `(score, id)` pairs: score descending (`total_cmp`), then id
+/// ascending.
+fn ranking_order(a: (f64, &str), b: (f64, &str)) -> std::cmp::Ordering {
+    b.0.total_cmp(&a.0).then_with(|| a.1.cmp(b.1))
 }
 
 #[cfg(test)]
