@@ -97,7 +97,7 @@ impl Lanes for f64 {
 /// use camera::kernel::{Lanes, SimdLanes};
 /// let simd = pulp::Scalar::new();
 /// let x = SimdLanes::splat_in(simd, 2.0);
-/// assert_eq!(x.mul_add(x, x).to_array(), vec![6.0]);
+/// assert_eq!(x.mul_add(x, x).to_vec(), vec![6.0]);
 /// ```
 #[derive(Debug, Clone, Copy)]
 pub struct SimdLanes<S: pulp::Simd> {
@@ -112,7 +112,7 @@ pub struct SimdLanes<S: pulp::Simd> {
 /// let simd = pulp::Scalar::new();
 /// let x = SimdLanes::splat_in(simd, 2.0);
 /// let m = !x.gt(x.splat(3.0));
-/// assert_eq!(SimdLanes::select(m, x, x.splat(0.0)).to_array(), vec![2.0]);
+/// assert_eq!(SimdLanes::select(m, x, x.splat(0.0)).to_vec(), vec![2.0]);
 /// ```
 #[derive(Debug, Clone, Copy)]
 pub struct SimdMask<S: pulp::Simd> {
@@ -125,7 +125,7 @@ impl<S: pulp::Simd> SimdLanes<S> {
     ///
     /// ```
     /// let simd = pulp::Scalar::new();
-    /// assert_eq!(camera::kernel::SimdLanes::new(simd, 1.5).to_array(), vec![1.5]);
+    /// assert_eq!(camera::kernel::SimdLanes::new(simd, 1.5).to_vec(), vec![1.5]);
     /// ```
     #[inline(always)]
     pub fn new(simd: S, v: S::f64s) -> Self {
@@ -136,7 +136,7 @@ impl<S: pulp::Simd> SimdLanes<S> {
     ///
     /// ```
     /// let simd = pulp::Scalar::new();
-    /// assert_eq!(camera::kernel::SimdLanes::splat_in(simd, -1.0).to_array(), vec![-1.0]);
+    /// assert_eq!(camera::kernel::SimdLanes::splat_in(simd, -1.0).to_vec(), vec![-1.0]);
     /// ```
     #[inline(always)]
     pub fn splat_in(simd: S, x: f64) -> Self {
@@ -172,15 +172,15 @@ impl<S: pulp::Simd> SimdLanes<S> {
     ///
     /// ```
     /// let simd = pulp::Scalar::new();
-    /// assert_eq!(camera::kernel::SimdLanes::splat_in(simd, 3.0).to_array().len(), 1);
+    /// assert_eq!(camera::kernel::SimdLanes::splat_in(simd, 3.0).to_vec().len(), 1);
     /// ```
-    pub fn to_array(self) -> Vec<f64> {
-        bytemuck_f64s::<S>(&self.v)
+    pub fn to_vec(self) -> Vec<f64> {
+        lanes_to_vec::<S>(&self.v)
     }
 }
 
-/// The lanes of a register (it is plain `f64`s: [`pulp::Simd::f64s`] is `Pod`).
-fn bytemuck_f64s<S: pulp::Simd>(v: &S::f64s) -> Vec<f64> {
+/// The lanes of a register, in order, copied out through `as_mut_simd_f64s`.
+fn lanes_to_vec<S: pulp::Simd>(v: &S::f64s) -> Vec<f64> {
     let mut out = vec![0.0; S::F64_LANES];
     let (head, _) = S::as_mut_simd_f64s(&mut out);
     if let Some(dst) = head.first_mut() {

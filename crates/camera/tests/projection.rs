@@ -474,3 +474,76 @@ fn kernel_matches_projector() {
         assert_eq!(vis == Visibility::Seen, kp.in_front && kv.in_image(&kp));
     }
 }
+
+/// The SIMD instantiation of the kernel's functions equals the `f64` one lane by lane
+/// (to rounding: SIMD multiply-adds may be fused), masks included, for points in front,
+/// behind the near plane and outside the image.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn simd_lanes_match_the_scalar_kernel() {
+    use camera::kernel::{Lanes, SimdLanes};
+    let Some(simd) = pulp::x86::V3::try_new() else {
+        return; // No AVX2 here: the scalar path is the only one.
+    };
+    let (t_wc, t_wo) = scene(
+        [0.3, -0.2, 0.5, 0.4, -0.3, 0.2],
+        [0.2, 0.7, -0.4],
+        [0.1, -0.2, 2.0],
+    );
+    let camera = pinhole();
+    let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
+    let kv = view.pinhole_view().unwrap();
+    // Registers of four points at growing offsets: near the axis, off to the sides
+    // (outside the image) and behind the camera.
+    let mut reasons = [0; 3];
+    for scale in [0.1, 0.8, 2.0, 5.0] {
+        let xs = [0.1 * scale, scale, 0.0, -scale];
+        let ys = [-0.05 * scale, 0.0, scale, 0.5 * scale];
+        let zs = [0.0, -scale, -2.0 * scale, 0.2 * scale];
+        let (nx, ny, nz) = (
+            [0.0, 1.0, 0.0, 0.6],
+            [0.0, 0.0, 1.0, 0.0],
+            [-1.0, 0.0, 0.0, 0.8],
+        );
+        let load = |a: &[f64; 4]| SimdLanes::new(simd, pulp::Simd::partial_load_f64s(simd, a));
+        let p = [load(&xs), load(&ys), load(&zs)];
+        let n = [load(&nx), load(&ny), load(&nz)];
+        let wide = kv.point(p);
+        let mask = |m| SimdLanes::select(m, p[0].splat(1.0), p[0].splat(0.0)).to_vec();
+        let (front, framed, facing) = (
+            mask(wide.in_front),
+            mask(kv.in_image(&wide)),
+            mask(kv.faces_camera(p, n)),
+        );
+        let rows = kv.reduced_rows(&wide, p[0].splat(1.0));
+        for l in 0..4 {
+            let one = kv.point([xs[l], ys[l], zs[l]]);
+            assert_eq!(front[l] == 1.0, one.in_front, "lane {l}");
+            assert_eq!(framed[l] == 1.0, kv.in_image(&one), "lane {l}");
+            let faces = kv.faces_camera([xs[l], ys[l], zs[l]], [nx[l], ny[l], nz[l]]);
+            assert_eq!(facing[l] == 1.0, faces, "lane {l}");
+            reasons[0] += usize::from(!one.in_front);
+            reasons[1] += usize::from(one.in_front && !kv.in_image(&one));
+            reasons[2] += usize::from(!faces);
+            let scalar = kv.reduced_rows(&one, 1.0);
+            for k in 0..6 {
+                assert_relative_eq!(
+                    rows.u[k].to_vec()[l],
+                    scalar.u[k],
+                    max_relative = 1e-13,
+                    epsilon = 1e-12
+                );
+                assert_relative_eq!(
+                    rows.v[k].to_vec()[l],
+                    scalar.v[k],
+                    max_relative = 1e-13,
+                    epsilon = 1e-12
+                );
+            }
+            assert_relative_eq!(wide.uv[0].to_vec()[l], one.uv[0], max_relative = 1e-13);
+            assert_relative_eq!(wide.uv[1].to_vec()[l], one.uv[1], max_relative = 1e-13);
+        }
+    }
+    // The points really exercise each condition.
+    assert!(reasons.iter().all(|&r| r >= 1), "{reasons:?}");
+}
