@@ -88,16 +88,7 @@ pub fn regularized_gamma_p(a: f64, x: f64) -> f64 {
         for i in 1..=SERIES_MAX_ITER {
             let an = -(i as f64) * (i as f64 - a);
             b += 2.0;
-            d = an * d + b;
-            if d.abs() < LENTZ_TINY {
-                d = LENTZ_TINY;
-            }
-            c = b + an / c;
-            if c.abs() < LENTZ_TINY {
-                c = LENTZ_TINY;
-            }
-            d = 1.0 / d;
-            let delta = d * c;
+            let delta = lentz_step(an, b, &mut c, &mut d);
             h *= delta;
             if (delta - 1.0).abs() < SERIES_REL_TOL {
                 break;
@@ -227,6 +218,23 @@ pub fn regularized_beta(x: f64, a: f64, b: f64) -> f64 {
     }
 }
 
+/// One step of the modified Lentz algorithm for a continued fraction
+/// $b_0 + a_1 / (b_1 + a_2 / (b_2 + \dots))$: updates the running ratios `c` and `d` with
+/// the partial numerator `a` and denominator `b` (guarding both against zero) and
+/// returns the factor $c d$ that multiplies the running estimate.
+fn lentz_step(a: f64, b: f64, c: &mut f64, d: &mut f64) -> f64 {
+    *d = b + a * *d;
+    if d.abs() < LENTZ_TINY {
+        *d = LENTZ_TINY;
+    }
+    *c = b + a / *c;
+    if c.abs() < LENTZ_TINY {
+        *c = LENTZ_TINY;
+    }
+    *d = 1.0 / *d;
+    *c * *d
+}
+
 /// Lentz evaluation of the incomplete-beta continued fraction.
 fn beta_continued_fraction(x: f64, a: f64, b: f64) -> f64 {
     let qab = a + b;
@@ -242,28 +250,11 @@ fn beta_continued_fraction(x: f64, a: f64, b: f64) -> f64 {
     for m in 1..=SERIES_MAX_ITER {
         let m = m as f64;
         let m2 = 2.0 * m;
+        // Even step, then odd step, of the fraction's partial numerators.
         let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < LENTZ_TINY {
-            d = LENTZ_TINY;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < LENTZ_TINY {
-            c = LENTZ_TINY;
-        }
-        d = 1.0 / d;
-        h *= d * c;
+        h *= lentz_step(aa, 1.0, &mut c, &mut d);
         let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < LENTZ_TINY {
-            d = LENTZ_TINY;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < LENTZ_TINY {
-            c = LENTZ_TINY;
-        }
-        d = 1.0 / d;
-        let delta = d * c;
+        let delta = lentz_step(aa, 1.0, &mut c, &mut d);
         h *= delta;
         if (delta - 1.0).abs() < SERIES_REL_TOL {
             break;
