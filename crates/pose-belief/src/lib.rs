@@ -56,6 +56,8 @@
 //! - [`covariance`]: explicit conversions to left perturbation, GTSAM,
 //!   ROS, other reference frames and the inverse pose.
 //! - [`serde_types`]: the JSON shapes (never nalgebra's own serde).
+//! - [`sampling`]: seeded Box–Muller standard normals and tangent draws
+//!   `ξ = L z`, bit-for-bit reproducible from the generator's stream.
 //!
 //! # Example
 //!
@@ -85,6 +87,7 @@ pub mod covariance;
 mod error;
 mod gaussian;
 mod linalg;
+pub mod sampling;
 mod se3;
 pub mod serde_types;
 pub mod so3;
