@@ -49,7 +49,8 @@
 //!
 //! - [`So3`], [`Se3`]: compose, inverse, act, Exp/Log (accurate near 0 and
 //!   π), hat/vee, adjoints, left/right Jacobians and inverses,
-//!   interpolation, validated conversions.
+//!   interpolation, the angle between two rotations
+//!   ([`So3::angle_to`]), validated conversions.
 //! - [`PoseGaussian`]: a validated Gaussian in the mean's right tangent:
 //!   sampling, Mahalanobis distance, entropy (nats), standard deviations,
 //!   the stable information update, fusion.

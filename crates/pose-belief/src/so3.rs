@@ -454,6 +454,35 @@ impl So3 {
         2.0 * q.imag().norm().atan2(q.w.abs())
     }
 
+    /// The angle `θ ∈ [0, π]` (radians) of the relative rotation
+    /// $R_\text{self}^\top R_\text{other}$, the geodesic distance between
+    /// the two rotations.
+    ///
+    /// Computed as $2 \,\mathrm{atan2}(\lVert v \rVert, |w|)$ of the relative
+    /// unit quaternion $(w, v) = q_\text{self}^{-1} q_\text{other}$. Its error is
+    /// that of forming the relative quaternion, a few ε absolute at every
+    /// angle, tiny ones and those near π included (where
+    /// $\arccos((\mathrm{tr} R - 1)/2)$ and $2 \arccos w$ lose half the digits);
+    /// `|w|` folds the double cover, so `q` and `−q` give the same angle.
+    /// Symmetric in its arguments up to rounding. See `docs/derivations/se3.md`.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{So3, Vector3};
+    /// let a = So3::exp(&Vector3::new(0.0, 0.0, 0.5));
+    /// let b = So3::exp(&Vector3::new(0.0, 0.0, 0.75));
+    /// assert_relative_eq!(a.angle_to(&b), 0.25, max_relative = 1e-14);
+    /// // A turn of 1.5π is 0.5π the other way round.
+    /// let c = So3::exp(&Vector3::new(1.5 * std::f64::consts::PI, 0.0, 0.0));
+    /// assert_relative_eq!(So3::identity().angle_to(&c), 0.5 * std::f64::consts::PI, max_relative = 1e-14);
+    /// ```
+    pub fn angle_to(&self, other: &So3) -> f64 {
+        // Same operations, in the same order, as `nbv::cost::rotation_angle_rad`.
+        let relative = self.q.inverse() * other.q;
+        let q = relative.quaternion();
+        2.0 * q.imag().norm().atan2(q.w.abs())
+    }
+
     /// Composition `self · other`.
     ///
     /// ```
@@ -618,5 +647,123 @@ impl std::ops::Mul<Vector3<f64>> for So3 {
     #[inline]
     fn mul(self, rhs: Vector3<f64>) -> Vector3<f64> {
         self.act(&rhs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::standard_normal;
+    use rand::SeedableRng;
+    use rand::rngs::StdRng;
+    use std::f64::consts::PI;
+
+    /// The original `nbv::cost::rotation_angle_rad` on the rotation parts, copied as the oracle.
+    fn cost_oracle(a: &So3, b: &So3) -> f64 {
+        let q_a = a.unit_quaternion();
+        let q_b = b.unit_quaternion();
+        let relative = q_a.inverse() * q_b;
+        let q = relative.quaternion();
+        2.0 * q.imag().norm().atan2(q.w.abs())
+    }
+
+    /// A seeded rotation: uniform axis, angle uniform in `[lo, hi]`.
+    fn random_rotation(rng: &mut StdRng, lo: f64, hi: f64) -> So3 {
+        let axis = Vector3::from_fn(|_, _| standard_normal(rng)).normalize();
+        let u = 0.5 + 0.5 * standard_normal(rng).tanh(); // in (0, 1)
+        So3::exp(&(axis * (lo + (hi - lo) * u)))
+    }
+
+    /// Relative error allowed against hand values: a few ulps of the result.
+    const ANGLE_REL_TOL: f64 = 4.0 * f64::EPSILON;
+
+    #[test]
+    fn angle_to_hand_values() {
+        let z = |t: f64| So3::exp(&Vector3::new(0.0, 0.0, t));
+        let cases = [
+            (So3::identity(), So3::identity(), 0.0),
+            (z(0.25), z(0.0), 0.25),
+            (z(-0.5), z(0.5), 1.0),
+            (So3::identity(), z(0.5 * PI), 0.5 * PI),
+            (So3::identity(), So3::exp(&Vector3::new(0.3, 0.4, 0.0)), 0.5),
+        ];
+        for (a, b, expected) in cases {
+            let got = a.angle_to(&b);
+            assert!(
+                (got - expected).abs() <= ANGLE_REL_TOL * expected,
+                "{got} vs {expected}"
+            );
+            assert!((b.angle_to(&a) - expected).abs() <= ANGLE_REL_TOL * expected);
+        }
+    }
+
+    #[test]
+    fn angle_to_folds_beyond_pi() {
+        // 1.5π about any unit axis is 0.5π the short way; so is −1.5π.
+        for axis in [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::new(1.0, -2.0, 2.0) / 3.0,
+        ] {
+            for turn in [1.5 * PI, -1.5 * PI] {
+                let r = So3::exp(&(axis * turn));
+                assert!(r.unit_quaternion().w < 0.0, "stored on the far sheet");
+                let got = So3::identity().angle_to(&r);
+                assert!((got - 0.5 * PI).abs() <= 1e-15, "{got}");
+            }
+        }
+        // q and −q are the same rotation.
+        let r = So3::exp(&Vector3::new(0.2, -0.1, 0.4));
+        let minus = So3::from_unit_quaternion(UnitQuaternion::new_unchecked(
+            -r.unit_quaternion().into_inner(),
+        ));
+        let other = So3::exp(&Vector3::new(-0.3, 0.0, 0.1));
+        assert_eq!(
+            r.angle_to(&other).to_bits(),
+            minus.angle_to(&other).to_bits()
+        );
+        // Exactly π stays π.
+        let half_turn = So3::exp(&Vector3::new(0.0, PI, 0.0));
+        assert!((So3::identity().angle_to(&half_turn) - PI).abs() <= 4.0 * f64::EPSILON);
+    }
+
+    #[test]
+    fn angle_to_tiny_angles_keep_full_relative_precision() {
+        for t in [1e-9, 1e-12, 1e-15] {
+            let r = So3::exp(&Vector3::new(0.0, t, 0.0));
+            let got = So3::identity().angle_to(&r);
+            assert!((got - t).abs() <= ANGLE_REL_TOL * t, "{t}: {got}");
+            // Relative to a common non-trivial base too.
+            let base = So3::exp(&Vector3::new(0.7, -0.2, 0.4));
+            let got = base.angle_to(&base.compose(&r));
+            assert!((got - t).abs() <= 1e-15, "{t}: {got}"); // composition rounding ~ ε
+        }
+    }
+
+    #[test]
+    fn angle_to_matches_the_trace_formula_away_from_zero_and_pi() {
+        let mut rng = StdRng::seed_from_u64(13);
+        for i in 0..2000 {
+            let a = random_rotation(&mut rng, 0.0, PI);
+            let b = a.compose(&random_rotation(&mut rng, 0.1, PI - 0.1));
+            let r = a.matrix().transpose() * b.matrix();
+            let trace_angle = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0).acos();
+            // acos amplifies the trace's ~1e-15 error by 1/sin θ ≤ 1/sin 0.1 ≈ 10.
+            let got = a.angle_to(&b);
+            assert!(
+                (got - trace_angle).abs() <= 1e-13,
+                "{i}: {got} vs {trace_angle}"
+            );
+        }
+    }
+
+    #[test]
+    fn angle_to_is_bit_identical_to_the_cost_original() {
+        let mut rng = StdRng::seed_from_u64(19);
+        for _ in 0..2000 {
+            let a = random_rotation(&mut rng, 0.0, 2.0 * PI);
+            let b = random_rotation(&mut rng, 0.0, 2.0 * PI);
+            assert_eq!(a.angle_to(&b).to_bits(), cost_oracle(&a, &b).to_bits());
+        }
     }
 }
