@@ -1,7 +1,10 @@
 use thiserror::Error;
 
 /// Errors from constructing or converting poses and pose beliefs.
+///
+/// New variants may be added in minor releases: match with a wildcard arm.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum PoseError {
     /// A quaternion's norm differs from one by more than the tolerance.
     #[error("quaternion is not unit: norm {norm} differs from 1 by more than {tolerance}")]
