@@ -50,7 +50,8 @@
 //! - [`So3`], [`Se3`]: compose, inverse, act, Exp/Log (accurate near 0 and
 //!   π), hat/vee, adjoints, left/right Jacobians and inverses,
 //!   interpolation, the angle between two rotations
-//!   ([`So3::angle_to`]), validated conversions.
+//!   ([`So3::angle_to`]), validated conversions (quaternions, matrices,
+//!   OpenCV's `(rvec, tvec)`, nalgebra's `Isometry3` both ways).
 //! - [`PoseGaussian`]: a validated Gaussian in the mean's right tangent:
 //!   sampling, Mahalanobis distance, entropy (nats), standard deviations,
 //!   the stable information update, fusion.
@@ -98,12 +99,13 @@ pub use gaussian::PoseGaussian;
 pub use linalg::{
     PD_PIVOT_RELATIVE_TOLERANCE, SYMMETRY_RELATIVE_TOLERANCE, pd_pivot_threshold6, try_cholesky6,
 };
-pub use se3::Se3;
+pub use se3::{ISOMETRY_QUATERNION_NORM_TOLERANCE, Se3};
 pub use so3::{
     FILE_QUATERNION_NORM_TOLERANCE, FILE_ROTATION_MATRIX_TOLERANCE, STRICT_UNIT_TOLERANCE, So3,
 };
 
 /// Re-exported nalgebra types used in this crate's public API.
 pub use nalgebra::{
-    Matrix3, Matrix4, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3, Vector4, Vector6,
+    Isometry3, Matrix3, Matrix4, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3, Vector4,
+    Vector6,
 };

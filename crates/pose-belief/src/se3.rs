@@ -1,4 +1,7 @@
-use nalgebra::{Matrix3, Matrix4, Matrix6, Point3, Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{
+    Isometry3, Matrix3, Matrix4, Matrix6, Point3, Quaternion, Translation3, UnitQuaternion,
+    Vector3, Vector6,
+};
 
 use crate::PoseError;
 use crate::so3::{So3, hat, jacobian_coefficients};
@@ -11,6 +14,14 @@ const Q_SERIES_ANGLE_RAD: f64 = 0.1;
 
 /// How far the bottom row of a homogeneous matrix may be from `[0 0 0 1]`.
 const HOMOGENEOUS_ROW_TOLERANCE: f64 = 1e-12;
+
+/// How far the norm of an [`Isometry3`]'s quaternion may be from one before
+/// [`Se3::try_from`] rejects it. nalgebra's `UnitQuaternion` is unit by
+/// construction except through `new_unchecked` or long chains of products,
+/// whose drift is about ε per product; this admits a million products and
+/// rejects a quaternion that was never normalised. Admitted drift is kept
+/// as it is (the conversion is lossless), as [`So3::from_unit_quaternion`] does.
+pub const ISOMETRY_QUATERNION_NORM_TOLERANCE: f64 = 1e-9;
 
 /// A rigid transform `T_a_b`: maps b-frame coordinates to a-frame
 /// coordinates, `p_a = R p_b + t`.
@@ -188,6 +199,56 @@ impl Se3 {
             So3::try_from_quaternion(quaternion)?,
             *translation,
         ))
+    }
+
+    /// The object pose `T_camera_object` from OpenCV's `(rvec, tvec)`, the
+    /// output of `solvePnP` and the input of `projectPoints`.
+    ///
+    /// `rvec` is a Rodrigues rotation vector (axis times angle, radians) and
+    /// `tvec` a translation (the units of the object points, metres here),
+    /// together the map $p_c = R(\mathrm{rvec})\, p_o + \mathrm{tvec}$ from
+    /// object to camera coordinates. OpenCV's camera frame is this project's
+    /// optical frame (x right, y down, z forward), and Rodrigues' formula
+    /// $R = \cos\theta\, I + (1 - \cos\theta)\, k k^\top + \sin\theta\, k^\wedge$ ($k = \mathrm{rvec}/\theta$) is
+    /// [`So3::exp`], so no axis change is needed. The caller composes the
+    /// camera pose: `t_world_object = t_world_camera * t_camera_object`.
+    ///
+    /// Errors: [`PoseError::NonFinite`] naming `rvec` or `tvec` when an entry
+    /// is NaN or infinite, or when `rvec` is so large (above about 1e154)
+    /// that its squared norm overflows.
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use pose_belief::{Point3, Se3};
+    /// // The object 1 m ahead, turned 90° about the optical axis.
+    /// let t_camera_object = Se3::from_opencv_rvec_tvec(
+    ///     [0.0, 0.0, std::f64::consts::FRAC_PI_2],
+    ///     [0.0, 0.0, 1.0],
+    /// )?;
+    /// // The object's x axis points along the camera's y axis (down the image).
+    /// let p_camera = t_camera_object.transform_point(&Point3::new(1.0, 0.0, 0.0));
+    /// assert_relative_eq!(p_camera.coords.as_slice(), [0.0, 1.0, 1.0].as_slice(), epsilon = 1e-15);
+    /// assert!(Se3::from_opencv_rvec_tvec([f64::NAN, 0.0, 0.0], [0.0; 3]).is_err());
+    /// # Ok::<(), pose_belief::PoseError>(())
+    /// ```
+    pub fn from_opencv_rvec_tvec(rvec: [f64; 3], tvec: [f64; 3]) -> Result<Se3, PoseError> {
+        if !rvec.iter().all(|v| v.is_finite()) {
+            return Err(PoseError::NonFinite {
+                what: "OpenCV rvec",
+            });
+        }
+        if !tvec.iter().all(|v| v.is_finite()) {
+            return Err(PoseError::NonFinite {
+                what: "OpenCV tvec",
+            });
+        }
+        let phi = Vector3::from(rvec);
+        if !phi.norm_squared().is_finite() {
+            return Err(PoseError::NonFinite {
+                what: "squared norm of OpenCV rvec",
+            });
+        }
+        Ok(Self::from_parts(So3::exp(&phi), Vector3::from(tvec)))
     }
 
     /// The rotation as a unit quaternion and the translation.
@@ -590,6 +651,83 @@ impl Default for Se3 {
     }
 }
 
+/// The same transform as nalgebra's [`Isometry3`], with the same frame
+/// convention: an `Isometry3` named `t_a_b` maps b-frame points to a-frame
+/// points, `p_a = t_a_b * p_b`, exactly as an [`Se3`] named `t_a_b` does.
+/// Lossless: the unit quaternion and translation are copied bit for bit.
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use pose_belief::{Isometry3, Point3, Se3, Vector6};
+/// let t_world_camera = Se3::exp(&Vector6::new(1.0, -0.5, 2.0, 0.1, 0.7, -0.3));
+/// let iso_world_camera: Isometry3<f64> = t_world_camera.into();
+/// let p_camera = Point3::new(0.2, 0.1, 1.5);
+/// assert_relative_eq!(
+///     (iso_world_camera * p_camera).coords.as_slice(),
+///     t_world_camera.transform_point(&p_camera).coords.as_slice(),
+///     epsilon = 1e-15
+/// );
+/// ```
+impl From<Se3> for Isometry3<f64> {
+    #[inline]
+    fn from(t: Se3) -> Self {
+        Isometry3::from_parts(
+            Translation3::from(t.translation),
+            t.rotation.unit_quaternion(),
+        )
+    }
+}
+
+/// Converts nalgebra's [`Isometry3`] (same frame convention: `t_a_b` maps
+/// b-frame points to a-frame points) into an [`Se3`], copying the quaternion
+/// and translation bit for bit.
+///
+/// Errors: [`PoseError::NonFinite`] for a NaN or infinite quaternion or
+/// translation entry, and [`PoseError::NonUnitQuaternion`] when the
+/// quaternion's norm differs from one by more than
+/// [`ISOMETRY_QUATERNION_NORM_TOLERANCE`] (possible only through
+/// `UnitQuaternion::new_unchecked`). Drift within it is kept, not normalised.
+///
+/// ```
+/// use pose_belief::{Isometry3, PoseError, Quaternion, Se3, UnitQuaternion, Vector3, Vector6};
+/// let t_world_object = Se3::exp(&Vector6::new(0.3, 0.0, 1.0, -0.2, 0.4, 0.9));
+/// let iso: Isometry3<f64> = t_world_object.into();
+/// assert_eq!(Se3::try_from(iso)?, t_world_object); // bit for bit
+///
+/// let not_unit = UnitQuaternion::new_unchecked(Quaternion::new(1.0, 0.1, 0.0, 0.0));
+/// let bad = Isometry3::from_parts(Vector3::<f64>::zeros().into(), not_unit);
+/// assert!(matches!(Se3::try_from(bad), Err(PoseError::NonUnitQuaternion { .. })));
+/// # Ok::<(), PoseError>(())
+/// ```
+impl TryFrom<Isometry3<f64>> for Se3 {
+    type Error = PoseError;
+
+    fn try_from(iso: Isometry3<f64>) -> Result<Self, PoseError> {
+        let q = iso.rotation.quaternion();
+        if !q.coords.iter().all(|c| c.is_finite()) {
+            return Err(PoseError::NonFinite {
+                what: "Isometry3 rotation quaternion",
+            });
+        }
+        if !iso.translation.vector.iter().all(|c| c.is_finite()) {
+            return Err(PoseError::NonFinite {
+                what: "Isometry3 translation",
+            });
+        }
+        let norm = q.norm();
+        if (norm - 1.0).abs() > ISOMETRY_QUATERNION_NORM_TOLERANCE {
+            return Err(PoseError::NonUnitQuaternion {
+                norm,
+                tolerance: ISOMETRY_QUATERNION_NORM_TOLERANCE,
+            });
+        }
+        Ok(Self::from_parts(
+            So3::from_unit_quaternion(iso.rotation),
+            iso.translation.vector,
+        ))
+    }
+}
+
 impl std::ops::Mul for Se3 {
     type Output = Se3;
     #[inline]
@@ -603,5 +741,204 @@ impl std::ops::Mul<Point3<f64>> for Se3 {
     #[inline]
     fn mul(self, rhs: Point3<f64>) -> Point3<f64> {
         self.transform_point(&rhs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::standard_normal;
+    use rand::SeedableRng;
+    use rand::rngs::StdRng;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    /// The bits of a pose's stored quaternion `[w, x, y, z]` and translation.
+    fn bits(t: &Se3) -> [u64; 7] {
+        let [w, x, y, z] = t.rotation().quaternion_wxyz();
+        let p = t.translation();
+        [w, x, y, z, p.x, p.y, p.z].map(f64::to_bits)
+    }
+
+    /// Rodrigues' formula as OpenCV documents it (`cv::Rodrigues`), the oracle.
+    fn rodrigues(rvec: [f64; 3]) -> Matrix3<f64> {
+        let r = Vector3::from(rvec);
+        let theta = r.norm();
+        if theta == 0.0 {
+            return Matrix3::identity();
+        }
+        let k = r / theta;
+        Matrix3::identity() * theta.cos()
+            + k * k.transpose() * (1.0 - theta.cos())
+            + hat(&k) * theta.sin()
+    }
+
+    /// A seeded pose with rotation angle up to π and translation of a few metres.
+    fn random_pose(rng: &mut StdRng) -> Se3 {
+        let xi = Vector6::from_fn(|i, _| {
+            let z = standard_normal(rng);
+            if i < 3 { 2.0 * z } else { 0.9 * z }
+        });
+        Se3::exp(&xi)
+    }
+
+    #[test]
+    fn opencv_quarter_turn_about_the_optical_axis() {
+        let t = Se3::from_opencv_rvec_tvec([0.0, 0.0, FRAC_PI_2], [0.1, -0.2, 1.0]).unwrap();
+        // R = [[0, −1, 0], [1, 0, 0], [0, 0, 1]] by hand.
+        let expected = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        let r = t.rotation_matrix();
+        for (got, want) in r.iter().zip(expected.iter()) {
+            // cos²(π/4) − sin²(π/4) rounds to ε, not 0.
+            assert!((got - want).abs() <= 2.0 * f64::EPSILON, "{r}");
+        }
+        assert_eq!(t.translation(), &Vector3::new(0.1, -0.2, 1.0));
+        // Object x goes to camera y (down the image), object y to camera −x.
+        let p = t.transform_point(&Point3::new(0.0, 1.0, 0.0));
+        assert!(
+            (p.coords - Vector3::new(-0.9, -0.2, 1.0)).norm() <= 1e-15,
+            "{p}"
+        );
+    }
+
+    #[test]
+    fn opencv_rotation_matches_rodrigues() {
+        let mut rng = StdRng::seed_from_u64(41);
+        let mut rvecs: Vec<[f64; 3]> = (0..500)
+            .map(|_| [0.0; 3].map(|_: f64| 1.5 * standard_normal(&mut rng)))
+            .collect();
+        rvecs.extend([
+            [0.0; 3],
+            [1e-9, 0.0, 0.0],
+            [PI, 0.0, 0.0],
+            [0.0, 0.0, -3.0],
+            [4.0, 5.0, 6.0],
+        ]);
+        for rvec in rvecs {
+            let t = Se3::from_opencv_rvec_tvec(rvec, [1.0, 2.0, 3.0]).unwrap();
+            let diff = (t.rotation_matrix() - rodrigues(rvec)).amax();
+            assert!(
+                diff <= 4e-16 * (1.0 + Vector3::from(rvec).norm()),
+                "{rvec:?}: {diff:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn opencv_is_bit_identical_to_the_estimate_original_composed() {
+        // nbv::estimate::t_world_object_from_opencv = t_world_camera ∘ (this).
+        let mut rng = StdRng::seed_from_u64(43);
+        for _ in 0..200 {
+            let rvec = [0.0; 3].map(|_: f64| standard_normal(&mut rng));
+            let tvec = [0.0; 3].map(|_: f64| standard_normal(&mut rng));
+            let t_world_camera = random_pose(&mut rng);
+            let original = t_world_camera.compose(&Se3::from_parts(
+                So3::exp(&Vector3::from(rvec)),
+                Vector3::from(tvec),
+            ));
+            let ours = t_world_camera.compose(&Se3::from_opencv_rvec_tvec(rvec, tvec).unwrap());
+            assert_eq!(bits(&ours), bits(&original));
+        }
+    }
+
+    #[test]
+    fn opencv_rejects_non_finite_input() {
+        let cases = [
+            ([f64::NAN, 0.0, 0.0], [0.0; 3], "OpenCV rvec"),
+            ([0.0, f64::INFINITY, 0.0], [0.0; 3], "OpenCV rvec"),
+            ([0.0; 3], [0.0, 0.0, f64::NEG_INFINITY], "OpenCV tvec"),
+            ([1e200, 0.0, 0.0], [0.0; 3], "squared norm of OpenCV rvec"),
+        ];
+        for (rvec, tvec, what) in cases {
+            assert_eq!(
+                Se3::from_opencv_rvec_tvec(rvec, tvec),
+                Err(PoseError::NonFinite { what }),
+                "{rvec:?} {tvec:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn isometry_round_trips_bit_for_bit() {
+        let mut rng = StdRng::seed_from_u64(47);
+        let mut poses: Vec<Se3> = (0..500).map(|_| random_pose(&mut rng)).collect();
+        poses.push(Se3::identity());
+        poses.push(Se3::exp(&Vector6::new(0.0, 0.0, 1.0, PI, 0.0, 0.0)));
+        // A quaternion stored with w < 0 keeps its sign.
+        poses.push(Se3::from_parts(
+            So3::exp(&Vector3::new(0.0, 1.5 * PI, 0.0)),
+            Vector3::new(-1.0, 0.0, 0.5),
+        ));
+        for t in poses {
+            let iso: Isometry3<f64> = t.into();
+            let back = Se3::try_from(iso).unwrap();
+            assert_eq!(bits(&back), bits(&t));
+            let again: Isometry3<f64> = back.into();
+            assert_eq!(again, iso);
+        }
+    }
+
+    #[test]
+    fn isometry_has_the_same_frame_convention() {
+        let mut rng = StdRng::seed_from_u64(53);
+        for _ in 0..100 {
+            let t_a_b = random_pose(&mut rng);
+            let t_b_c = random_pose(&mut rng);
+            let iso_a_b: Isometry3<f64> = t_a_b.into();
+            let iso_b_c: Isometry3<f64> = t_b_c.into();
+            let p_b = Point3::new(0.3, -1.2, 2.0);
+            let scale = 1.0 + t_a_b.translation().norm() + p_b.coords.norm();
+            assert!((iso_a_b * p_b - t_a_b.transform_point(&p_b)).norm() <= 1e-15 * scale);
+            // Composition and inverse agree too.
+            let composed = Se3::try_from(iso_a_b * iso_b_c).unwrap();
+            let direct = t_a_b.compose(&t_b_c);
+            assert!((composed.to_homogeneous() - direct.to_homogeneous()).amax() <= 1e-14 * scale);
+            let inverse = Se3::try_from(iso_a_b.inverse()).unwrap();
+            assert!(
+                (inverse.to_homogeneous() - t_a_b.inverse().to_homogeneous()).amax()
+                    <= 1e-14 * scale
+            );
+        }
+    }
+
+    #[test]
+    fn isometry_rejects_non_unit_and_non_finite() {
+        let iso = |q: Quaternion<f64>, t: Vector3<f64>| {
+            Isometry3::from_parts(Translation3::from(t), UnitQuaternion::new_unchecked(q))
+        };
+        let off = 1.0 + 10.0 * ISOMETRY_QUATERNION_NORM_TOLERANCE;
+        match Se3::try_from(iso(Quaternion::new(off, 0.0, 0.0, 0.0), Vector3::zeros())) {
+            Err(PoseError::NonUnitQuaternion { norm, tolerance }) => {
+                assert_eq!(norm, off);
+                assert_eq!(tolerance, ISOMETRY_QUATERNION_NORM_TOLERANCE);
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(Se3::try_from(iso(Quaternion::new(0.0, 0.0, 0.0, 0.0), Vector3::zeros())).is_err());
+        assert_eq!(
+            Se3::try_from(iso(
+                Quaternion::new(f64::NAN, 0.0, 0.0, 0.0),
+                Vector3::zeros()
+            )),
+            Err(PoseError::NonFinite {
+                what: "Isometry3 rotation quaternion"
+            })
+        );
+        assert_eq!(
+            Se3::try_from(iso(
+                Quaternion::identity(),
+                Vector3::new(0.0, f64::INFINITY, 0.0)
+            )),
+            Err(PoseError::NonFinite {
+                what: "Isometry3 translation"
+            })
+        );
+        // Drift within the tolerance is accepted and kept as it is.
+        let within = 1.0 + 0.5 * ISOMETRY_QUATERNION_NORM_TOLERANCE;
+        let t = Se3::try_from(iso(
+            Quaternion::new(within, 0.0, 0.0, 0.0),
+            Vector3::zeros(),
+        ))
+        .unwrap();
+        assert_eq!(t.rotation().quaternion_wxyz()[0], within);
     }
 }
