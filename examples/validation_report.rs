@@ -9,10 +9,12 @@ use std::error::Error;
 use std::fmt::Write as _;
 
 use nalgebra::{Matrix6, Vector6};
-use nbv::active::PolicySpec;
-use nbv::simulate::{LoopScene, SimulationReport, SimulationSpec, TruthSpec, run_simulation};
-use nbv::stopping::stats::{chi_square_quantile, wilson_interval};
-use nbv::stopping::{
+use nbv_active::policy::PolicySpec;
+use nbv_active::simulate::{
+    LoopScene, SimulationReport, SimulationSpec, TruthSpec, run_simulation,
+};
+use nbv_active::stopping::stats::{chi_square_quantile, wilson_interval};
+use nbv_active::stopping::{
     DirectionGroup, DirectionStdRule, IntervalKind, MonteCarloSettings, StoppingRule,
     SuccessRegion, gaussian_success_bounds, monte_carlo_success,
 };
@@ -289,7 +291,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         sum_mc += mc.p_hat;
         sum_lower += b.lower;
         sum_upper += b.upper;
-        let truth = nbv::simulate::trial_truth(&scene.prior, &TruthSpec::SampleFromPrior, SEED, i);
+        let truth =
+            nbv_active::simulate::trial_truth(&scene.prior, &TruthSpec::SampleFromPrior, SEED, i);
         if region.contains(&t.final_belief.tangent_of(&truth)) {
             realised += 1;
         }
@@ -318,7 +321,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     )?;
     writeln!(
         md,
-        "**Scene** (`nbv::simulate::LoopScene::standard`): a 16 × 10 × 6 cm box with 4 points per face (back faces culled), a 640 × 480 camera with f = 600 px and σ = 1 px, 32 candidate views on a hemisphere (radii 0.4 m and 0.6 m, elevations 20° and 55°, 8 azimuths). The fixed ring is the 8 views at 0.6 m and 20°, taken in azimuth order. Prior: 2 cm and 0.1 rad standard deviation per axis. In every trial the true pose is drawn from the prior and the same truths and noise seeds are used for every policy. Views are not repeated.\n"
+        "**Scene** (`nbv_active::simulate::LoopScene::standard`): a 16 × 10 × 6 cm box with 4 points per face (back faces culled), a 640 × 480 camera with f = 600 px and σ = 1 px, 32 candidate views on a hemisphere (radii 0.4 m and 0.6 m, elevations 20° and 55°, 8 azimuths). The fixed ring is the 8 views at 0.6 m and 20°, taken in azimuth order. Prior: 2 cm and 0.1 rad standard deviation per axis. In every trial the true pose is drawn from the prior and the same truths and noise seeds are used for every policy. Views are not repeated.\n"
     )?;
     writeln!(
         md,

@@ -2,7 +2,7 @@
 //! `nbv generate --shape box --points 1000 --views 10000 --seed 0 --lambda 0.1`
 //! writes: `M` points on an 8 x 6 x 10 cm box with outward normals, `N`
 //! look-at cameras on a 0.5 m sphere around it (built through
-//! `nbv::generate`, so the bench and `nbv bench` time the same scene).
+//! `nbv_scene::generate`, so the bench and `nbv bench` time the same scene).
 //!
 //! `cargo bench -p nbv-benches --bench rank_end_to_end`; the `*_cpu_time_*` groups
 //! time process CPU instead of wall time, for loaded machines. Throughput is in view·points, so
@@ -15,10 +15,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use nbv::generate::{GenerateOptions, Shape, generate_scene};
 use nbv::problem::ViewProblem;
 use nbv::rank::{Progress, RankOptions};
 use nbv::select::{SelectOptions, SelectionAlgorithm};
+use nbv_scene::generate::{GenerateOptions, Shape, generate_scene};
 
 /// Seed and trade-off of the bench scene.
 const SCENE_SEED: u64 = 0;

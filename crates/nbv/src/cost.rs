@@ -15,6 +15,30 @@
 
 use pose_belief::Se3;
 
+use crate::NbvError;
+
+/// Translation weight of [`WeightedMotionCost::default`] (cost per metre travelled);
+/// also the scene format's `cost.translation_weight` when absent.
+pub const DEFAULT_TRANSLATION_WEIGHT: f64 = 1.0;
+
+/// Rotation weight of [`WeightedMotionCost::default`] (cost per radian turned); also
+/// the scene format's `cost.rotation_weight` when absent.
+pub const DEFAULT_ROTATION_WEIGHT: f64 = 0.0;
+
+/// Rejects a `lambda` (nats per unit cost) that is negative or not finite.
+///
+/// ```
+/// assert!(nbv::cost::validate_lambda(0.5).is_ok());
+/// assert!(nbv::cost::validate_lambda(-1.0).is_err());
+/// assert!(nbv::cost::validate_lambda(f64::NAN).is_err());
+/// ```
+pub fn validate_lambda(lambda: f64) -> Result<(), NbvError> {
+    if !lambda.is_finite() || lambda < 0.0 {
+        return Err(NbvError::InvalidLambda { lambda });
+    }
+    Ok(())
+}
+
 /// A cost of moving the camera from the current view to a candidate view.
 ///
 /// Implementations must be pure functions of their arguments (the ranking
@@ -58,13 +82,13 @@ pub struct WeightedMotionCost {
 }
 
 impl Default for WeightedMotionCost {
-    /// The scene format's defaults ([`crate::scene::DEFAULT_TRANSLATION_WEIGHT`] per
-    /// metre, [`crate::scene::DEFAULT_ROTATION_WEIGHT`] per radian), so a problem built
-    /// in code costs views exactly as a scene file without a `cost` object does.
+    /// [`DEFAULT_TRANSLATION_WEIGHT`] per metre and [`DEFAULT_ROTATION_WEIGHT`] per
+    /// radian, the scene format's defaults, so a problem built in code costs views
+    /// exactly as a scene file without a `cost` object does.
     fn default() -> Self {
         Self {
-            translation_weight: crate::scene::DEFAULT_TRANSLATION_WEIGHT,
-            rotation_weight: crate::scene::DEFAULT_ROTATION_WEIGHT,
+            translation_weight: DEFAULT_TRANSLATION_WEIGHT,
+            rotation_weight: DEFAULT_ROTATION_WEIGHT,
         }
     }
 }
@@ -79,13 +103,13 @@ impl WeightedMotionCost {
     /// approx::assert_relative_eq!(cost.rotation_weight(), 0.5);
     /// assert!(WeightedMotionCost::new(-1.0, 0.5).is_err());
     /// ```
-    pub fn new(translation_weight: f64, rotation_weight: f64) -> Result<Self, crate::NbvError> {
+    pub fn new(translation_weight: f64, rotation_weight: f64) -> Result<Self, NbvError> {
         for (field, value) in [
             ("translation_weight", translation_weight),
             ("rotation_weight", rotation_weight),
         ] {
             if !value.is_finite() || value < 0.0 {
-                return Err(crate::NbvError::InvalidCostWeight { field, value });
+                return Err(NbvError::InvalidCostWeight { field, value });
             }
         }
         Ok(Self {

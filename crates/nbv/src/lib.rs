@@ -14,17 +14,26 @@
 //!
 //! traded against a motion cost: $s(v) = g(v) - \lambda c(v)$.
 //!
-//! - [`problem`]: [`problem::ViewProblem`], the validated inputs (candidates,
-//!   camera, `sigma_px`, belief, object points, current view, `lambda`, cost model);
-//! - [`cost`]: [`cost::CostModel`], the weighted translation + rotation cost and
-//!   closures;
-//! - [`rank`]: every candidate scored and sorted (score descending, id ascending),
-//!   with the posterior standard deviation per axis and the reason when a view
-//!   sees nothing;
-//! - [`select`]: greedy, lazy greedy and distorted greedy selection of `k` views,
-//!   each with a data-dependent upper bound on the best possible `k`-set;
-//! - `scene`, `viewpoints`, `generate`: JSON scenes, viewpoint sets and scene
-//!   generation for the `nbv` command.
+//! The crate is the ranking core a pose pipeline links; it has no file
+//! formats and no command line. Its modules, in dependency order:
+//!
+//! - [`cost`]: [`cost::CostModel`], the weighted translation + rotation cost
+//!   and closures;
+//! - [`scorer`]: [`scorer::ViewScorer`], the one view scorer (candidates,
+//!   camera, pixel noise, points, cost model) and the one ranking order
+//!   ([`scorer::ranking_order`]: score descending, then id ascending);
+//! - [`problem`]: [`problem::ViewProblem`], a scorer with a belief, a current
+//!   view and `lambda`, validated once;
+//! - [`rank`]: every candidate scored and sorted, with the posterior standard
+//!   deviation per axis and the reason when a view sees nothing;
+//! - [`select`]: greedy, lazy greedy and distorted greedy selection of `k`
+//!   views, each with data-dependent upper bounds (certificates);
+//! - [`progress`]: progress callbacks for long runs;
+//! - [`viewpoints`]: candidate generators (look-at, view spheres).
+//!
+//! The active loop (sense → update → stop) is the crate `nbv-active`; the JSON
+//! scene format and the generators are `nbv-scene`; the `nbv` command is
+//! `nbv-cli`. See `docs/architecture.md`.
 //!
 //! Ranking and selection run in parallel over views (rayon, thread count
 //! selectable) and are bit-identical to the serial path. Derivations:
@@ -55,18 +64,27 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod active;
-pub mod cli_simulate;
 pub mod cost;
 pub mod error;
-pub mod estimate;
-pub mod generate;
+mod parallel;
+mod prior;
 pub mod problem;
+pub mod progress;
 pub mod rank;
-pub mod scene;
+pub mod scorer;
 pub mod select;
-pub mod simulate;
-pub mod stopping;
 pub mod viewpoints;
 
 pub use error::NbvError;
+
+/// The types a pipeline needs to rank views, in one import:
+/// `use nbv::prelude::*;`.
+pub mod prelude {
+    pub use crate::NbvError;
+    pub use crate::cost::{CostModel, WeightedMotionCost};
+    pub use crate::problem::{Candidate, ViewProblem};
+    pub use crate::progress::Progress;
+    pub use crate::rank::{RankOptions, RankedView, Ranking};
+    pub use crate::scorer::{NotSeen, PreparedBelief, ViewEvaluation, ViewScorer};
+    pub use crate::select::{SelectOptions, Selection, SelectionAlgorithm};
+}

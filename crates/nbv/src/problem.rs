@@ -10,93 +10,48 @@
 //! - the object points, with optional outward normals ([`camera::ObjectPoints`]);
 //! - the current camera pose (optional), `lambda` and a [`CostModel`].
 //!
-//! Building one validates everything once, so ranking and selection cannot
-//! fail on bad input later.
+//! The candidates, camera, noise, points and cost model form its
+//! [`ViewScorer`], the one scorer that ranking, selection and the active loop
+//! share. Building a problem validates everything once, so ranking and
+//! selection cannot fail on bad input later; [`ViewProblem::with_belief`]
+//! re-plans under a new belief without rebuilding the rest.
 
 use std::fmt;
-use std::sync::Arc;
 
-use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
-use fisher::accumulate::view_information;
+use camera::{Camera, ObjectPoints, PixelNoise};
 use nalgebra::Matrix6;
-
-use crate::select::PreparedCovariance;
 use pose_belief::{PoseGaussian, Se3};
 
 use crate::NbvError;
-use crate::cost::{CostModel, WeightedMotionCost};
-use crate::rank::NotSeen;
-
-/// One candidate camera pose.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Candidate {
-    /// Unique id (the tie-break of every ordering).
-    pub id: String,
-    /// The camera pose: maps camera-frame (OpenCV optical) coordinates to world.
-    pub t_world_camera: Se3,
-}
-
-impl Candidate {
-    /// A candidate from an id and a camera pose.
-    ///
-    /// ```
-    /// use nbv::problem::Candidate;
-    /// use pose_belief::Se3;
-    /// let c = Candidate::new("front", Se3::identity());
-    /// assert_eq!(c.id, "front");
-    /// approx::assert_relative_eq!(c.t_world_camera.translation().norm(), 0.0);
-    /// ```
-    pub fn new(id: impl Into<String>, t_world_camera: Se3) -> Self {
-        Self {
-            id: id.into(),
-            t_world_camera,
-        }
-    }
-}
+use crate::cost::CostModel;
+pub use crate::scorer::Candidate;
+use crate::scorer::{NotSeen, PreparedBelief, ViewScorer, check_pose};
 
 /// A validated next-best-view problem.
 #[derive(Clone)]
 pub struct ViewProblem {
-    candidates: Vec<Candidate>,
-    camera: Camera,
+    scorer: ViewScorer,
     sigma_px: f64,
-    /// `sigma_px` as the camera crate's validated noise model.
-    noise: PixelNoise,
     belief: PoseGaussian,
-    prior: PreparedCovariance,
-    points: ObjectPoints,
+    prepared: PreparedBelief,
     current_view: Option<Se3>,
     lambda: f64,
-    cost_model: Arc<dyn CostModel>,
 }
 
 impl fmt::Debug for ViewProblem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("ViewProblem")
-            .field("candidates", &self.candidates.len())
-            .field("camera", &self.camera)
-            .field("sigma_px", &self.sigma_px)
+            .field("scorer", &self.scorer)
             .field("belief", &self.belief)
-            .field("points", &self.points.len())
             .field("current_view", &self.current_view)
             .field("lambda", &self.lambda)
             .finish_non_exhaustive()
     }
 }
 
-fn check_pose(what: impl FnOnce() -> String, t: &Se3) -> Result<(), NbvError> {
-    let finite = t.translation().iter().all(|v| v.is_finite())
-        && t.rotation_matrix().iter().all(|v| v.is_finite());
-    if finite {
-        Ok(())
-    } else {
-        Err(NbvError::NonFinitePose { what: what() })
-    }
-}
-
 impl ViewProblem {
     /// Validates and builds a problem with no current view, `lambda = 0` and
-    /// the default [`WeightedMotionCost`] (1 per metre, 1 per radian).
+    /// the default [`crate::cost::WeightedMotionCost`] (1 per metre, 0 per radian).
     ///
     /// Errors: no candidates, duplicate ids, a non-finite candidate pose,
     /// `sigma_px` not finite and positive, no object points, a belief
@@ -128,30 +83,69 @@ impl ViewProblem {
         }
         let noise =
             PixelNoise::try_new(sigma_px).map_err(|_| NbvError::InvalidSigma { sigma_px })?;
-        if points.is_empty() {
-            return Err(NbvError::EmptyObjectPoints);
-        }
-        for (i, c) in candidates.iter().enumerate() {
-            check_pose(
-                || format!("candidates[{i}].t_world_camera (id {:?})", c.id),
-                &c.t_world_camera,
-            )?;
-        }
-        let ids: Vec<String> = candidates.iter().map(|c| c.id.clone()).collect();
-        crate::select::id_ranks(&ids)?;
-        let prior = PreparedCovariance::new(belief.covariance())?;
+        let scorer = ViewScorer::try_new(candidates, camera, noise, points)?;
+        Self::from_scorer(scorer, belief)
+    }
+
+    /// A problem from a prepared [`ViewScorer`] and a belief, with no current
+    /// view and `lambda = 0`.
+    ///
+    /// Errors: a belief covariance the gain cannot factor.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use nbv::scorer::ViewScorer;
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(0.5)?, points)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let problem = ViewProblem::from_scorer(scorer, belief)?;
+    /// approx::assert_relative_eq!(problem.sigma_px(), 0.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_scorer(scorer: ViewScorer, belief: PoseGaussian) -> Result<Self, NbvError> {
+        let prepared = PreparedBelief::try_new(&belief)?;
         Ok(Self {
-            candidates,
-            camera,
-            sigma_px,
-            noise,
+            sigma_px: scorer.noise().sigma_px(),
+            scorer,
             belief,
-            prior,
-            points,
+            prepared,
             current_view: None,
             lambda: 0.0,
-            cost_model: Arc::new(WeightedMotionCost::default()),
         })
+    }
+
+    /// The same problem under another belief (a re-plan after an update): the
+    /// candidates, camera, points and costs are kept, only the new covariance is
+    /// factored.
+    ///
+    /// Errors: a covariance the gain cannot factor.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use nbv::rank::RankOptions;
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let at = Se3::from_translation(Vector3::new(0.0, 0.0, 2.0));
+    /// let wide = PoseGaussian::try_new(at, Matrix6::identity() * 1e-4)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, wide, points)?;
+    /// let narrow = PoseGaussian::try_new(at, Matrix6::identity() * 1e-6)?;
+    /// let replanned = problem.clone().with_belief(narrow)?;
+    /// // A tighter belief has less to learn from the same view.
+    /// let g = |p: &ViewProblem| p.rank(&RankOptions::default()).map(|r| r.views[0].gain_nats);
+    /// assert!(g(&replanned)? < g(&problem)?);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_belief(mut self, belief: PoseGaussian) -> Result<Self, NbvError> {
+        self.prepared = PreparedBelief::try_new(&belief)?;
+        self.belief = belief;
+        Ok(self)
     }
 
     /// The same problem with a current camera pose (`None`: unknown, every
@@ -202,7 +196,7 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn with_lambda(mut self, lambda: f64) -> Result<Self, NbvError> {
-        crate::select::validate_lambda(lambda)?;
+        crate::cost::validate_lambda(lambda)?;
         self.lambda = lambda;
         Ok(self)
     }
@@ -226,7 +220,7 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn with_cost_model(mut self, cost_model: impl CostModel + 'static) -> Self {
-        self.cost_model = Arc::new(cost_model);
+        self.scorer = self.scorer.with_cost_model(cost_model);
         self
     }
 
@@ -245,12 +239,22 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn candidates(&self) -> &[Candidate] {
-        &self.candidates
+        self.scorer.candidates()
+    }
+
+    /// The view scorer (candidates, camera, noise, points, cost model).
+    pub fn scorer(&self) -> &ViewScorer {
+        &self.scorer
+    }
+
+    /// The belief, prepared for scoring.
+    pub fn prepared_belief(&self) -> &PreparedBelief {
+        &self.prepared
     }
 
     /// The camera model.
     pub fn camera(&self) -> &Camera {
-        &self.camera
+        self.scorer.camera()
     }
 
     /// Pixel noise standard deviation, pixels.
@@ -265,7 +269,7 @@ impl ViewProblem {
 
     /// The object points (object frame), with optional normals.
     pub fn points(&self) -> &ObjectPoints {
-        &self.points
+        self.scorer.points()
     }
 
     /// The current camera pose, if known.
@@ -298,25 +302,7 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn cost(&self, index: usize) -> Result<f64, NbvError> {
-        let candidate = self.candidate(index)?;
-        let value = self
-            .cost_model
-            .cost(&candidate.t_world_camera, self.current_view.as_ref());
-        if value.is_finite() {
-            Ok(value)
-        } else {
-            Err(NbvError::NonFiniteCost {
-                id: candidate.id.clone(),
-                value,
-            })
-        }
-    }
-
-    fn candidate(&self, index: usize) -> Result<&Candidate, NbvError> {
-        self.candidates.get(index).ok_or(NbvError::IndexOutOfRange {
-            index,
-            len: self.candidates.len(),
-        })
+        self.scorer.cost(index, self.current_view.as_ref())
     }
 
     /// The Fisher information $J_v = \sum_i H_i^\top H_i / \sigma^2$ of candidate
@@ -346,35 +332,12 @@ impl ViewProblem {
         Ok((j, seen))
     }
 
-    /// Per-view kernel: $J_v$, the seen count and, when nothing is seen, the
-    /// visibility tally. Allocation-free: projection, visibility, Jacobian and
-    /// accumulation are [`fisher::accumulate::view_information`], the one fused
-    /// kernel over the camera crate's model (runtime AVX-512 or AVX2/FMA dispatch).
+    /// Per-view kernel at the belief mean: $J_v$, the seen count and, when
+    /// nothing is seen, the visibility tally ([`ViewScorer::information`]).
     pub(crate) fn accumulate(
         &self,
         index: usize,
     ) -> Result<(Matrix6<f64>, usize, NotSeen), NbvError> {
-        let candidate = self.candidate(index)?;
-        let view =
-            ViewProjector::try_new(&self.camera, &candidate.t_world_camera, self.belief.mean())
-                .map_err(|e| NbvError::NonFinitePose {
-                    what: format!("candidates[{index}].t_world_camera: {e}"),
-                })?;
-        let info = view_information(&view, &self.points, self.noise);
-        let tally = if info.seen == 0 {
-            NotSeen {
-                behind_near: info.behind_near,
-                outside_lens_domain: info.outside_lens_domain,
-                outside_image: info.outside_image,
-                back_facing: info.back_facing,
-            }
-        } else {
-            NotSeen::default()
-        };
-        Ok((info.information, info.seen, tally))
-    }
-
-    pub(crate) fn prior(&self) -> &PreparedCovariance {
-        &self.prior
+        self.scorer.information(index, self.belief.mean())
     }
 }

@@ -17,14 +17,15 @@
 //! then sorted, so a parallel run is bit-identical to a serial one.
 //! Derivation: `docs/derivations/view-selection.md`.
 
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use serde::Serialize;
 
 use crate::NbvError;
+use crate::parallel::{evaluate_all, with_threads};
 use crate::problem::ViewProblem;
-use crate::select::with_threads;
+pub use crate::progress::Progress;
+use crate::progress::ProgressCounter;
+pub use crate::scorer::NotSeen;
+use crate::scorer::{ViewEvaluation, ranking_order};
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -48,184 +49,6 @@ impl RankOptions {
     /// ```
     pub fn with_threads(threads: Option<usize>) -> Self {
         Self { threads }
-    }
-}
-
-/// Views a worker scores between two updates of the shared progress counter
-/// (one atomic add and one non-blocking lock attempt per chunk, never per
-/// view). 32 views of 1000 points are about 0.3 ms of work on one core, so a
-/// bar fed from this moves smoothly while the bookkeeping stays far below
-/// the cost of the views themselves.
-pub const PROGRESS_CHUNK_VIEWS: usize = 32;
-
-/// How far a ranking or selection has got: `done` of `total` views scored.
-///
-/// A progress callback (`&(dyn Fn(Progress) + Sync)`, see
-/// [`ViewProblem::rank_with_progress`]) is called from whichever thread
-/// finishes a chunk of [`PROGRESS_CHUNK_VIEWS`] views, never by two threads
-/// at once, with `done` strictly increasing from call to call; the last call
-/// has `done == total` (unless the run fails).
-///
-/// ```
-/// use nbv::rank::Progress;
-/// let p = Progress { done: 250, total: 1000 };
-/// approx::assert_relative_eq!(p.fraction(), 0.25);
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Progress {
-    /// Views scored so far.
-    pub done: usize,
-    /// Views to score in all.
-    pub total: usize,
-}
-
-impl Progress {
-    /// `done / total` in `[0, 1]` (1 when `total` is 0).
-    ///
-    /// ```
-    /// use nbv::rank::Progress;
-    /// approx::assert_relative_eq!(Progress { done: 3, total: 4 }.fraction(), 0.75);
-    /// approx::assert_relative_eq!(Progress { done: 0, total: 0 }.fraction(), 1.0);
-    /// ```
-    pub fn fraction(&self) -> f64 {
-        if self.total == 0 {
-            1.0
-        } else {
-            self.done as f64 / self.total as f64
-        }
-    }
-}
-
-/// The shared side of progress reporting: a lock-free counter of finished
-/// views and the callback, guarded so that it sees strictly increasing
-/// counts and is never entered by two threads at once.
-pub(crate) struct ProgressCounter<'a> {
-    callback: &'a (dyn Fn(Progress) + Sync),
-    total: usize,
-    done: AtomicUsize,
-    /// The last `done` handed to the callback.
-    reported: Mutex<usize>,
-}
-
-impl<'a> ProgressCounter<'a> {
-    pub(crate) fn new(callback: &'a (dyn Fn(Progress) + Sync), total: usize) -> Self {
-        Self {
-            callback,
-            total,
-            done: AtomicUsize::new(0),
-            reported: Mutex::new(0),
-        }
-    }
-
-    /// A per-worker tally that adds to this counter once per chunk.
-    pub(crate) fn tally(&self) -> ProgressTally<'_, 'a> {
-        ProgressTally {
-            counter: self,
-            pending: 0,
-        }
-    }
-
-    /// Adds `views` finished views and reports, unless another thread is
-    /// reporting right now (its successor, or [`ProgressCounter::finish`],
-    /// will report this count).
-    fn add(&self, views: usize) {
-        self.done.fetch_add(views, Ordering::Relaxed);
-        if let Ok(mut reported) = self.reported.try_lock() {
-            self.report(&mut reported);
-        }
-    }
-
-    /// Reports the final count; call after every worker has finished.
-    pub(crate) fn finish(&self) {
-        let mut reported = match self.reported.lock() {
-            Ok(guard) => guard,
-            Err(poisoned) => poisoned.into_inner(),
-        };
-        self.report(&mut reported);
-    }
-
-    fn report(&self, reported: &mut usize) {
-        // Loads made under the lock see the counter's values in order, so
-        // the callback sees strictly increasing counts.
-        let done = self.done.load(Ordering::Relaxed).min(self.total);
-        if done > *reported {
-            *reported = done;
-            (self.callback)(Progress {
-                done,
-                total: self.total,
-            });
-        }
-    }
-}
-
-/// One worker's finished views not yet added to the shared counter; the
-/// remainder is added when the tally is dropped (end of a rayon split).
-pub(crate) struct ProgressTally<'c, 'a> {
-    counter: &'c ProgressCounter<'a>,
-    pending: usize,
-}
-
-impl ProgressTally<'_, '_> {
-    /// Counts one finished view.
-    #[inline]
-    pub(crate) fn tick(&mut self) {
-        self.pending += 1;
-        if self.pending == PROGRESS_CHUNK_VIEWS {
-            self.counter.add(self.pending);
-            self.pending = 0;
-        }
-    }
-}
-
-impl Drop for ProgressTally<'_, '_> {
-    fn drop(&mut self) {
-        // Never call back into user code while unwinding from a panic.
-        if self.pending > 0 && !std::thread::panicking() {
-            self.counter.add(self.pending);
-        }
-    }
-}
-
-/// Why a view sees no point: how many points failed each visibility test
-/// (each point is counted under the first test it fails, in the camera
-/// crate's order).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-pub struct NotSeen {
-    /// Points not beyond the near plane (including behind the camera).
-    pub behind_near: usize,
-    /// Points outside the lens distortion model's domain.
-    pub outside_lens_domain: usize,
-    /// Points projecting outside the image.
-    pub outside_image: usize,
-    /// Points whose normal faces away from the camera.
-    pub back_facing: usize,
-}
-
-impl NotSeen {
-    /// A one-line human-readable reason, e.g.
-    /// `"no point seen: 12 behind the near plane, 3 outside the image"`.
-    ///
-    /// ```
-    /// use nbv::rank::NotSeen;
-    /// let reason = NotSeen { behind_near: 2, outside_image: 1, ..NotSeen::default() };
-    /// assert_eq!(reason.describe(), "no point seen: 2 behind the near plane, 1 outside the image");
-    /// ```
-    pub fn describe(&self) -> String {
-        let parts: Vec<String> = [
-            (self.behind_near, "behind the near plane"),
-            (self.outside_lens_domain, "outside the lens domain"),
-            (self.outside_image, "outside the image"),
-            (self.back_facing, "facing away"),
-        ]
-        .iter()
-        .filter(|(count, _)| *count > 0)
-        .map(|(count, what)| format!("{count} {what}"))
-        .collect();
-        if parts.is_empty() {
-            "no point seen: the object has no points".to_string()
-        } else {
-            format!("no point seen: {}", parts.join(", "))
-        }
     }
 }
 
@@ -323,8 +146,9 @@ impl ViewProblem {
     ///
     /// ```
     /// use std::sync::Mutex;
-    /// use nbv::generate::{generate_scene, GenerateOptions};
-    /// use nbv::rank::{Progress, RankOptions};
+    /// use nbv_scene::generate::{generate_scene, GenerateOptions};
+    /// use nbv::progress::Progress;
+    /// use nbv::rank::RankOptions;
     /// let problem = generate_scene(&GenerateOptions { points: 20, views: 100, ..Default::default() })?.to_problem()?;
     /// let seen = Mutex::new(Vec::new());
     /// let record = |p: Progress| seen.lock().unwrap().push(p.done);
@@ -333,7 +157,7 @@ impl ViewProblem {
     /// // Serially: one call per 32 views, then the remainder.
     /// assert_eq!(*seen.lock().unwrap(), [32, 64, 96, 100]);
     /// approx::assert_relative_eq!(Progress { done: 96, total: 100 }.fraction(), 0.96);
-    /// # Ok::<(), nbv::NbvError>(())
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn rank_with_progress(
         &self,
@@ -352,43 +176,13 @@ impl ViewProblem {
         // Borrowed, not cloned: each id is copied once, into its `RankedView`.
         let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
         let parallel = options.threads != Some(1);
-        let prior = self.prior();
-        let prior_std = prior.std();
+        let prior_std = self.prepared_belief().prior_std();
+        let scorer = self.scorer();
+        let belief = self.prepared_belief();
+        let current = self.current_view();
         let views = with_threads(options.threads, || {
             rank_evaluations(&ids, self.lambda(), parallel, progress, |index| {
-                let (j, seen, tally) = self.accumulate(index)?;
-                let cost = self.cost(index)?;
-                if seen == 0 {
-                    return Ok(ViewEvaluation {
-                        gain_nats: 0.0,
-                        cost,
-                        seen,
-                        posterior_std: prior_std,
-                        not_seen: Some(tally),
-                    });
-                }
-                let j = crate::select::validated_information(ids[index], index, &j)?;
-                let (gain_nats, posterior_std) =
-                    prior
-                        .score_view(&j)
-                        .map_err(|e| NbvError::GainNotComputable {
-                            view: format!("candidate {:?} (index {index})", ids[index]),
-                            reason: e.to_string(),
-                        })?;
-                if !gain_nats.is_finite() {
-                    return Err(NbvError::InvalidInformation {
-                        id: ids[index].to_string(),
-                        index,
-                        reason: format!("the gain is {gain_nats}"),
-                    });
-                }
-                Ok(ViewEvaluation {
-                    gain_nats,
-                    cost,
-                    seen,
-                    posterior_std,
-                    not_seen: None,
-                })
+                scorer.evaluate(belief, index, current)
             })
         })??;
         Ok(Ranking {
@@ -397,16 +191,6 @@ impl ViewProblem {
             views,
         })
     }
-}
-
-/// The numbers of one view, before its id is attached (no allocation).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct ViewEvaluation {
-    pub(crate) gain_nats: f64,
-    pub(crate) cost: f64,
-    pub(crate) seen: usize,
-    pub(crate) posterior_std: [f64; DIM],
-    pub(crate) not_seen: Option<NotSeen>,
 }
 
 /// Evaluates views `0..ids.len()` with `eval` (serially or on the current
@@ -460,65 +244,12 @@ where
     Ok(views)
 }
 
-/// `eval(0..n)` collected in input order, serially or on the current rayon
-/// pool, with optional progress reporting: only views evaluated without an
-/// error count as done, and the final count is reported on success.
-pub(crate) fn evaluate_all<T, F>(
-    n: usize,
-    parallel: bool,
-    progress: Option<&ProgressCounter<'_>>,
-    eval: F,
-) -> Result<Vec<T>, NbvError>
-where
-    T: Send,
-    F: Fn(usize) -> Result<T, NbvError> + Sync,
-{
-    use rayon::prelude::*;
-    let values = match (parallel, progress) {
-        (true, None) => {
-            let all: Vec<Result<T, NbvError>> = (0..n).into_par_iter().map(&eval).collect();
-            all.into_iter().collect::<Result<_, _>>()?
-        }
-        (false, None) => (0..n).map(&eval).collect::<Result<_, _>>()?,
-        (parallel, Some(counter)) => {
-            // Only views evaluated without an error count as done.
-            let counted = |tally: &mut ProgressTally<'_, '_>, index: usize| {
-                let value = eval(index);
-                if value.is_ok() {
-                    tally.tick();
-                }
-                value
-            };
-            if parallel {
-                (0..n)
-                    .into_par_iter()
-                    .map_init(|| counter.tally(), counted)
-                    .collect::<Result<_, _>>()?
-            } else {
-                let mut tally = counter.tally();
-                let values = (0..n)
-                    .map(|index| counted(&mut tally, index))
-                    .collect::<Result<_, _>>()?;
-                drop(tally);
-                values
-            }
-        }
-    };
-    if let Some(counter) = progress {
-        counter.finish();
-    }
-    Ok(values)
-}
-
-/// The ranking order of `(score, id)` pairs: score descending (`total_cmp`), then id
-/// ascending.
-fn ranking_order(a: (f64, &str), b: (f64, &str)) -> std::cmp::Ordering {
-    b.0.total_cmp(&a.0).then_with(|| a.1.cmp(b.1))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scorer::ViewEvaluation;
+
+    const DIM: usize = 6;
 
     fn eval(gain: f64, cost: f64) -> ViewEvaluation {
         ViewEvaluation {

@@ -1,0 +1,207 @@
+//! `nbv simulate`: run the sense → update → stop loop on a scene with simulated pixels.
+
+use std::path::PathBuf;
+
+use std::fmt::Write as _;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use nbv_active::active_loop::DEFAULT_LOOP_MAX_STEPS;
+use nbv_active::simulate::{SimulationReport, SimulationSpec, TruthSpec};
+use nbv_scene::rules::{parse_gripper_pose, parse_policy, parse_stop_in_gripper, parse_stop_json};
+use pose_belief::Se3;
+
+use super::input::{read_scene, write_stdout};
+use super::{CliError, Format};
+
+/// Arguments of `nbv simulate`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct SimulateArgs {
+    /// Scene file (JSON, format version 1); `-` reads stdin.
+    scene: PathBuf,
+    /// True object pose `T_world_object` (JSON pose: translation + quaternion or rotation).
+    /// Without it every trial draws the truth from the scene's belief.
+    #[arg(long, value_name = "POSE.json")]
+    true_pose: Option<PathBuf>,
+    /// Master seed (trial i derives its own streams from it).
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    seed: u64,
+    /// View policy: greedy, gain-cost:LAMBDA, random, fixed:ID,ID,...
+    #[arg(long, default_value = "greedy")]
+    policy: String,
+    /// Stopping rule(s), joined by '+': views:N, cost:C, std:T_M,R_RAD, psucc:RHO:H1,..,H6
+    /// [default: std:0.001,0.01+views:10].
+    #[arg(long, conflicts_with = "stop_file")]
+    stop: Option<String>,
+    /// Stopping rule as JSON (a serialised `nbv_active::stopping::StoppingRule`), checked like --stop.
+    #[arg(long, value_name = "RULE.json")]
+    stop_file: Option<PathBuf>,
+    /// Gripper frame on the object, `T_object_gripper` as TX,TY,TZ,QW,QX,QY,QZ (metres,
+    /// Hamilton quaternion): the psucc box and the std thresholds are then in this frame.
+    #[arg(long, value_name = "TX,TY,TZ,QW,QX,QY,QZ", conflicts_with_all = ["gripper_file", "stop_file"], allow_hyphen_values = true)]
+    gripper: Option<String>,
+    /// Gripper frame `T_object_gripper` as a JSON pose file (translation + quaternion or
+    /// rotation), instead of --gripper.
+    #[arg(long, value_name = "POSE.json", conflicts_with = "stop_file")]
+    gripper_file: Option<PathBuf>,
+    /// Number of trials.
+    #[arg(long, value_name = "T", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    trials: u32,
+    /// Huber threshold in pixels (default: plain least squares).
+    #[arg(long, value_name = "PX")]
+    huber_px: Option<f64>,
+    /// Allow a view to be taken more than once.
+    #[arg(long)]
+    allow_repeats: bool,
+    /// Output format (JSON: every trial's step log and the summary).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+/// The default of `--stop`.
+const DEFAULT_STOP: &str = "std:0.001,0.01+views:10";
+
+fn read_text(path: &std::path::Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| CliError::new(path.display().to_string(), format!("cannot read: {e}")))
+}
+
+fn read_pose(path: &std::path::Path) -> Result<Se3, CliError> {
+    serde_json::from_str::<Se3>(&read_text(path)?)
+        .map_err(|e| CliError::new(path.display().to_string(), e))
+}
+
+/// Runs the subcommand.
+pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    let (_, scene) = read_scene(&args.scene)?;
+    let truth = args.true_pose.as_deref().map(read_pose).transpose()?;
+    let t_object_gripper = match (&args.gripper, &args.gripper_file) {
+        (Some(s), _) => Some(parse_gripper_pose(s).map_err(|e| CliError::new("--gripper", e))?),
+        (None, Some(path)) => Some(read_pose(path)?),
+        (None, None) => None,
+    };
+    let stop = match &args.stop_file {
+        Some(path) => parse_stop_json(&read_text(path)?)
+            .map_err(|e| CliError::new(path.display().to_string(), e))?,
+        None => parse_stop_in_gripper(
+            args.stop.as_deref().unwrap_or(DEFAULT_STOP),
+            t_object_gripper.as_ref(),
+        )
+        .map_err(|e| CliError::new("--stop", e))?,
+    };
+    let spec = SimulationSpec {
+        policy: parse_policy(&args.policy).map_err(|e| CliError::new("--policy", e))?,
+        stop,
+        truth: match truth {
+            Some(t_world_object) => TruthSpec::Fixed { t_world_object },
+            None => TruthSpec::SampleFromPrior,
+        },
+        seed: args.seed,
+        trials: args.trials as usize,
+        huber_px: args.huber_px,
+        allow_repeats: args.allow_repeats,
+        max_steps: DEFAULT_LOOP_MAX_STEPS,
+    };
+    let bar = (args.trials > 1).then(|| {
+        let bar = ProgressBar::new(u64::from(args.trials));
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} trials {eta}") {
+            bar.set_style(style);
+        }
+        bar
+    });
+    let report = scene
+        .simulate(&spec, &mut |done| {
+            if let Some(b) = &bar {
+                b.set_position(done as u64);
+            }
+        })
+        .map_err(|e| CliError::new("simulate", e))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let text = match args.format {
+        Format::Table => format_table(&report),
+        Format::Json => {
+            let mut s =
+                serde_json::to_string_pretty(&report).map_err(|e| CliError::new("<stdout>", e))?;
+            s.push('\n');
+            s
+        }
+    };
+    write_stdout(&text)
+}
+
+/// A people-readable rendering: the first trial's step log, then the summary.
+///
+/// ```
+fn format_table(report: &SimulationReport) -> String {
+    let mut out = String::new();
+    if let Some(first) = report.trials.first() {
+        let _ = writeln!(out, "trial 1 ({}):", first.policy);
+        let _ = writeln!(
+            out,
+            "{:>4}  {:<16} {:>10} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8}",
+            "step",
+            "view",
+            "cost",
+            "gain_nats",
+            "H_before",
+            "H_after",
+            "pixels",
+            "err_mm",
+            "err_mrad",
+            "nees"
+        );
+        for s in &first.steps {
+            let (t, r, n) = s.error_after.map_or((f64::NAN, f64::NAN, f64::NAN), |e| {
+                (e.translation_m * 1e3, e.rotation_rad * 1e3, e.nees)
+            });
+            let _ = writeln!(
+                out,
+                "  {:>2}  {:<16} {:>10.4} {:>10.3} {:>10.3} {:>10.3} {:>8} {:>10.3} {:>10.3} {:>8.2}",
+                s.step,
+                s.view_id,
+                s.cost,
+                s.predicted_gain_nats,
+                s.entropy_before_nats,
+                s.entropy_after_nats,
+                s.measurements,
+                t,
+                r,
+                n
+            );
+        }
+        let reason = serde_json::to_value(&first.stop_reason)
+            .ok()
+            .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(str::to_owned)))
+            .unwrap_or_default();
+        let _ = writeln!(out, "stopped: {reason}");
+    }
+    let s = &report.summary;
+    let _ = writeln!(out, "\nsummary over {} trials:", s.trials);
+    let _ = writeln!(
+        out,
+        "views            mean {:.2}  median {:.1}  p90 {:.0}",
+        s.views.mean, s.views.median, s.views.p90
+    );
+    let _ = writeln!(
+        out,
+        "final error      mean {:.3} mm / {:.3} mrad  median {:.3} mm / {:.3} mrad",
+        s.final_translation_error_m.mean * 1e3,
+        s.final_rotation_error_rad.mean * 1e3,
+        s.final_translation_error_m.median * 1e3,
+        s.final_rotation_error_rad.median * 1e3
+    );
+    let _ = writeln!(
+        out,
+        "final NEES       mean {:.3} (95 % band for a consistent belief drawn from the prior: [{:.3}, {:.3}])",
+        s.final_nees.mean, s.mean_nees_bounds_95.0, s.mean_nees_bounds_95.1
+    );
+    let _ = writeln!(out, "total cost       mean {:.3}", s.total_cost.mean);
+    let reasons: Vec<String> = s
+        .stop_reasons
+        .iter()
+        .map(|(k, v)| format!("{k}: {v}"))
+        .collect();
+    let _ = writeln!(out, "stop reasons     {}", reasons.join(", "));
+    out
+}

@@ -1,0 +1,198 @@
+//! The `nbv` binary: generate, check, stdin, exit codes and error messages.
+
+// Helpers outside #[test] functions may panic too: this is test code.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+
+const NBV: &str = env!("CARGO_BIN_EXE_nbv");
+
+fn demo_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/demo.json")
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(NBV).args(args).output().expect("nbv runs")
+}
+
+fn run_stdin(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(NBV)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("nbv starts");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(stdin.as_bytes())
+        .expect("write stdin");
+    child.wait_with_output().expect("nbv finishes")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8(bytes.to_vec()).expect("utf-8")
+}
+
+/// A scratch file in the target directory, unique per test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    dir.join(name)
+}
+
+#[test]
+fn generate_writes_a_valid_deterministic_scene() {
+    let args = [
+        "generate", "--shape", "box", "--points", "25", "--views", "6", "--seed", "4",
+    ];
+    let a = run(&args);
+    assert!(a.status.success(), "{}", text(&a.stderr));
+    let b = run(&args);
+    assert_eq!(a.stdout, b.stdout, "same seed, same bytes");
+    let scene = nbv_scene::scene::Scene::from_json_str(&text(&a.stdout)).expect("valid scene");
+    assert_eq!(scene.object.points_object.len(), 25);
+    assert_eq!(scene.candidates.len(), 6);
+    let c = run(&[
+        "generate", "--shape", "box", "--points", "25", "--views", "6", "--seed", "5",
+    ]);
+    assert_ne!(a.stdout, c.stdout, "another seed, another scene");
+}
+
+#[test]
+fn generate_to_a_file_with_radii_and_layout() {
+    let path = scratch("cli_generate_output.json");
+    let out = run(&[
+        "generate",
+        "--shape",
+        "sphere",
+        "--points",
+        "10",
+        "--views",
+        "5",
+        "--radius",
+        "0.3",
+        "--radius",
+        "0.6",
+        "--layout",
+        "hemisphere",
+        "--lambda",
+        "0.5",
+        "--output",
+        path.to_str().expect("utf-8 path"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(out.stdout.is_empty());
+    let scene =
+        nbv_scene::scene::Scene::from_json_str(&std::fs::read_to_string(&path).expect("written"))
+            .expect("valid");
+    assert_eq!(scene.candidates.len(), 10);
+    assert_eq!(scene.lambda, 0.5);
+    assert!(
+        scene
+            .candidates
+            .iter()
+            .all(|c| c.t_world_camera.translation().z > 0.0)
+    );
+}
+
+#[test]
+fn generate_usage_errors_exit_2() {
+    for args in [
+        vec![
+            "generate", "--shape", "cone", "--points", "5", "--views", "5",
+        ],
+        vec![
+            "generate", "--shape", "box", "--points", "0", "--views", "5",
+        ],
+        vec!["generate", "--shape", "box", "--views", "5"],
+        vec![
+            "generate", "--shape", "box", "--points", "5", "--views", "x",
+        ],
+    ] {
+        let out = run(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn generate_invalid_radius_exits_1_with_the_reason() {
+    let out = run(&[
+        "generate", "--shape", "box", "--points", "5", "--views", "5", "--radius", "-1",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "nbv: error: generate: invalid radius: must be positive and finite, got -1\n"
+    );
+}
+
+#[test]
+fn check_reads_files_and_stdin() {
+    let demo = demo_path();
+    let out = run(&["check", demo.to_str().expect("utf-8")]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains(": ok: 200 points (with normals), 32 candidates, lambda 2"));
+    let json = std::fs::read_to_string(&demo).expect("demo exists");
+    let out = run_stdin(&["check", "-"], &json);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).starts_with("<stdin>: ok: 200 points"));
+}
+
+#[test]
+fn malformed_scene_reports_file_and_field_and_exits_1() {
+    let json = std::fs::read_to_string(demo_path()).expect("demo exists");
+    let bad = json.replacen("\"id\": \"v003\"", "\"id\": \"v001\"", 1);
+    let path = scratch("cli_duplicate_id.json");
+    std::fs::write(&path, bad).expect("write");
+    let out = run(&["check", path.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        format!(
+            "nbv: error: {}: candidates[3].id: duplicate id \"v001\" (first used by candidates[1])\n",
+            path.display()
+        )
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn malformed_stdin_names_stdin_and_the_field() {
+    let json = std::fs::read_to_string(demo_path()).expect("demo exists");
+    let bad = json.replacen("\"pixel_sigma\": 1.0", "\"pixel_sigma\": -1.0", 1);
+    let out = run_stdin(&["check", "-"], &bad);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "nbv: error: <stdin>: camera.pixel_sigma: must be positive, got -1\n"
+    );
+}
+
+#[test]
+fn missing_file_is_an_error_naming_it() {
+    let out = run(&["check", "/nonexistent/scene.json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.starts_with("nbv: error: /nonexistent/scene.json: cannot read:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn no_subcommand_is_a_usage_error() {
+    let out = run(&[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("Usage"));
+}

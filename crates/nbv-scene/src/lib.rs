@@ -1,0 +1,30 @@
+//! `nbv-scene`: the JSON scene format of the `nbv` tools and everything else
+//! they read as files or text.
+//!
+//! - [`scene`]: scene documents (format version 1): read with field paths in
+//!   every error, check, write; [`scene::Scene::to_problem`] gives the ranking
+//!   core's problem and [`scene::Scene::to_loop_scene`] the active loop's inputs,
+//!   from one camera builder;
+//! - [`generate`]: seeded benchmark scenes (box, cylinder, sphere);
+//! - [`rules`]: stopping rules and policies as text (`--stop`, `--policy`) and
+//!   JSON files, and gripper poses.
+//!
+//! The format is specified in `docs/scene-format.md`, with the JSON Schema
+//! `docs/scene.schema.json` kept equal to the parser by a test.
+//!
+//! ```
+//! use nbv::rank::RankOptions;
+//! let scene = nbv_scene::scene::Scene::from_json_str(include_str!("../../../examples/scenes/demo.json"))?;
+//! let ranking = scene.to_problem()?.rank(&RankOptions::default())?;
+//! assert_eq!(ranking.views.len(), scene.candidates.len());
+//! assert!(ranking.views[0].score >= ranking.views[1].score);
+//! # Ok::<(), nbv_scene::SceneError>(())
+//! ```
+
+pub mod error;
+pub mod generate;
+pub mod rules;
+pub mod scene;
+mod to_loop;
+
+pub use error::SceneError;

@@ -1,0 +1,245 @@
+//! Stopping rules and policies written as text or JSON: the `--policy` and `--stop`
+//! grammar of the `nbv` command, stop-rule files and gripper poses.
+//!
+//! [`parse_policy`] and [`parse_stop`] read the command line's `--policy` and `--stop`
+//! values (with [`parse_stop_in_gripper`] when a gripper frame is given,
+//! [`parse_gripper_pose`] for its pose and [`parse_stop_json`] for a rule file). Every rule
+//! goes through the validated `try_` constructors of `nbv_active::stopping`.
+
+use nalgebra::{Matrix6, Vector6};
+use nbv_active::policy::PolicySpec;
+use nbv_active::stopping::{
+    DirectionGroup, DirectionStdRule, StoppingRule, SuccessEstimator, SuccessRegion, SuccessRule,
+    d_gripper_d_object,
+};
+use pose_belief::Se3;
+
+use crate::SceneError;
+
+fn bad(parameter: &'static str, reason: impl Into<String>) -> SceneError {
+    SceneError::InvalidParameter {
+        parameter,
+        reason: reason.into(),
+    }
+}
+
+fn number(parameter: &'static str, s: &str) -> Result<f64, SceneError> {
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| bad(parameter, format!("`{s}` is not a finite number")))
+}
+
+/// Parses `--policy`: `greedy`, `gain-cost:LAMBDA`, `random`, or `fixed:ID,ID,...`.
+///
+/// ```
+/// use nbv_active::policy::PolicySpec;
+/// use nbv_scene::rules::parse_policy;
+/// assert_eq!(parse_policy("greedy")?, PolicySpec::InformationGreedy);
+/// assert_eq!(parse_policy("gain-cost:0.5")?, PolicySpec::GainMinusCost { lambda: 0.5 });
+/// assert_eq!(parse_policy("fixed:a,b")?, PolicySpec::FixedSequence { ids: vec!["a".into(), "b".into()] });
+/// assert!(parse_policy("best").is_err());
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn parse_policy(s: &str) -> Result<PolicySpec, SceneError> {
+    const P: &str = "--policy";
+    let (head, tail) = s.split_once(':').unwrap_or((s, ""));
+    match head {
+        "greedy" | "information-greedy" => Ok(PolicySpec::InformationGreedy),
+        "random" => Ok(PolicySpec::Random),
+        "gain-cost" => Ok(PolicySpec::GainMinusCost {
+            lambda: number(P, tail)?,
+        }),
+        "fixed" => {
+            let ids: Vec<String> = tail
+                .split(',')
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+                .map(str::to_owned)
+                .collect();
+            if ids.is_empty() {
+                return Err(bad(P, "`fixed:` needs a comma-separated list of view ids"));
+            }
+            Ok(PolicySpec::FixedSequence { ids })
+        }
+        _ => Err(bad(
+            P,
+            format!(
+                "unknown policy `{s}` (use greedy, gain-cost:LAMBDA, random or fixed:ID,ID,...)"
+            ),
+        )),
+    }
+}
+
+/// Parses `--stop`: one or more of `views:N`, `cost:C`, `std:T_M,R_RAD` (every translation
+/// std ≤ `T_M` metres and every rotation std ≤ `R_RAD`), `psucc:RHO:H1,...,H6` (Gaussian lower
+/// bound of P(|ξ_i| ≤ H_i for all i) ≥ RHO, box in the object tangent), joined by `+`
+/// (stop when any holds). Same as [`parse_stop_in_gripper`] without a gripper.
+///
+/// ```
+/// use nbv_scene::rules::parse_stop;
+/// use nbv_active::stopping::StoppingRule;
+/// assert_eq!(parse_stop("views:5")?, StoppingRule::MaxViews { views: 5 });
+/// let r = parse_stop("std:0.001,0.01+views:10")?;
+/// assert!(matches!(r, StoppingRule::AnyOf { ref rules } if rules.len() == 2));
+/// assert!(parse_stop("psucc:0.9:0.002,0.002,0.002,0.02,0.02,0.02").is_ok());
+/// assert!(parse_stop("views:x").is_err());
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn parse_stop(s: &str) -> Result<StoppingRule, SceneError> {
+    parse_stop_in_gripper(s, None)
+}
+
+/// Parses `--stop` (syntax as in [`parse_stop`]) with the task frame of a gripper fixed at
+/// `t_object_gripper` on the object, when given: the `psucc` box half-widths are then the
+/// gripper's own tangent error (translation along the gripper's axes, metres, then rotation
+/// about them, radians) and `std` bounds the standard deviations along the gripper's axes.
+/// The object tangent covariance is mapped with $\mathrm{Ad}(T_{og}^{-1})$
+/// ([`d_gripper_d_object`]). Every rule goes through the validated `try_` constructors.
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use nbv_scene::rules::parse_stop_in_gripper;
+/// use nbv_active::stopping::{StoppingRule, SuccessRegion};
+/// use pose_belief::Se3;
+/// let t_og = Se3::from_translation(Vector3::new(0.0, 0.0, 0.08));
+/// let r = parse_stop_in_gripper("psucc:0.9:0.001,0.001,0.001,0.01,0.01,0.01", Some(&t_og))?;
+/// let StoppingRule::SuccessProbability(rule) = r else { panic!("not psucc") };
+/// let SuccessRegion::Box { d_box_d_xi, .. } = rule.region else { panic!("not a box") };
+/// // Object roll moves the gripper 8 cm above it sideways: d ρ_y / d φ_x = −0.08.
+/// approx::assert_relative_eq!(d_box_d_xi[(1, 3)], -0.08, epsilon = 1e-15);
+/// assert!(parse_stop_in_gripper("psucc:1.5:1,1,1,1,1,1", Some(&t_og)).is_err());
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn parse_stop_in_gripper(
+    s: &str,
+    t_object_gripper: Option<&Se3>,
+) -> Result<StoppingRule, SceneError> {
+    const P: &str = "--stop";
+    let d_task_d_xi = t_object_gripper.map_or_else(Matrix6::identity, d_gripper_d_object);
+    let mut rules = Vec::new();
+    for part in s.split('+') {
+        let (head, tail) = part.trim().split_once(':').unwrap_or((part.trim(), ""));
+        rules.push(match head {
+            "views" => StoppingRule::MaxViews {
+                views: tail
+                    .trim()
+                    .parse()
+                    .map_err(|_| bad(P, format!("`views:{tail}` needs a whole number")))?,
+            },
+            "cost" => StoppingRule::try_max_cost(number(P, tail)?)?,
+            "std" => {
+                let (t, r) = tail
+                    .split_once(',')
+                    .ok_or_else(|| bad(P, "`std:` needs TRANSLATION_M,ROTATION_RAD"))?;
+                let unit = |i: usize| Vector6::from_fn(|r, _| if r == i { 1.0 } else { 0.0 });
+                let translation: Vec<_> = (0..3).map(unit).collect();
+                let rotation: Vec<_> = (3..6).map(unit).collect();
+                let groups = vec![
+                    DirectionGroup::gripper_axes(
+                        "translation",
+                        &d_task_d_xi,
+                        &translation,
+                        number(P, t)?,
+                    )?,
+                    DirectionGroup::gripper_axes(
+                        "rotation",
+                        &d_task_d_xi,
+                        &rotation,
+                        number(P, r)?,
+                    )?,
+                ];
+                StoppingRule::DirectionStd(DirectionStdRule::try_new(groups)?)
+            }
+            "psucc" => {
+                let (rho, widths) = tail
+                    .split_once(':')
+                    .ok_or_else(|| bad(P, "`psucc:` needs RHO:H1,...,H6"))?;
+                let h: Vec<f64> = widths
+                    .split(',')
+                    .map(|w| number(P, w))
+                    .collect::<Result<_, _>>()?;
+                if h.len() != 6 {
+                    return Err(bad(
+                        P,
+                        format!("`psucc:` needs 6 half-widths, got {}", h.len()),
+                    ));
+                }
+                StoppingRule::SuccessProbability(Box::new(SuccessRule::try_new(
+                    SuccessRegion::try_box(d_task_d_xi, Vector6::from_column_slice(&h))?,
+                    number(P, rho)?,
+                    SuccessEstimator::GaussianLowerBound,
+                )?))
+            }
+            _ => {
+                return Err(bad(
+                    P,
+                    format!(
+                        "unknown rule `{part}` (use views:N, cost:C, std:T,R or psucc:RHO:H1..H6)"
+                    ),
+                ));
+            }
+        });
+    }
+    if rules.len() == 1 {
+        Ok(rules.remove(0))
+    } else {
+        Ok(StoppingRule::try_any_of(rules)?)
+    }
+}
+
+/// Parses a stopping rule from JSON (the serialised [`StoppingRule`], e.g. a file given to
+/// `--stop-file`), through the same validated constructors as code; errors name the place in
+/// the document and the field.
+///
+/// ```
+/// use nbv_scene::rules::parse_stop_json;
+/// use nbv_active::stopping::StoppingRule;
+/// let r = parse_stop_json(r#"{"kind": "any_of", "rules": [{"kind": "max_views", "views": 4},
+///                                                        {"kind": "max_cost", "cost": 2.5}]}"#)?;
+/// assert_eq!(r.cost_budget(), Some(2.5));
+/// let err = parse_stop_json(r#"{"kind": "max_cost", "cost": -1}"#).unwrap_err().to_string();
+/// assert!(err.contains("max_cost cost"), "{err}");
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn parse_stop_json(text: &str) -> Result<StoppingRule, SceneError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        bad("stop rule file", format!("at `{path}`: {}", e.inner()))
+    })
+}
+
+/// Parses a gripper pose `T_object_gripper` written `TX,TY,TZ,QW,QX,QY,QZ`: translation in
+/// metres, then a Hamilton unit quaternion, scalar first (the project's file convention;
+/// the quaternion is checked and normalised as pose files are).
+///
+/// ```
+/// use nbv_scene::rules::parse_gripper_pose;
+/// let t = parse_gripper_pose("0,0,0.08, 0.7071068,0,0,0.7071068")?;
+/// approx::assert_relative_eq!(t.translation().z, 0.08);
+/// // 90° about z: the gripper's x axis is the object's y axis.
+/// approx::assert_relative_eq!((t.rotation_matrix() * nalgebra::Vector3::x()).y, 1.0, epsilon = 1e-7);
+/// assert!(parse_gripper_pose("0,0,0.08,2,0,0,0").is_err());
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn parse_gripper_pose(s: &str) -> Result<Se3, SceneError> {
+    const P: &str = "--gripper";
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|w| number(P, w))
+        .collect::<Result<_, _>>()?;
+    let [tx, ty, tz, w, x, y, z] = v[..] else {
+        return Err(bad(
+            P,
+            format!("needs 7 numbers TX,TY,TZ,QW,QX,QY,QZ, got {}", v.len()),
+        ));
+    };
+    let json = pose_belief::serde_types::PoseJson {
+        translation: [tx, ty, tz],
+        quaternion: Some(pose_belief::serde_types::QuaternionJson { w, x, y, z }),
+        rotation: None,
+    };
+    Se3::try_from(json).map_err(|e| bad(P, e.to_string()))
+}

@@ -1,0 +1,338 @@
+//! Semantic validation: [`SceneFile`] (anything serde accepted) to a
+//! validated [`Scene`], reporting the first problem with its path.
+
+use std::collections::HashMap;
+
+use nalgebra::{Point3, Vector3};
+use pose_belief::serde_types::matrix6_from_json;
+use pose_belief::{PoseError, PoseGaussian, Se3};
+
+use super::file::{CameraFile, CandidateFile, CostFile, ObjectFile, PoseFile, SceneFile};
+use super::{
+    DEFAULT_NEAR_M, DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, SCENE_FORMAT_VERSION,
+    Scene, SceneCamera, SceneCandidate, SceneCost, SceneDistortion, SceneIntrinsics, SceneObject,
+};
+use crate::SceneError;
+
+/// A normal whose norm is within this of 1 is stored as given (a few ulps:
+/// renormalising would only move its last bits).
+const UNIT_KEEP_TOL: f64 = 1e-14;
+
+pub(crate) fn field(path: impl Into<String>, reason: impl Into<String>) -> SceneError {
+    SceneError::Field {
+        path: path.into(),
+        reason: reason.into(),
+    }
+}
+
+/// Checks the `version` value found by the probe.
+pub(crate) fn check_version(version: Option<&serde_json::Value>) -> Result<(), SceneError> {
+    let Some(value) = version else {
+        return Err(field(
+            "version",
+            format!("missing (this build reads scene format version {SCENE_FORMAT_VERSION})"),
+        ));
+    };
+    match value.as_u64() {
+        Some(v) if v == u64::from(SCENE_FORMAT_VERSION) => Ok(()),
+        Some(v) => Err(field(
+            "version",
+            format!(
+                "unsupported version {v} (this build reads scene format version {SCENE_FORMAT_VERSION})"
+            ),
+        )),
+        None => Err(field(
+            "version",
+            format!("expected the integer {SCENE_FORMAT_VERSION}, got {value}"),
+        )),
+    }
+}
+
+/// The JSON kind of a value, in serde's words.
+pub(crate) fn kind(value: &serde_json::Value) -> &'static str {
+    match value {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "boolean",
+        serde_json::Value::Number(_) => "number",
+        serde_json::Value::String(_) => "string",
+        serde_json::Value::Array(_) => "sequence",
+        serde_json::Value::Object(_) => "map",
+    }
+}
+
+/// serde's derived structs also accept a JSON array (fields by position);
+/// the format does not, so every place that holds an object must hold one.
+pub(crate) fn object_shapes(doc: &serde_json::Value) -> Result<(), SceneError> {
+    fn object_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
+        match value {
+            Some(serde_json::Value::Array(_)) => Err(field(
+                path,
+                "invalid type: sequence, expected an object with named fields",
+            )),
+            _ => Ok(()),
+        }
+    }
+    fn pose_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
+        object_at(value, path)?;
+        let quaternion = value.and_then(|v| v.get("quaternion"));
+        object_at(quaternion, &format!("{path}.quaternion"))
+    }
+    let camera = doc.get("camera");
+    object_at(camera, "camera")?;
+    object_at(
+        camera.and_then(|c| c.get("intrinsics")),
+        "camera.intrinsics",
+    )?;
+    object_at(
+        camera.and_then(|c| c.get("distortion")),
+        "camera.distortion",
+    )?;
+    let object = doc.get("object");
+    object_at(object, "object")?;
+    pose_at(object.and_then(|o| o.get("pose")), "object.pose")?;
+    pose_at(doc.get("current_view"), "current_view")?;
+    if let Some(candidates) = doc.get("candidates").and_then(|c| c.as_array()) {
+        for (i, c) in candidates.iter().enumerate() {
+            object_at(Some(c), &format!("candidates[{i}]"))?;
+            pose_at(c.get("pose"), &format!("candidates[{i}].pose"))?;
+        }
+    }
+    object_at(doc.get("cost"), "cost")
+}
+
+fn finite(path: &str, value: f64) -> Result<f64, SceneError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(field(path, format!("not finite ({value})")))
+    }
+}
+
+fn positive(path: &str, value: f64) -> Result<f64, SceneError> {
+    finite(path, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(field(path, format!("must be positive, got {value}")))
+    }
+}
+
+fn non_negative(path: &str, value: f64) -> Result<f64, SceneError> {
+    finite(path, value)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(field(path, format!("must be non-negative, got {value}")))
+    }
+}
+
+fn finite3(path: &str, v: &[f64; 3]) -> Result<Vector3<f64>, SceneError> {
+    for (i, &x) in v.iter().enumerate() {
+        finite(&format!("{path}[{i}]"), x)?;
+    }
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
+pub(crate) fn scene(file: &SceneFile) -> Result<Scene, SceneError> {
+    check_version(Some(&serde_json::Value::from(file.version)))?;
+    let camera = camera(&file.camera)?;
+    let object = object(&file.object)?;
+    let current_view = file
+        .current_view
+        .as_ref()
+        .map(|p| pose(p, "current_view"))
+        .transpose()?;
+    let candidates = candidates(&file.candidates)?;
+    let lambda = match file.lambda {
+        Some(l) => non_negative("lambda", l)?,
+        None => 0.0,
+    };
+    let cost = cost(file.cost.as_ref())?;
+    Ok(Scene {
+        camera,
+        object,
+        current_view,
+        candidates,
+        lambda,
+        cost,
+    })
+}
+
+fn camera(file: &CameraFile) -> Result<SceneCamera, SceneError> {
+    let k = &file.intrinsics;
+    let p = "camera.intrinsics";
+    let intrinsics = SceneIntrinsics {
+        fx: positive(&format!("{p}.fx"), k.fx)?,
+        fy: positive(&format!("{p}.fy"), k.fy)?,
+        cx: finite(&format!("{p}.cx"), k.cx)?,
+        cy: finite(&format!("{p}.cy"), k.cy)?,
+        width: k.width,
+        height: k.height,
+    };
+    if k.width == 0 {
+        return Err(field(format!("{p}.width"), "must be at least 1 pixel"));
+    }
+    if k.height == 0 {
+        return Err(field(format!("{p}.height"), "must be at least 1 pixel"));
+    }
+    let pixel_sigma_px = positive("camera.pixel_sigma", file.pixel_sigma)?;
+    let near_m = match file.near {
+        Some(n) => positive("camera.near", n)?,
+        None => DEFAULT_NEAR_M,
+    };
+    let distortion = match &file.distortion {
+        Some(d) => {
+            let p = "camera.distortion";
+            Some(SceneDistortion {
+                k1: finite(&format!("{p}.k1"), d.k1)?,
+                k2: finite(&format!("{p}.k2"), d.k2)?,
+                p1: finite(&format!("{p}.p1"), d.p1)?,
+                p2: finite(&format!("{p}.p2"), d.p2)?,
+                k3: finite(&format!("{p}.k3"), d.k3)?,
+            })
+        }
+        None => None,
+    };
+    Ok(SceneCamera {
+        intrinsics,
+        pixel_sigma_px,
+        near_m,
+        distortion,
+    })
+}
+
+fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
+    let t_world_object = pose(&file.pose, "object.pose")?;
+    let belief = belief(t_world_object, &file.covariance, "object.covariance")?;
+    if file.points.is_empty() {
+        return Err(field(
+            "object.points",
+            "no points: at least one object point is needed",
+        ));
+    }
+    let mut points_object = Vec::with_capacity(file.points.len());
+    for (i, p) in file.points.iter().enumerate() {
+        points_object.push(Point3::from(finite3(&format!("object.points[{i}]"), p)?));
+    }
+    let normals_object = match &file.normals {
+        None => None,
+        Some(normals) => {
+            if normals.len() != file.points.len() {
+                return Err(field(
+                    "object.normals",
+                    format!(
+                        "{} normals for {} points (give one normal per point, or none)",
+                        normals.len(),
+                        file.points.len()
+                    ),
+                ));
+            }
+            let mut out = Vec::with_capacity(normals.len());
+            for (i, n) in normals.iter().enumerate() {
+                let path = format!("object.normals[{i}]");
+                let n = finite3(&path, n)?;
+                let norm = n.norm();
+                if norm < super::MIN_NORMAL_NORM {
+                    return Err(field(path, format!("zero-length normal (norm {norm:e})")));
+                }
+                // Already-unit normals are kept bit-exact so files round-trip.
+                out.push(if (norm - 1.0).abs() <= UNIT_KEEP_TOL {
+                    n
+                } else {
+                    n / norm
+                });
+            }
+            Some(out)
+        }
+    };
+    Ok(SceneObject {
+        belief,
+        points_object,
+        normals_object,
+    })
+}
+
+/// The pose belief: pose-belief checks symmetry (naming the entry) and
+/// positive definiteness (naming the Cholesky pivot); this adds the path.
+pub(crate) fn belief(
+    t_world_object: Se3,
+    rows: &[[f64; 6]; 6],
+    path: &str,
+) -> Result<PoseGaussian, SceneError> {
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &x) in row.iter().enumerate() {
+            finite(&format!("{path}[{i}][{j}]"), x)?;
+        }
+    }
+    PoseGaussian::try_new(t_world_object, matrix6_from_json(rows)).map_err(|e| match e {
+        PoseError::NotSymmetric { row, col, .. } => {
+            field(format!("{path}[{row}][{col}]"), e.to_string())
+        }
+        other => field(path, other.to_string()),
+    })
+}
+
+fn candidates(files: &[CandidateFile]) -> Result<Vec<SceneCandidate>, SceneError> {
+    if files.is_empty() {
+        return Err(field(
+            "candidates",
+            "empty: at least one candidate view is needed",
+        ));
+    }
+    let mut first_use: HashMap<&str, usize> = HashMap::with_capacity(files.len());
+    let mut out = Vec::with_capacity(files.len());
+    for (i, c) in files.iter().enumerate() {
+        let id_path = format!("candidates[{i}].id");
+        if c.id.trim().is_empty() {
+            return Err(field(id_path, "empty id"));
+        }
+        if let Some(&first) = first_use.get(c.id.as_str()) {
+            return Err(field(
+                id_path,
+                format!(
+                    "duplicate id {:?} (first used by candidates[{first}])",
+                    c.id
+                ),
+            ));
+        }
+        first_use.insert(&c.id, i);
+        out.push(SceneCandidate {
+            id: c.id.clone(),
+            t_world_camera: pose(&c.pose, &format!("candidates[{i}].pose"))?,
+        });
+    }
+    Ok(out)
+}
+
+fn cost(file: Option<&CostFile>) -> Result<SceneCost, SceneError> {
+    let Some(file) = file else {
+        return Ok(SceneCost::default());
+    };
+    Ok(SceneCost {
+        translation_weight: match file.translation_weight {
+            Some(w) => non_negative("cost.translation_weight", w)?,
+            None => DEFAULT_TRANSLATION_WEIGHT,
+        },
+        rotation_weight: match file.rotation_weight {
+            Some(w) => non_negative("cost.rotation_weight", w)?,
+            None => DEFAULT_ROTATION_WEIGHT,
+        },
+    })
+}
+
+/// A pose `T_world_X` from its file form, through pose-belief's checks
+/// (unit quaternion within 1e-6, orthonormal rotation with det +1, exactly
+/// one of the two); the error names the sub-field at fault.
+pub(crate) fn pose(file: &PoseFile, path: &str) -> Result<Se3, SceneError> {
+    finite3(&format!("{path}.translation"), &file.translation)?;
+    Se3::try_from(*file).map_err(|e| {
+        let sub = match &e {
+            PoseError::RotationFieldCount { .. } => "",
+            PoseError::NotARotation { .. } => ".rotation",
+            PoseError::NonFinite { .. } if file.rotation.is_some() => ".rotation",
+            _ if file.quaternion.is_some() => ".quaternion",
+            _ => "",
+        };
+        field(format!("{path}{sub}"), e.to_string())
+    })
+}

@@ -1,0 +1,10 @@
+//! Integration tests of the scene format: error paths, round trips, the JSON Schema.
+//!
+//! One test binary per crate (each file below is a module), so that the test build
+//! links once instead of once per file.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
+
+mod scene_errors;
+mod scene_roundtrip;
+mod scene_schema;

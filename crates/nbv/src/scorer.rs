@@ -1,0 +1,588 @@
+//! The one view scorer: what a candidate view is worth under a belief.
+//!
+//! A [`ViewScorer`] holds what does not change while a robot re-plans: the
+//! candidates, the camera, the pixel noise, the object's points and the cost
+//! model. Given a belief (prepared once, [`ViewScorer::prepare`]) and the
+//! camera's current pose it evaluates one view,
+//!
+//! $$
+//! g(v) = \tfrac12 \log\det(I + \Sigma J_v), \quad c(v) = c_0(v) + m(T_{wc,v}, T_{wc,\text{now}}),
+//! $$
+//!
+//! with $J_v$ from the fused kernel [`fisher::accumulate::view_information`] at the
+//! belief mean, $c_0$ the candidate's fixed cost and $m$ the [`CostModel`]. Ranking
+//! ([`crate::problem::ViewProblem::rank`]), set selection and every policy of the
+//! active loop (crate `nbv-active`) score views through this type, and order them
+//! with one rule, [`ranking_order`]: score descending, then id ascending.
+
+use std::cmp::Ordering;
+use std::fmt;
+use std::sync::Arc;
+
+use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
+use fisher::accumulate::view_information;
+use nalgebra::Matrix6;
+use pose_belief::{PoseGaussian, Se3};
+use serde::Serialize;
+
+use crate::NbvError;
+use crate::cost::{CostModel, WeightedMotionCost};
+use crate::prior::{PreparedCovariance, validated_information};
+
+/// Tangent dimension of SE(3).
+const DIM: usize = 6;
+
+/// One candidate camera pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// Unique id (the tie-break of every ordering).
+    pub id: String,
+    /// The camera pose: maps camera-frame (OpenCV optical) coordinates to world.
+    pub t_world_camera: Se3,
+    /// A cost of using this view wherever the camera is (e.g. seconds of capture),
+    /// added to the motion cost; 0 unless set.
+    pub fixed_cost: f64,
+}
+
+impl Candidate {
+    /// A candidate from an id and a camera pose, with no fixed cost.
+    ///
+    /// ```
+    /// use nbv::problem::Candidate;
+    /// use pose_belief::{Se3, Vector3};
+    /// let c = Candidate::new("front", Se3::from_translation(Vector3::new(0.0, 0.0, -1.0)));
+    /// assert_eq!(c.id, "front");
+    /// assert_eq!(c.t_world_camera.translation().z, -1.0);
+    /// assert_eq!(c.fixed_cost, 0.0);
+    /// ```
+    pub fn new(id: impl Into<String>, t_world_camera: Se3) -> Self {
+        Self {
+            id: id.into(),
+            t_world_camera,
+            fixed_cost: 0.0,
+        }
+    }
+
+    /// The same candidate with a fixed cost.
+    ///
+    /// ```
+    /// use nbv::problem::Candidate;
+    /// use pose_belief::Se3;
+    /// assert_eq!(Candidate::new("a", Se3::identity()).with_fixed_cost(2.5).fixed_cost, 2.5);
+    /// ```
+    pub fn with_fixed_cost(mut self, fixed_cost: f64) -> Self {
+        self.fixed_cost = fixed_cost;
+        self
+    }
+}
+
+/// Why a view sees no point: how many points failed each visibility test
+/// (each point is counted under the first test it fails, in the camera
+/// crate's order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct NotSeen {
+    /// Points not beyond the near plane (including behind the camera).
+    pub behind_near: usize,
+    /// Points outside the lens distortion model's domain.
+    pub outside_lens_domain: usize,
+    /// Points projecting outside the image.
+    pub outside_image: usize,
+    /// Points whose normal faces away from the camera.
+    pub back_facing: usize,
+}
+
+impl NotSeen {
+    /// A one-line human-readable reason, e.g.
+    /// `"no point seen: 12 behind the near plane, 3 outside the image"`.
+    ///
+    /// ```
+    /// use nbv::scorer::NotSeen;
+    /// let reason = NotSeen { behind_near: 2, outside_image: 1, ..NotSeen::default() };
+    /// assert_eq!(reason.describe(), "no point seen: 2 behind the near plane, 1 outside the image");
+    /// ```
+    pub fn describe(&self) -> String {
+        let parts: Vec<String> = [
+            (self.behind_near, "behind the near plane"),
+            (self.outside_lens_domain, "outside the lens domain"),
+            (self.outside_image, "outside the image"),
+            (self.back_facing, "facing away"),
+        ]
+        .iter()
+        .filter(|(count, _)| *count > 0)
+        .map(|(count, what)| format!("{count} {what}"))
+        .collect();
+        if parts.is_empty() {
+            "no point seen: the object has no points".to_string()
+        } else {
+            format!("no point seen: {}", parts.join(", "))
+        }
+    }
+}
+
+/// The numbers of one view under one belief (no allocation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewEvaluation {
+    /// Expected information gain $\tfrac12 \log\det(I + \Sigma J_v)$, nats (0 when
+    /// nothing is seen).
+    pub gain_nats: f64,
+    /// The view's cost from the given camera pose: fixed cost plus motion cost.
+    pub cost: f64,
+    /// Object points the view sees at the belief mean.
+    pub seen: usize,
+    /// Posterior standard deviation per tangent axis after this view (the prior's
+    /// when nothing is seen), metres then radians.
+    pub posterior_std: [f64; DIM],
+    /// Why the view sees nothing (`None` when it sees at least one point).
+    pub not_seen: Option<NotSeen>,
+}
+
+impl ViewEvaluation {
+    /// `gain_nats − lambda · cost`.
+    ///
+    /// ```
+    /// use nbv::scorer::ViewEvaluation;
+    /// let e = ViewEvaluation { gain_nats: 2.0, cost: 0.5, seen: 3, posterior_std: [0.0; 6], not_seen: None };
+    /// assert_eq!(e.score(2.0), 1.0);
+    /// ```
+    pub fn score(&self, lambda: f64) -> f64 {
+        self.gain_nats - lambda * self.cost
+    }
+}
+
+/// A belief prepared for scoring: its covariance factored once, so that every
+/// view scored under it pays only for its own $6 \times 6$ update.
+///
+/// Build one with [`ViewScorer::prepare`].
+#[derive(Debug, Clone, Copy)]
+pub struct PreparedBelief {
+    mean: Se3,
+    prior: PreparedCovariance,
+}
+
+impl PreparedBelief {
+    /// The belief's mean `T_world_object`, where views are linearised.
+    ///
+    /// ```
+    /// use nbv::scorer::PreparedBelief;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let prepared = PreparedBelief::try_new(&belief)?;
+    /// assert_eq!(prepared.mean().translation().z, 2.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn mean(&self) -> &Se3 {
+        &self.mean
+    }
+
+    /// Prepares `belief` (factors its covariance).
+    ///
+    /// Errors: a covariance the gain cannot factor.
+    ///
+    /// ```
+    /// use nbv::scorer::PreparedBelief;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 4e-4)?;
+    /// let prepared = PreparedBelief::try_new(&belief)?;
+    /// approx::assert_relative_eq!(prepared.prior_std()[0], 0.02, max_relative = 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn try_new(belief: &PoseGaussian) -> Result<Self, NbvError> {
+        Ok(Self {
+            mean: *belief.mean(),
+            prior: PreparedCovariance::new(belief.covariance())?,
+        })
+    }
+
+    /// The prior standard deviation per tangent axis, metres then radians.
+    ///
+    /// ```
+    /// use nbv::scorer::PreparedBelief;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-2)?;
+    /// approx::assert_relative_eq!(PreparedBelief::try_new(&belief)?.prior_std()[5], 0.1, max_relative = 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn prior_std(&self) -> [f64; DIM] {
+        self.prior.std()
+    }
+}
+
+/// The one view scorer: candidates, camera, pixel noise, object points and a
+/// cost model, validated once.
+#[derive(Clone)]
+pub struct ViewScorer {
+    candidates: Vec<Candidate>,
+    /// `id_rank[v]`: position of candidate `v`'s id in ascending id order.
+    id_rank: Vec<usize>,
+    camera: Camera,
+    noise: PixelNoise,
+    points: ObjectPoints,
+    cost_model: Arc<dyn CostModel>,
+}
+
+impl fmt::Debug for ViewScorer {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ViewScorer")
+            .field("candidates", &self.candidates.len())
+            .field("camera", &self.camera)
+            .field("noise", &self.noise)
+            .field("points", &self.points.len())
+            .finish_non_exhaustive()
+    }
+}
+
+pub(crate) fn check_pose(what: impl FnOnce() -> String, t: &Se3) -> Result<(), NbvError> {
+    let finite = t.translation().iter().all(|v| v.is_finite())
+        && t.rotation_matrix().iter().all(|v| v.is_finite());
+    if finite {
+        Ok(())
+    } else {
+        Err(NbvError::NonFinitePose { what: what() })
+    }
+}
+
+impl ViewScorer {
+    /// Validates and builds a scorer with the default [`WeightedMotionCost`]
+    /// (1 per metre, 0 per radian, as a scene file without a `cost` object).
+    ///
+    /// Errors: no candidates, duplicate ids, a non-finite candidate pose or
+    /// fixed cost, no object points.
+    ///
+    /// ```
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// use nalgebra::Point3;
+    /// use nbv::problem::Candidate;
+    /// use nbv::scorer::ViewScorer;
+    /// use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let noise = PixelNoise::try_new(1.0)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, noise, points.clone())?;
+    /// assert_eq!(scorer.candidates().len(), 1);
+    /// let twice = vec![Candidate::new("c", Se3::identity()), Candidate::new("c", Se3::identity())];
+    /// assert!(ViewScorer::try_new(twice, camera, noise, points).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn try_new(
+        candidates: Vec<Candidate>,
+        camera: Camera,
+        noise: PixelNoise,
+        points: ObjectPoints,
+    ) -> Result<Self, NbvError> {
+        if candidates.is_empty() {
+            return Err(NbvError::EmptyCandidates);
+        }
+        if points.is_empty() {
+            return Err(NbvError::EmptyObjectPoints);
+        }
+        for (i, c) in candidates.iter().enumerate() {
+            check_pose(
+                || format!("candidates[{i}].t_world_camera (id {:?})", c.id),
+                &c.t_world_camera,
+            )?;
+            if !c.fixed_cost.is_finite() {
+                return Err(NbvError::NonFiniteCost {
+                    id: c.id.clone(),
+                    value: c.fixed_cost,
+                });
+            }
+        }
+        let id_rank = id_ranks(candidates.iter().map(|c| c.id.as_str()))?;
+        Ok(Self {
+            candidates,
+            id_rank,
+            camera,
+            noise,
+            points,
+            cost_model: Arc::new(WeightedMotionCost::default()),
+        })
+    }
+
+    /// The same scorer with another motion cost model.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let up = Candidate::new("up", Se3::from_translation(Vector3::new(0.0, -0.4, 0.0))).with_fixed_cost(1.0);
+    /// let scorer = ViewScorer::try_new(vec![up], camera, PixelNoise::try_new(1.0)?, points)?
+    ///     .with_cost_model(|t: &Se3, _now: Option<&Se3>| 10.0 * t.translation().y.abs());
+    /// // The fixed cost plus the model's 4.
+    /// approx::assert_relative_eq!(scorer.cost(0, None)?, 5.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_cost_model(self, cost_model: impl CostModel + 'static) -> Self {
+        self.with_shared_cost_model(Arc::new(cost_model))
+    }
+
+    /// The same scorer with a shared motion cost model.
+    ///
+    /// ```
+    /// # use std::sync::Arc;
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use nbv::cost::{CostModel, WeightedMotionCost};
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let model: Arc<dyn CostModel> = Arc::new(WeightedMotionCost::new(2.0, 0.0)?);
+    /// let side = Candidate::new("side", Se3::from_translation(Vector3::new(0.5, 0.0, 0.0)));
+    /// let scorer = ViewScorer::try_new(vec![side], camera, PixelNoise::try_new(1.0)?, points)?
+    ///     .with_shared_cost_model(model);
+    /// approx::assert_relative_eq!(scorer.cost(0, Some(&Se3::identity()))?, 1.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_shared_cost_model(mut self, cost_model: Arc<dyn CostModel>) -> Self {
+        self.cost_model = cost_model;
+        self
+    }
+
+    /// The candidates, in input order.
+    pub fn candidates(&self) -> &[Candidate] {
+        &self.candidates
+    }
+
+    /// The camera model.
+    pub fn camera(&self) -> &Camera {
+        &self.camera
+    }
+
+    /// The pixel noise.
+    pub fn noise(&self) -> PixelNoise {
+        self.noise
+    }
+
+    /// The object points (object frame), with optional normals.
+    pub fn points(&self) -> &ObjectPoints {
+        &self.points
+    }
+
+    /// The motion cost model.
+    pub fn cost_model(&self) -> &Arc<dyn CostModel> {
+        &self.cost_model
+    }
+
+    /// Prepares a belief for scoring ([`PreparedBelief::try_new`]).
+    ///
+    /// Errors: a covariance the gain cannot factor.
+    pub fn prepare(&self, belief: &PoseGaussian) -> Result<PreparedBelief, NbvError> {
+        PreparedBelief::try_new(belief)
+    }
+
+    fn candidate(&self, index: usize) -> Result<&Candidate, NbvError> {
+        self.candidates.get(index).ok_or(NbvError::IndexOutOfRange {
+            index,
+            len: self.candidates.len(),
+        })
+    }
+
+    /// The cost of candidate `index` with the camera at `current`: its fixed
+    /// cost plus the motion cost.
+    ///
+    /// Errors: an index out of range, or a cost that is NaN or infinite.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let side = Candidate::new("side", Se3::from_translation(Vector3::new(0.5, 0.0, 0.0)));
+    /// let scorer = ViewScorer::try_new(vec![side], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// // Default weights: 1 per metre; no current pose, no motion cost.
+    /// approx::assert_relative_eq!(scorer.cost(0, Some(&Se3::identity()))?, 0.5);
+    /// assert_eq!(scorer.cost(0, None)?, 0.0);
+    /// assert!(scorer.cost(1, None).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn cost(&self, index: usize, current: Option<&Se3>) -> Result<f64, NbvError> {
+        let candidate = self.candidate(index)?;
+        let value = candidate.fixed_cost + self.cost_model.cost(&candidate.t_world_camera, current);
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(NbvError::NonFiniteCost {
+                id: candidate.id.clone(),
+                value,
+            })
+        }
+    }
+
+    /// The Fisher information $J_v = \sum_i H_i^\top H_i / \sigma^2$ of candidate
+    /// `index` at the object pose `t_world_object`, the seen count and, when
+    /// nothing is seen, the visibility tally. Allocation-free: projection,
+    /// visibility, Jacobian and accumulation are
+    /// [`fisher::accumulate::view_information`], the one fused kernel over the
+    /// camera crate's model.
+    ///
+    /// Errors: an index out of range, a pose the camera cannot use.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(2.0)?, points)?;
+    /// let (j, seen, _) = scorer.information(0, &Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)))?;
+    /// assert_eq!(seen, 1);
+    /// // du/dρx = f / z = 250 px/m, so J[0][0] = 250² / σ².
+    /// approx::assert_relative_eq!(j[(0, 0)], 250.0 * 250.0 / 4.0, max_relative = 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn information(
+        &self,
+        index: usize,
+        t_world_object: &Se3,
+    ) -> Result<(Matrix6<f64>, usize, NotSeen), NbvError> {
+        let candidate = self.candidate(index)?;
+        let view = ViewProjector::try_new(&self.camera, &candidate.t_world_camera, t_world_object)
+            .map_err(|e| NbvError::NonFinitePose {
+                what: format!("candidates[{index}].t_world_camera: {e}"),
+            })?;
+        let info = view_information(&view, &self.points, self.noise);
+        let tally = if info.seen == 0 {
+            NotSeen {
+                behind_near: info.behind_near,
+                outside_lens_domain: info.outside_lens_domain,
+                outside_image: info.outside_image,
+                back_facing: info.back_facing,
+            }
+        } else {
+            NotSeen::default()
+        };
+        Ok((info.information, info.seen, tally))
+    }
+
+    /// Evaluates candidate `index` under `belief` with the camera at `current`.
+    ///
+    /// Errors: an index out of range; a cost that is not finite; an
+    /// information matrix or gain that cannot be computed (naming the view).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
+    /// let candidates = vec![Candidate::new("front", Se3::identity())];
+    /// let scorer = ViewScorer::try_new(candidates, camera, PixelNoise::try_new(1.0)?, points)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let e = scorer.evaluate(&scorer.prepare(&belief)?, 0, None)?;
+    /// // J has rank 2 with J[0][0] = J[1][1] = 250², so g = ½·2·ln(1 + 1e-4 · 250²).
+    /// approx::assert_relative_eq!(e.gain_nats, (1.0 + 6.25f64).ln(), max_relative = 1e-12);
+    /// assert_eq!(e.seen, 1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn evaluate(
+        &self,
+        belief: &PreparedBelief,
+        index: usize,
+        current: Option<&Se3>,
+    ) -> Result<ViewEvaluation, NbvError> {
+        let (j, seen, tally) = self.information(index, &belief.mean)?;
+        let cost = self.cost(index, current)?;
+        if seen == 0 {
+            return Ok(ViewEvaluation {
+                gain_nats: 0.0,
+                cost,
+                seen,
+                posterior_std: belief.prior.std(),
+                not_seen: Some(tally),
+            });
+        }
+        let id = &self.candidates[index].id;
+        let j = validated_information(id, index, &j)?;
+        let (gain_nats, posterior_std) =
+            belief
+                .prior
+                .score_view(&j)
+                .map_err(|source| NbvError::GainNotComputable {
+                    view: format!("candidate {id:?} (index {index})"),
+                    source,
+                })?;
+        if !gain_nats.is_finite() {
+            return Err(NbvError::NonFiniteGain {
+                id: id.clone(),
+                index,
+                value: gain_nats,
+            });
+        }
+        Ok(ViewEvaluation {
+            gain_nats,
+            cost,
+            seen,
+            posterior_std,
+            not_seen: None,
+        })
+    }
+
+    /// Compares candidates `a` and `b` by their scores with the one ranking rule
+    /// ([`ranking_order`]): `Less` when `a` ranks first.
+    ///
+    /// ```
+    /// # use std::cmp::Ordering;
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::Se3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let candidates = vec![Candidate::new("b", Se3::identity()), Candidate::new("a", Se3::identity())];
+    /// let scorer = ViewScorer::try_new(candidates, camera, PixelNoise::try_new(1.0)?, points)?;
+    /// // A tie goes to the smaller id, "a" (index 1).
+    /// assert_eq!(scorer.compare(1, 0.5, 0, 0.5), Ordering::Less);
+    /// assert_eq!(scorer.compare(1, 0.4, 0, 0.5), Ordering::Greater);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn compare(&self, a: usize, score_a: f64, b: usize, score_b: f64) -> Ordering {
+        score_b
+            .total_cmp(&score_a)
+            .then_with(|| self.id_rank[a].cmp(&self.id_rank[b]))
+    }
+}
+
+/// The one ranking order of `(score, id)` pairs: score descending
+/// (`f64::total_cmp`, so the order is total), then id ascending.
+///
+/// ```
+/// use std::cmp::Ordering;
+/// use nbv::scorer::ranking_order;
+/// assert_eq!(ranking_order((2.0, "b"), (1.0, "a")), Ordering::Less);
+/// assert_eq!(ranking_order((1.0, "a"), (1.0, "b")), Ordering::Less);
+/// ```
+pub fn ranking_order(a: (f64, &str), b: (f64, &str)) -> Ordering {
+    b.0.total_cmp(&a.0).then_with(|| a.1.cmp(b.1))
+}
+
+/// Position of each id in ascending order; errors on duplicates.
+pub(crate) fn id_ranks<'s>(ids: impl Iterator<Item = &'s str>) -> Result<Vec<usize>, NbvError> {
+    let ids: Vec<&str> = ids.collect();
+    let mut order: Vec<usize> = (0..ids.len()).collect();
+    order.sort_unstable_by(|&a, &b| ids[a].cmp(ids[b]));
+    let mut rank = vec![0; ids.len()];
+    for (position, window) in order.windows(2).enumerate() {
+        if ids[window[0]] == ids[window[1]] {
+            return Err(NbvError::DuplicateCandidateId {
+                id: ids[window[0]].to_string(),
+                first: window[0].min(window[1]),
+                second: window[0].max(window[1]),
+            });
+        }
+        rank[window[1]] = position + 1;
+    }
+    Ok(rank)
+}
