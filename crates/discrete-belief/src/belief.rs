@@ -4,13 +4,16 @@
 //! "Bayes' update for a static state".
 
 use crate::error::{DiscreteBeliefError, Result};
+use crate::scaled::Scaled;
 use crate::table::LikelihoodTable;
 
-/// Likelihood maxima below this are divided out before Bayes' update, so
-/// that an observation whose likelihood is tiny under every state (say
-/// $10^{-300}$) still gives an exact posterior instead of underflowing.
-/// Above it the row is used as is (the common, fast case).
-const RESCALE_BELOW: f64 = 1e-100;
+/// Evidence at or above this ($2^{-52}$) is used as computed from the plain
+/// products $p(z \mid x, a) b(x)$ (the common, fast case): every product
+/// whose posterior is above $2^{-970} \approx 10^{-292}$ is then at least
+/// $2^{-1022}$, a normal float, so it is as accurate as the rescaled one.
+/// Below it the products may have underflowed, and the update rescales them
+/// exactly by powers of two (see `DiscreteBelief::update_with_rows`).
+const DIRECT_MIN_EVIDENCE: f64 = f64::EPSILON;
 
 /// A probability vector over a finite, indexed state set.
 ///
@@ -147,15 +150,20 @@ impl DiscreteBelief {
     /// b'(x) = \frac{p(z \mid x, a) b(x)}{p(z \mid a)}, \quad p(z \mid a) = \sum_x p(z \mid x, a) b(x).
     /// $$
     ///
-    /// Returns the evidence $p(z \mid a)$ under the prior belief.
+    /// Returns the evidence $p(z \mid a)$ under the prior belief, as an
+    /// `f64`: below the smallest positive float (about $5 \cdot 10^{-324}$) it
+    /// underflows to 0 although the update succeeded; use
+    /// [`DiscreteBelief::try_update_ln_evidence`] when it can be that small.
     /// Derivation: `docs/derivations/discrete-active-perception.md`, section 1.
     ///
-    /// Never divides by zero: when the observation has zero likelihood under
-    /// every state that has positive belief, the update fails with
-    /// [`DiscreteBeliefError::ZeroEvidence`] and the belief is left
-    /// **unchanged** (no silent reset to uniform). A likelihood row whose
-    /// largest entry on the support is tiny is rescaled first, so extreme
-    /// but non-zero evidence still gives the exact posterior.
+    /// Never divides by zero and never returns NaN: the update fails with
+    /// [`DiscreteBeliefError::ZeroEvidence`], leaving the belief
+    /// **unchanged** (no silent reset to uniform), exactly when every product
+    /// $p(z \mid x, a) b(x)$ is zero in exact arithmetic, i.e. when each state
+    /// has zero belief or zero likelihood. Products that underflow (say
+    /// $10^{-90} \cdot 10^{-250}$) are rescaled exactly by powers of two
+    /// first, so extreme but non-zero evidence still gives the posterior to
+    /// full relative precision (every entry above $10^{-290}$).
     ///
     /// Other errors: [`DiscreteBeliefError::StateCountMismatch`],
     /// [`DiscreteBeliefError::OutcomeOutOfRange`].
@@ -173,9 +181,38 @@ impl DiscreteBelief {
     /// # Ok::<(), discrete_belief::DiscreteBeliefError>(())
     /// ```
     pub fn try_update(&mut self, table: &LikelihoodTable, outcome: usize) -> Result<f64> {
-        self.check_table(table)?;
-        let row = table.try_outcome_row(outcome)?;
-        self.update_with_row(row, outcome)
+        Ok(self.try_update_scaled(table, outcome)?.to_f64())
+    }
+
+    /// [`DiscreteBelief::try_update`], returning the log evidence
+    /// $\ln p(z \mid a)$ (nats) instead of the evidence: finite and accurate
+    /// whenever the evidence is positive, however far below the smallest
+    /// float. Summed over a sequence of observations it is the log marginal
+    /// likelihood of the sequence.
+    ///
+    /// Errors as [`DiscreteBelief::try_update`].
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use discrete_belief::{DiscreteBelief, LikelihoodTable};
+    ///
+    /// // b = [1, 1e-100] and p(z = 1 | x) = [0, 1e-250]: evidence 1e-350.
+    /// let table = LikelihoodTable::try_new(2, 2, vec![1.0, 1.0, 0.0, 1e-250])?;
+    /// let prior = DiscreteBelief::try_from_weights(vec![1.0, 1e-100])?;
+    /// let mut b = prior.clone();
+    /// let ln_evidence = b.try_update_ln_evidence(&table, 1)?;
+    /// assert_relative_eq!(ln_evidence, -350.0 * std::f64::consts::LN_10, max_relative = 1e-14);
+    /// assert_eq!(b.probabilities(), &[0.0, 1.0]);
+    /// // The same update, but the evidence as an f64 underflows.
+    /// assert_eq!(prior.clone().try_update(&table, 1)?, 0.0);
+    /// # Ok::<(), discrete_belief::DiscreteBeliefError>(())
+    /// ```
+    pub fn try_update_ln_evidence(
+        &mut self,
+        table: &LikelihoodTable,
+        outcome: usize,
+    ) -> Result<f64> {
+        Ok(self.try_update_scaled(table, outcome)?.ln())
     }
 
     /// The posterior as a new belief (see [`DiscreteBelief::try_update`]).
@@ -307,39 +344,66 @@ impl DiscreteBelief {
         Ok(())
     }
 
-    /// Multiply by a validated likelihood row (entries in `[0, 1]`, right
-    /// length) and renormalise; see [`DiscreteBelief::try_update`].
-    fn update_with_row(&mut self, row: &[f64], outcome: usize) -> Result<f64> {
-        let mut max_like = 0.0_f64;
-        for (&l, &b) in row.iter().zip(&self.probs) {
-            if b > 0.0 && l > max_like {
-                max_like = l;
+    /// The update of [`DiscreteBelief::try_update`], with the evidence as a
+    /// [`Scaled`] number.
+    fn try_update_scaled(&mut self, table: &LikelihoodTable, outcome: usize) -> Result<Scaled> {
+        self.check_table(table)?;
+        let row = table.try_outcome_row(outcome)?;
+        self.update_with_rows(row, &[row], outcome)
+    }
+
+    /// Multiply by a validated likelihood row `row` (entries in `[0, 1]`,
+    /// right length) and renormalise; see [`DiscreteBelief::try_update`].
+    /// `factors` are rows whose elementwise product is `row` in exact
+    /// arithmetic (`[row]` itself for a plain table); the rescaled path
+    /// multiplies them, so it does not inherit underflow from `row`.
+    ///
+    /// Fast path: the plain products, when their sum is at least
+    /// [`DIRECT_MIN_EVIDENCE`]. Otherwise every non-zero product
+    /// $b(x) \prod_i l_i(x)$ is formed as $m_x 2^{e_x}$ without underflow,
+    /// and the posterior is $m_x 2^{e_x - E} / \sum_y m_y 2^{e_y - E}$ with
+    /// $E = \max_x e_x$: the largest term is at least 1, so the sum cannot
+    /// vanish, and the scaling by $2^{-E}$ is exact.
+    fn update_with_rows(
+        &mut self,
+        row: &[f64],
+        factors: &[&[f64]],
+        outcome: usize,
+    ) -> Result<Scaled> {
+        let direct: f64 = row.iter().zip(&self.probs).map(|(&l, &b)| l * b).sum();
+        if direct >= DIRECT_MIN_EVIDENCE {
+            let inv = 1.0 / direct;
+            for (b, &l) in self.probs.iter_mut().zip(row) {
+                *b = *b * l * inv;
             }
+            return Scaled::new(direct).ok_or(DiscreteBeliefError::ZeroEvidence { outcome });
         }
-        if max_like == 0.0 {
+        // `None` exactly when the belief or one of the factors is zero.
+        let product = |x: usize, b: f64| -> Option<Scaled> {
+            factors
+                .iter()
+                .try_fold(Scaled::new(b)?, |p, r| Some(p.mul(Scaled::new(r[x])?)))
+        };
+        let max_exp2 = self
+            .probs
+            .iter()
+            .enumerate()
+            .filter_map(|(x, &b)| product(x, b))
+            .map(Scaled::exp2)
+            .max();
+        let Some(max_exp2) = max_exp2 else {
             return Err(DiscreteBeliefError::ZeroEvidence { outcome });
-        }
+        };
         let mut sum = 0.0;
-        if max_like >= RESCALE_BELOW {
-            for (b, &l) in self.probs.iter_mut().zip(row) {
-                *b *= l;
-                sum += *b;
-            }
-        } else {
-            // (l / max_like) is in [0, 1] and equals 1 at some supported
-            // state, so the sum below is at least that state's prior mass.
-            for (b, &l) in self.probs.iter_mut().zip(row) {
-                *b *= l / max_like;
-                sum += *b;
-            }
+        for (x, b) in self.probs.iter_mut().enumerate() {
+            *b = product(x, *b).map_or(0.0, |p| p.to_f64_times_pow2(-max_exp2));
+            sum += *b;
         }
+        // sum >= 1 (the largest term's mantissa), so `inv` is finite.
         let inv = 1.0 / sum;
         self.probs.iter_mut().for_each(|b| *b *= inv);
-        Ok(if max_like >= RESCALE_BELOW {
-            sum
-        } else {
-            sum * max_like
-        })
+        let scaled_sum = Scaled::new(sum).ok_or(DiscreteBeliefError::ZeroEvidence { outcome })?;
+        Ok(scaled_sum.mul_pow2(max_exp2))
     }
 }
 
@@ -372,6 +436,21 @@ mod tests {
         assert_relative_eq!(b.probabilities()[0], 0.25, max_relative = 1e-12);
         assert_relative_eq!(b.probabilities()[1], 0.75, max_relative = 1e-12);
         assert_relative_eq!(ev, 2e-310, max_relative = 1e-6);
+    }
+
+    #[test]
+    fn direct_and_rescaled_paths_agree_at_the_switch() {
+        // Evidence just above and just below DIRECT_MIN_EVIDENCE: l = [t, 3t]
+        // on a uniform prior gives 1/4, 3/4 and evidence 2t either way.
+        for t in [DIRECT_MIN_EVIDENCE, 0.499 * DIRECT_MIN_EVIDENCE] {
+            let table =
+                LikelihoodTable::try_new(2, 2, vec![1.0 - t, 1.0 - 3.0 * t, t, 3.0 * t]).unwrap();
+            let mut b = DiscreteBelief::uniform(2).unwrap();
+            let ev = b.try_update(&table, 1).unwrap();
+            assert_relative_eq!(b.probabilities()[0], 0.25, max_relative = 1e-15);
+            assert_relative_eq!(b.probabilities()[1], 0.75, max_relative = 1e-15);
+            assert_relative_eq!(ev, 2.0 * t, max_relative = 1e-15);
+        }
     }
 
     #[test]

@@ -41,9 +41,13 @@
 //! Entropies skip zero entries ($0 \log 0 = 0$ exactly); outcomes with
 //! $p(z \mid a) = 0$ are skipped; the mutual information is a sum of
 //! per-state non-negative terms, so it is never negative. Bayes' update never
-//! divides by zero: an observation impossible under the whole belief is the
+//! divides by zero and never returns NaN: an observation impossible under the
+//! whole belief (every product $p(z \mid x, a) b(x)$ exactly zero) is the
 //! error [`DiscreteBeliefError::ZeroEvidence`] and leaves the belief
-//! unchanged. The hot loops are dot products over precomputed tables.
+//! unchanged; products that merely underflow are rescaled exactly by powers
+//! of two, and [`DiscreteBelief::try_update_ln_evidence`] returns the log
+//! evidence when the evidence itself is below the smallest float. The hot
+//! loops are dot products over precomputed tables.
 //!
 //! Derivations: `docs/derivations/discrete-active-perception.md`.
 //!
@@ -85,6 +89,7 @@ mod grid;
 mod info;
 pub mod labs;
 mod model;
+mod scaled;
 mod select;
 mod stop;
 mod table;

@@ -436,3 +436,112 @@ fn cost_trades_off_against_gain() {
     // At break-even exactly they tie, and the lower index wins.
     assert_eq!(select_myopic(&b, &cands, lambda_even).unwrap().index, 0);
 }
+
+/// A probability spread log-uniformly over 1e-300..1, or an ordinary one, or
+/// an exact zero.
+fn extreme_probability() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => (-300.0f64..0.0).prop_map(|e| 10f64.powf(e)),
+        1 => 0.01f64..1.0,
+        1 => Just(0.0),
+    ]
+}
+
+/// Bayes' posterior of `b` under likelihood row `l`, in logs:
+/// `ln b + ln l - logsumexp`, and the log evidence; `None` when every
+/// product is exactly zero.
+fn log_domain_posterior(b: &[f64], l: &[f64]) -> Option<(Vec<f64>, f64)> {
+    let s: Vec<Option<f64>> = b
+        .iter()
+        .zip(l)
+        .map(|(&b, &l)| (b > 0.0 && l > 0.0).then(|| b.ln() + l.ln()))
+        .collect();
+    let m = s
+        .iter()
+        .flatten()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if m == f64::NEG_INFINITY {
+        return None;
+    }
+    let lse = m + s.iter().flatten().map(|v| (v - m).exp()).sum::<f64>().ln();
+    let post = s
+        .iter()
+        .map(|v| v.map_or(0.0, |v| (v - lse).exp()))
+        .collect();
+    Some((post, lse))
+}
+
+#[test]
+fn update_with_products_below_the_smallest_float_is_exact() {
+    // Issue #17: b = [1 - 1e-250, 1e-250], p(z | x) = [0, 1e-90]. The largest
+    // likelihood is not tiny, but both products underflow to 0.
+    let b = DiscreteBelief::try_from_weights(vec![1.0 - 1e-250, 1e-250]).unwrap();
+    let t = LikelihoodTable::try_new(2, 2, vec![1.0, 1.0 - 1e-90, 0.0, 1e-90]).unwrap();
+    let post = b.try_posterior(&t, 1).unwrap();
+    assert_eq!(post.probabilities(), &[0.0, 1.0]);
+    // Evidence exactly zero is still an error.
+    let b = DiscreteBelief::try_from_weights(vec![1.0, 0.0]).unwrap();
+    assert_eq!(
+        b.try_posterior(&t, 1),
+        Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 })
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1024, ..ProptestConfig::default() })]
+
+    #[test]
+    fn update_matches_a_log_domain_reference_over_300_decades(
+        pairs in prop::collection::vec((extreme_probability(), extreme_probability()), 1..30),
+    ) {
+        let mut w: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+        if w.iter().all(|&x| x == 0.0) {
+            w[0] = 1.0;
+        }
+        let b = DiscreteBelief::try_from_weights(w).unwrap();
+        let l: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+        let n = l.len();
+        let mut probs: Vec<f64> = l.iter().map(|&l| 1.0 - l).collect();
+        probs.extend_from_slice(&l);
+        let t = LikelihoodTable::try_new(2, n, probs).unwrap();
+        let mut post = b.clone();
+        let result = post.try_update(&t, 1);
+        let ln_result = b.clone().try_update_ln_evidence(&t, 1);
+        match log_domain_posterior(b.probabilities(), &l) {
+            None => {
+                prop_assert_eq!(result, Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 }));
+                prop_assert_eq!(ln_result, Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 }));
+                prop_assert_eq!(&post, &b);
+            }
+            Some((reference, ln_evidence)) => {
+                let (Ok(evidence), Ok(ln_got)) = (&result, &ln_result) else {
+                    return Err(TestCaseError::fail(format!("{result:?} / {ln_result:?}")));
+                };
+                let (evidence, ln_got) = (*evidence, *ln_got);
+                prop_assert!(
+                    (ln_got - ln_evidence).abs() <= 1e-12 * ln_evidence.abs().max(1.0),
+                    "ln evidence {ln_got} vs reference {ln_evidence}"
+                );
+                // The evidence itself, where it is a normal float.
+                if ln_evidence > -700.0 {
+                    let want = ln_evidence.exp();
+                    prop_assert!((evidence - want).abs() <= 1e-11 * want, "{evidence:e} vs {want:e}");
+                }
+                let p = post.probabilities();
+                prop_assert!(p.iter().all(|v| v.is_finite() && *v >= 0.0), "{p:?}");
+                prop_assert!((p.iter().sum::<f64>() - 1.0).abs() <= 1e-12, "{p:?}");
+                for (x, (&got, &want)) in p.iter().zip(&reference).enumerate() {
+                    if want > 1e-290 {
+                        prop_assert!(
+                            (got - want).abs() <= 1e-12 * want,
+                            "state {x}: {got:e} vs reference {want:e}"
+                        );
+                    } else {
+                        prop_assert!((got - want).abs() <= 1e-290, "state {x}: {got:e} vs {want:e}");
+                    }
+                }
+            }
+        }
+    }
+}

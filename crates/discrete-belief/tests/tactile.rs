@@ -120,3 +120,19 @@ fn noiseless_median_and_greedy_agree_on_the_skewed_belief_too() {
     let greedy = lab.greedy(&b).unwrap();
     assert_relative_eq!(greedy.gain_nats, median.gain_nats, epsilon = 1e-15);
 }
+
+#[test]
+fn sharp_probe_update_survives_products_that_underflow() {
+    // Four cells, probe at s = 0.75, alpha = 1656 1/m: contact has likelihood
+    // 0 (underflowed) at s* = 0.125 and e^-207 ≈ 1.3e-90 at s* = 0.625. With
+    // belief 1e-250 on the latter, the only product that is not exactly zero
+    // is 1.3e-340, below the smallest float: the posterior is certain.
+    let lab = TactileLab::try_new(4, TactileNoise::Logistic { alpha: 1656.0 }).unwrap();
+    let b = DiscreteBelief::try_from_weights(vec![1.0, 0.0, 1e-250, 0.0]).unwrap();
+    let contact = Observation {
+        action_index: 2,
+        outcome: 1,
+    };
+    let (post, _) = lab.planner().update(&b, contact).unwrap();
+    assert_eq!(post.probabilities(), &[0.0, 0.0, 1.0, 0.0]);
+}
