@@ -349,7 +349,12 @@ impl DiscreteBelief {
     fn try_update_scaled(&mut self, table: &LikelihoodTable, outcome: usize) -> Result<Scaled> {
         self.check_table(table)?;
         let row = table.try_outcome_row(outcome)?;
-        self.update_with_rows(row, &[row], outcome)
+        let factors = table.factor_rows(outcome);
+        if factors.is_empty() {
+            self.update_with_rows(row, &[row], outcome)
+        } else {
+            self.update_with_rows(row, &factors, outcome)
+        }
     }
 
     /// Multiply by a validated likelihood row `row` (entries in `[0, 1]`,

@@ -442,6 +442,13 @@ impl<V, T> JointAction<V, T> {
 /// (same encoding as [`LikelihoodTable::try_product`](crate::LikelihoodTable::try_product)).
 /// Derivation: `docs/derivations/discrete-active-perception.md`, section 6.
 ///
+/// A table built from this model holds only the rounded products, so a
+/// joint likelihood below the smallest float is lost to underflow in it.
+/// Where that can happen (very sharp sensors), build the joint table as
+/// `LikelihoodTable::try_product` of the two sensors' tables instead, as
+/// [`labs::VisionTouchLab`](crate::labs::VisionTouchLab) does: it keeps the
+/// factors for Bayes' update.
+///
 /// ```
 /// use approx::assert_relative_eq;
 /// use discrete_belief::{JointAction, ObservationModel, Projected, TactileStepModel,

@@ -47,6 +47,12 @@ pub struct LikelihoodTable {
     probs: Vec<f64>,
     /// `h[x] = -Σ_z p log p`.
     cond_entropy_nats: Vec<f64>,
+    /// For a table made by [`LikelihoodTable::try_product`]: the plain
+    /// tables whose product it is, the slowest-varying outcome first; empty
+    /// otherwise. Bayes' update multiplies their rows, so that a joint
+    /// likelihood below the smallest float is not lost to underflow in
+    /// `probs`.
+    factors: Vec<LikelihoodTable>,
 }
 
 impl LikelihoodTable {
@@ -111,6 +117,7 @@ impl LikelihoodTable {
             num_states,
             probs,
             cond_entropy_nats,
+            factors: Vec::new(),
         })
     }
 
@@ -196,6 +203,14 @@ impl LikelihoodTable {
     /// `other.num_outcomes()`); see [`split_joint_outcome`]. Derivation:
     /// `docs/derivations/discrete-active-perception.md`, section 6.
     ///
+    /// The joint entries are the rounded products, so one below the smallest
+    /// float (say $10^{-200} \cdot 10^{-200}$) is stored as 0 or a subnormal.
+    /// The table also keeps its factors, and
+    /// [`DiscreteBelief::try_update`](crate::DiscreteBelief::try_update)
+    /// multiplies their rows instead when the evidence is that small: a joint
+    /// update equals the two sequential updates, and fails with
+    /// [`DiscreteBeliefError::ZeroEvidence`] only when they would.
+    ///
     /// Errors with [`DiscreteBeliefError::StateCountMismatch`] when the two
     /// tables cover different numbers of states.
     ///
@@ -220,7 +235,15 @@ impl LikelihoodTable {
         }
         let n = self.num_states;
         let k2 = other.num_outcomes;
-        let mut probs = vec![0.0; self.num_outcomes * k2 * n];
+        let num_outcomes = self.num_outcomes.saturating_mul(k2);
+        let len = num_outcomes
+            .checked_mul(n)
+            .ok_or(DiscreteBeliefError::TableShape {
+                outcomes: num_outcomes,
+                states: n,
+                found: 0,
+            })?;
+        let mut probs = vec![0.0; len];
         for z1 in 0..self.num_outcomes {
             let r1 = &self.probs[z1 * n..(z1 + 1) * n];
             for z2 in 0..k2 {
@@ -231,7 +254,34 @@ impl LikelihoodTable {
                 }
             }
         }
-        Self::try_new(self.num_outcomes * k2, n, probs)
+        let mut joint = Self::try_new(num_outcomes, n, probs)?;
+        joint.factors = self.plain_factors();
+        joint.factors.extend(other.plain_factors());
+        Ok(joint)
+    }
+
+    /// The plain tables whose product this is (itself when not a product).
+    fn plain_factors(&self) -> Vec<Self> {
+        if self.factors.is_empty() {
+            vec![self.clone()]
+        } else {
+            self.factors.clone()
+        }
+    }
+
+    /// For a product table, the factor rows whose elementwise product is
+    /// row `outcome` (validated by the caller); empty for a plain table.
+    pub(crate) fn factor_rows(&self, outcome: usize) -> Vec<&[f64]> {
+        let n = self.num_states;
+        let mut rest = outcome;
+        let mut rows = Vec::with_capacity(self.factors.len());
+        // The last factor's outcome varies fastest.
+        for f in self.factors.iter().rev() {
+            let z = rest % f.num_outcomes;
+            rest /= f.num_outcomes;
+            rows.push(&f.probs[z * n..(z + 1) * n]);
+        }
+        rows
     }
 
     /// Number of outcomes $K$.

@@ -447,14 +447,17 @@ fn extreme_probability() -> impl Strategy<Value = f64> {
     ]
 }
 
-/// Bayes' posterior of `b` under likelihood row `l`, in logs:
-/// `ln b + ln l - logsumexp`, and the log evidence; `None` when every
-/// product is exactly zero.
-fn log_domain_posterior(b: &[f64], l: &[f64]) -> Option<(Vec<f64>, f64)> {
+/// Bayes' posterior of `b` under the product of likelihood rows `ls`, in
+/// logs: `ln b + Σ ln l - logsumexp`, and the log evidence; `None` when
+/// every product is exactly zero.
+fn log_domain_posterior(b: &[f64], ls: &[&[f64]]) -> Option<(Vec<f64>, f64)> {
     let s: Vec<Option<f64>> = b
         .iter()
-        .zip(l)
-        .map(|(&b, &l)| (b > 0.0 && l > 0.0).then(|| b.ln() + l.ln()))
+        .enumerate()
+        .map(|(x, &b)| {
+            let ok = b > 0.0 && ls.iter().all(|l| l[x] > 0.0);
+            ok.then(|| b.ln() + ls.iter().map(|l| l[x].ln()).sum::<f64>())
+        })
         .collect();
     let m = s
         .iter()
@@ -508,7 +511,7 @@ proptest! {
         let mut post = b.clone();
         let result = post.try_update(&t, 1);
         let ln_result = b.clone().try_update_ln_evidence(&t, 1);
-        match log_domain_posterior(b.probabilities(), &l) {
+        match log_domain_posterior(b.probabilities(), &[&l]) {
             None => {
                 prop_assert_eq!(result, Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 }));
                 prop_assert_eq!(ln_result, Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 }));
@@ -540,6 +543,57 @@ proptest! {
                     } else {
                         prop_assert!((got - want).abs() <= 1e-290, "state {x}: {got:e} vs {want:e}");
                     }
+                }
+            }
+        }
+    }
+}
+
+/// A binary table whose outcome-1 row is `l`.
+fn binary_table(l: &[f64]) -> LikelihoodTable {
+    let mut probs: Vec<f64> = l.iter().map(|&l| 1.0 - l).collect();
+    probs.extend_from_slice(l);
+    LikelihoodTable::try_new(2, l.len(), probs).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn fused_update_matches_a_log_domain_reference_over_300_decades(
+        triples in prop::collection::vec(
+            (extreme_probability(), extreme_probability(), extreme_probability()), 1..30),
+    ) {
+        let mut w: Vec<f64> = triples.iter().map(|p| p.0).collect();
+        if w.iter().all(|&x| x == 0.0) {
+            w[0] = 1.0;
+        }
+        let b = DiscreteBelief::try_from_weights(w).unwrap();
+        let l1: Vec<f64> = triples.iter().map(|p| p.1).collect();
+        let l2: Vec<f64> = triples.iter().map(|p| p.2).collect();
+        let (t1, t2) = (binary_table(&l1), binary_table(&l2));
+        // Joint outcome 3 = (1, 1): likelihood l1 l2, often below 1e-308.
+        let once = b.try_posterior(&t1.try_product(&t2).unwrap(), 3);
+        let twice = b.try_posterior(&t1, 1).and_then(|p| p.try_posterior(&t2, 1));
+        match log_domain_posterior(b.probabilities(), &[&l1, &l2]) {
+            None => {
+                prop_assert_eq!(once, Err(DiscreteBeliefError::ZeroEvidence { outcome: 3 }));
+                prop_assert!(twice.is_err());
+            }
+            Some((reference, _)) => {
+                let (Ok(once), Ok(twice)) = (&once, &twice) else {
+                    return Err(TestCaseError::fail(format!("{once:?} / {twice:?}")));
+                };
+                // The sequential posterior is only checked for being finite:
+                // its intermediate belief may hold entries below 2^-1022 with
+                // few significant bits, which the second update can lift
+                // above 1e-290. The joint update never forms that belief.
+                prop_assert!(twice.probabilities().iter().all(|v| v.is_finite()));
+                for (x, &want) in reference.iter().enumerate() {
+                    let got = once.probabilities()[x];
+                    prop_assert!(got.is_finite());
+                    let tol = if want > 1e-290 { 1e-12 * want } else { 1e-290 };
+                    prop_assert!((got - want).abs() <= tol, "state {x}: {got:e} vs {want:e}");
                 }
             }
         }

@@ -161,3 +161,35 @@ fn model_level_and_table_level_products_agree() {
             > mutual_information_nats(&b, &vis).unwrap()
     );
 }
+
+#[test]
+fn fused_update_survives_joint_likelihoods_that_underflow() {
+    // Camera and finger likelihoods that are each representable, but whose
+    // products (1e-350, 1e-320) are not (or only as a subnormal).
+    let vis = LikelihoodTable::try_new(2, 2, vec![1.0, 1.0, 1e-200, 1e-200]).unwrap();
+    let tac = LikelihoodTable::try_new(2, 2, vec![1.0, 1.0, 1e-150, 1e-120]).unwrap();
+    let joint = vis.try_product(&tac).unwrap();
+    let prior = DiscreteBelief::uniform(2).unwrap();
+    // Joint outcome 3 = (z_vis = 1, z_tac = 1).
+    let once = prior.try_posterior(&joint, 3).unwrap();
+    let twice = prior
+        .try_posterior(&vis, 1)
+        .and_then(|b| b.try_posterior(&tac, 1))
+        .unwrap();
+    // epsilon = 0: relative only, so that 0 against 1e-30 fails.
+    assert_relative_eq!(
+        twice.probabilities()[0],
+        1e-30,
+        epsilon = 0.0,
+        max_relative = 1e-12
+    );
+    for (a, b) in once.probabilities().iter().zip(twice.probabilities()) {
+        assert_relative_eq!(a, b, epsilon = 0.0, max_relative = 1e-12);
+    }
+    // Equal factors: the posterior is the prior, not zero evidence.
+    let same = LikelihoodTable::try_new(2, 2, vec![1.0, 1.0, 1e-200, 1e-200]).unwrap();
+    let post = prior
+        .try_posterior(&vis.try_product(&same).unwrap(), 3)
+        .unwrap();
+    assert_eq!(post.probabilities(), prior.probabilities());
+}
