@@ -599,3 +599,42 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1024, ..ProptestConfig::default() })]
+
+    /// A guard, not a regression test (it passed before the #17 fixes):
+    /// the information measures form no posterior that can be NaN; they skip
+    /// outcomes with p(z | a) = 0, and terms lost to underflow weigh < 1e-300.
+    #[test]
+    fn information_measures_stay_finite_and_bounded_over_300_decades(
+        triples in prop::collection::vec(
+            (extreme_probability(), extreme_probability(), extreme_probability()), 1..30),
+    ) {
+        let mut w: Vec<f64> = triples.iter().map(|p| p.0).collect();
+        if w.iter().all(|&x| x == 0.0) {
+            w[0] = 1.0;
+        }
+        let b = DiscreteBelief::try_from_weights(w).unwrap();
+        // Three outcomes: two extreme rows and the rest.
+        let n = triples.len();
+        let mut probs = vec![0.0; 3 * n];
+        for (x, &(_, l1, l2)) in triples.iter().enumerate() {
+            let (l1, l2) = (0.5 * l1, 0.5 * l2);
+            probs[x] = l1;
+            probs[n + x] = l2;
+            probs[2 * n + x] = 1.0 - l1 - l2;
+        }
+        let t = LikelihoodTable::try_new(3, n, probs).unwrap();
+        let h = b.entropy_nats();
+        let mi = mutual_information_nats(&b, &t).unwrap();
+        let er = entropy_reduction_nats(&b, &t).unwrap();
+        let epe = expected_posterior_entropy_nats(&b, &t).unwrap();
+        prop_assert!(h.is_finite() && mi.is_finite() && er.is_finite() && epe.is_finite());
+        prop_assert!(mi >= 0.0 && epe >= 0.0);
+        prop_assert!(mi <= h + 1e-12 && mi <= 3f64.ln() + 1e-12, "mi {mi}, h {h}");
+        prop_assert!((mi - er).abs() <= 1e-12, "joint form {mi} vs entropy form {er}");
+        let pz = predictive_distribution(&b, &t).unwrap();
+        prop_assert!((pz.iter().sum::<f64>() - 1.0).abs() <= 1e-12);
+    }
+}
