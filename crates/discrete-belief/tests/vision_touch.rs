@@ -9,7 +9,7 @@ use approx::assert_relative_eq;
 use discrete_belief::labs::{VisionTouchConfig, VisionTouchLab};
 use discrete_belief::{
     DiscreteBelief, FeatureVisibleModel, JointAction, LikelihoodTable, Projected,
-    TactileLogisticModel, VisionTouchModel, mutual_information_nats,
+    TactileLogisticModel, VisionTouchModel, mutual_information_nats, predictive_distribution,
 };
 
 fn lab(config: VisionTouchConfig) -> VisionTouchLab {
@@ -20,6 +20,35 @@ fn one_hot(n: usize, i: usize) -> Vec<f64> {
     let mut w = vec![0.0; n];
     w[i] = 1.0;
     w
+}
+
+/// $I(Z^v; Z^t)$ under the predictive distribution
+/// $p(z^v, z^t) = \sum_x b(x) p(z^v \mid x) p(z^t \mid x)$, nats.
+fn outcome_information_nats(
+    b: &DiscreteBelief,
+    vis: &LikelihoodTable,
+    tac: &LikelihoodTable,
+) -> f64 {
+    let joint = predictive_distribution(b, &vis.try_product(tac).unwrap()).unwrap();
+    let pv = predictive_distribution(b, vis).unwrap();
+    let pt = predictive_distribution(b, tac).unwrap();
+    let kt = pt.len();
+    let mut i = 0.0;
+    for (z, &p) in joint.iter().enumerate() {
+        if p > 0.0 {
+            i += p * (p / (pv[z / kt] * pt[z % kt])).ln();
+        }
+    }
+    i
+}
+
+/// $I(X; Z^v)$, $I(X; Z^t)$ and $I(X; Z^v, Z^t)$ for two tables.
+fn gains(b: &DiscreteBelief, vis: &LikelihoodTable, tac: &LikelihoodTable) -> (f64, f64, f64) {
+    (
+        mutual_information_nats(b, vis).unwrap(),
+        mutual_information_nats(b, tac).unwrap(),
+        mutual_information_nats(b, &vis.try_product(tac).unwrap()).unwrap(),
+    )
 }
 
 fn chosen(lab: &VisionTouchLab, b: &DiscreteBelief) -> JointAction<f64, f64> {
@@ -91,6 +120,8 @@ fn on_a_product_belief_the_gains_of_the_two_senses_add() {
     let lab = lab(VisionTouchConfig::default());
     let tw: Vec<f64> = (0..36).map(|i| 1.0 + (i % 5) as f64).collect();
     let sw: Vec<f64> = (0..32).map(|j| 1.0 + (j % 3) as f64).collect();
+    // The camera sees only θ and the finger only s*: under a product belief
+    // their outcomes are independent, I(Zv; Zt) = 0, so the gains add.
     let b = lab.try_product_belief(&tw, &sw).unwrap();
     let scores = lab.planner().score_all(&b).unwrap();
     // Candidate layout: 12 looks, 31 touches, then look v with touch p at
@@ -126,6 +157,53 @@ fn when_angle_and_edge_are_correlated_the_senses_are_redundant() {
     );
     assert!(ivp < iv + ip - 1e-3, "joint {ivp} vs {iv} + {ip}");
     assert!(ivp >= iv.max(ip));
+    // The shortfall is exactly the information between the two outcomes.
+    let tables = |i: usize| lab.planner().candidates()[i].table();
+    let ivt = outcome_information_nats(&b, tables(v), tables(12 + p));
+    assert_relative_eq!(ivp, iv + ip - ivt, epsilon = 1e-12);
+}
+
+#[test]
+fn a_product_belief_does_not_make_the_gains_add() {
+    // 2 × 2 states (θ, s*), row-major, uniform (a product belief). Both
+    // sensors respond to θ, so their outcomes are correlated: I(Zv; Zt) > 0.
+    let vis = LikelihoodTable::try_new(2, 4, vec![0.1, 0.1, 0.8, 0.8, 0.9, 0.9, 0.2, 0.2]).unwrap();
+    let tac = LikelihoodTable::try_new(2, 4, vec![0.3, 0.3, 0.9, 0.9, 0.7, 0.7, 0.1, 0.1]).unwrap();
+    let b = DiscreteBelief::uniform(4).unwrap();
+    let (iv, it, ivt) = gains(&b, &vis, &tac);
+    let i_outcomes = outcome_information_nats(&b, &vis, &tac);
+    assert!(i_outcomes > 1e-2, "{i_outcomes}");
+    assert!(ivt < iv + it - 1e-2, "joint {ivt} vs {iv} + {it}");
+    assert_relative_eq!(ivt, iv + it - i_outcomes, epsilon = 1e-12);
+}
+
+#[test]
+fn a_coupled_belief_can_still_make_the_gains_add() {
+    // 3 × 2 states (θ, s*), row-major. The belief ties θ1 to s*0 and θ2 to
+    // s*1, so it is not a product of its marginals; but the camera cannot
+    // tell θ1 from θ2, and within {θ1, θ2} the edge is still 50/50, so the
+    // outcomes are independent and the gains add exactly.
+    let b = DiscreteBelief::try_from_weights(vec![1.0, 1.0, 2.0, 0.0, 0.0, 2.0]).unwrap();
+    let theta_marginal = b.try_marginal(&[3, 2], 0).unwrap();
+    let s_marginal = b.try_marginal(&[3, 2], 1).unwrap();
+    let product_mass = theta_marginal.probabilities()[1] * s_marginal.probabilities()[1];
+    assert!(b.probabilities()[3] == 0.0 && product_mass > 0.1, "coupled");
+    let see = [0.9, 0.2, 0.2]; // p(zv = 1 | θ)
+    let feel = [0.1, 0.8]; // p(zt = 1 | s*)
+    let vis = LikelihoodTable::try_from_fn(2, 6, |x, out| {
+        out[1] = see[x / 2];
+        out[0] = 1.0 - out[1];
+    })
+    .unwrap();
+    let tac = LikelihoodTable::try_from_fn(2, 6, |x, out| {
+        out[1] = feel[x % 2];
+        out[0] = 1.0 - out[1];
+    })
+    .unwrap();
+    let (iv, it, ivt) = gains(&b, &vis, &tac);
+    assert!(iv > 1e-2 && it > 1e-2, "{iv}, {it}");
+    assert!(outcome_information_nats(&b, &vis, &tac).abs() <= 1e-15);
+    assert_relative_eq!(ivt, iv + it, epsilon = 1e-12);
 }
 
 #[test]
