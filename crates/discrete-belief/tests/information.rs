@@ -436,3 +436,205 @@ fn cost_trades_off_against_gain() {
     // At break-even exactly they tie, and the lower index wins.
     assert_eq!(select_myopic(&b, &cands, lambda_even).unwrap().index, 0);
 }
+
+/// A probability spread log-uniformly over 1e-300..1, or an ordinary one, or
+/// an exact zero.
+fn extreme_probability() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => (-300.0f64..0.0).prop_map(|e| 10f64.powf(e)),
+        1 => 0.01f64..1.0,
+        1 => Just(0.0),
+    ]
+}
+
+/// Bayes' posterior of `b` under the product of likelihood rows `ls`, in
+/// logs: `ln b + Σ ln l - logsumexp`, and the log evidence; `None` when
+/// every product is exactly zero.
+fn log_domain_posterior(b: &[f64], ls: &[&[f64]]) -> Option<(Vec<f64>, f64)> {
+    let s: Vec<Option<f64>> = b
+        .iter()
+        .enumerate()
+        .map(|(x, &b)| {
+            let ok = b > 0.0 && ls.iter().all(|l| l[x] > 0.0);
+            ok.then(|| b.ln() + ls.iter().map(|l| l[x].ln()).sum::<f64>())
+        })
+        .collect();
+    let m = s
+        .iter()
+        .flatten()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if m == f64::NEG_INFINITY {
+        return None;
+    }
+    let lse = m + s.iter().flatten().map(|v| (v - m).exp()).sum::<f64>().ln();
+    let post = s
+        .iter()
+        .map(|v| v.map_or(0.0, |v| (v - lse).exp()))
+        .collect();
+    Some((post, lse))
+}
+
+#[test]
+fn update_with_products_below_the_smallest_float_is_exact() {
+    // Issue #17: b = [1 - 1e-250, 1e-250], p(z | x) = [0, 1e-90]. The largest
+    // likelihood is not tiny, but both products underflow to 0.
+    let b = DiscreteBelief::try_from_weights(vec![1.0 - 1e-250, 1e-250]).unwrap();
+    let t = LikelihoodTable::try_new(2, 2, vec![1.0, 1.0 - 1e-90, 0.0, 1e-90]).unwrap();
+    let post = b.try_posterior(&t, 1).unwrap();
+    assert_eq!(post.probabilities(), &[0.0, 1.0]);
+    // Evidence exactly zero is still an error.
+    let b = DiscreteBelief::try_from_weights(vec![1.0, 0.0]).unwrap();
+    assert_eq!(
+        b.try_posterior(&t, 1),
+        Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 })
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1024, ..ProptestConfig::default() })]
+
+    #[test]
+    fn update_matches_a_log_domain_reference_over_300_decades(
+        pairs in prop::collection::vec((extreme_probability(), extreme_probability()), 1..30),
+    ) {
+        let mut w: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+        if w.iter().all(|&x| x == 0.0) {
+            w[0] = 1.0;
+        }
+        let b = DiscreteBelief::try_from_weights(w).unwrap();
+        let l: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+        let n = l.len();
+        let mut probs: Vec<f64> = l.iter().map(|&l| 1.0 - l).collect();
+        probs.extend_from_slice(&l);
+        let t = LikelihoodTable::try_new(2, n, probs).unwrap();
+        let mut post = b.clone();
+        let result = post.try_update(&t, 1);
+        let ln_result = b.clone().try_update_ln_evidence(&t, 1);
+        match log_domain_posterior(b.probabilities(), &[&l]) {
+            None => {
+                prop_assert_eq!(result, Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 }));
+                prop_assert_eq!(ln_result, Err(DiscreteBeliefError::ZeroEvidence { outcome: 1 }));
+                prop_assert_eq!(&post, &b);
+            }
+            Some((reference, ln_evidence)) => {
+                let (Ok(evidence), Ok(ln_got)) = (&result, &ln_result) else {
+                    return Err(TestCaseError::fail(format!("{result:?} / {ln_result:?}")));
+                };
+                let (evidence, ln_got) = (*evidence, *ln_got);
+                prop_assert!(
+                    (ln_got - ln_evidence).abs() <= 1e-12 * ln_evidence.abs().max(1.0),
+                    "ln evidence {ln_got} vs reference {ln_evidence}"
+                );
+                // The evidence itself, where it is a normal float.
+                if ln_evidence > -700.0 {
+                    let want = ln_evidence.exp();
+                    prop_assert!((evidence - want).abs() <= 1e-11 * want, "{evidence:e} vs {want:e}");
+                }
+                let p = post.probabilities();
+                prop_assert!(p.iter().all(|v| v.is_finite() && *v >= 0.0), "{p:?}");
+                prop_assert!((p.iter().sum::<f64>() - 1.0).abs() <= 1e-12, "{p:?}");
+                for (x, (&got, &want)) in p.iter().zip(&reference).enumerate() {
+                    if want > 1e-290 {
+                        prop_assert!(
+                            (got - want).abs() <= 1e-12 * want,
+                            "state {x}: {got:e} vs reference {want:e}"
+                        );
+                    } else {
+                        prop_assert!((got - want).abs() <= 1e-290, "state {x}: {got:e} vs {want:e}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A binary table whose outcome-1 row is `l`.
+fn binary_table(l: &[f64]) -> LikelihoodTable {
+    let mut probs: Vec<f64> = l.iter().map(|&l| 1.0 - l).collect();
+    probs.extend_from_slice(l);
+    LikelihoodTable::try_new(2, l.len(), probs).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn fused_update_matches_a_log_domain_reference_over_300_decades(
+        triples in prop::collection::vec(
+            (extreme_probability(), extreme_probability(), extreme_probability()), 1..30),
+    ) {
+        let mut w: Vec<f64> = triples.iter().map(|p| p.0).collect();
+        if w.iter().all(|&x| x == 0.0) {
+            w[0] = 1.0;
+        }
+        let b = DiscreteBelief::try_from_weights(w).unwrap();
+        let l1: Vec<f64> = triples.iter().map(|p| p.1).collect();
+        let l2: Vec<f64> = triples.iter().map(|p| p.2).collect();
+        let (t1, t2) = (binary_table(&l1), binary_table(&l2));
+        // Joint outcome 3 = (1, 1): likelihood l1 l2, often below 1e-308.
+        let once = b.try_posterior(&t1.try_product(&t2).unwrap(), 3);
+        let twice = b.try_posterior(&t1, 1).and_then(|p| p.try_posterior(&t2, 1));
+        match log_domain_posterior(b.probabilities(), &[&l1, &l2]) {
+            None => {
+                prop_assert_eq!(once, Err(DiscreteBeliefError::ZeroEvidence { outcome: 3 }));
+                prop_assert!(twice.is_err());
+            }
+            Some((reference, _)) => {
+                let (Ok(once), Ok(twice)) = (&once, &twice) else {
+                    return Err(TestCaseError::fail(format!("{once:?} / {twice:?}")));
+                };
+                // The sequential posterior is only checked for being finite:
+                // its intermediate belief may hold entries below 2^-1022 with
+                // few significant bits, which the second update can lift
+                // above 1e-290. The joint update never forms that belief.
+                prop_assert!(twice.probabilities().iter().all(|v| v.is_finite()));
+                for (x, &want) in reference.iter().enumerate() {
+                    let got = once.probabilities()[x];
+                    prop_assert!(got.is_finite());
+                    let tol = if want > 1e-290 { 1e-12 * want } else { 1e-290 };
+                    prop_assert!((got - want).abs() <= tol, "state {x}: {got:e} vs {want:e}");
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1024, ..ProptestConfig::default() })]
+
+    /// A guard, not a regression test (it passed before the #17 fixes):
+    /// the information measures form no posterior that can be NaN; they skip
+    /// outcomes with p(z | a) = 0, and terms lost to underflow weigh < 1e-300.
+    #[test]
+    fn information_measures_stay_finite_and_bounded_over_300_decades(
+        triples in prop::collection::vec(
+            (extreme_probability(), extreme_probability(), extreme_probability()), 1..30),
+    ) {
+        let mut w: Vec<f64> = triples.iter().map(|p| p.0).collect();
+        if w.iter().all(|&x| x == 0.0) {
+            w[0] = 1.0;
+        }
+        let b = DiscreteBelief::try_from_weights(w).unwrap();
+        // Three outcomes: two extreme rows and the rest.
+        let n = triples.len();
+        let mut probs = vec![0.0; 3 * n];
+        for (x, &(_, l1, l2)) in triples.iter().enumerate() {
+            let (l1, l2) = (0.5 * l1, 0.5 * l2);
+            probs[x] = l1;
+            probs[n + x] = l2;
+            probs[2 * n + x] = 1.0 - l1 - l2;
+        }
+        let t = LikelihoodTable::try_new(3, n, probs).unwrap();
+        let h = b.entropy_nats();
+        let mi = mutual_information_nats(&b, &t).unwrap();
+        let er = entropy_reduction_nats(&b, &t).unwrap();
+        let epe = expected_posterior_entropy_nats(&b, &t).unwrap();
+        prop_assert!(h.is_finite() && mi.is_finite() && er.is_finite() && epe.is_finite());
+        prop_assert!(mi >= 0.0 && epe >= 0.0);
+        prop_assert!(mi <= h + 1e-12 && mi <= 3f64.ln() + 1e-12, "mi {mi}, h {h}");
+        prop_assert!((mi - er).abs() <= 1e-12, "joint form {mi} vs entropy form {er}");
+        let pz = predictive_distribution(&b, &t).unwrap();
+        prop_assert!((pz.iter().sum::<f64>() - 1.0).abs() <= 1e-12);
+    }
+}
