@@ -13,8 +13,8 @@
 //! Derivation: `docs/derivations/estimation-and-stopping.md`, section 2.
 
 use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
-use nalgebra::{Matrix6, Vector2, Vector3, Vector6};
-use pose_belief::{PoseGaussian, Se3, So3};
+use nalgebra::{Matrix6, Vector2, Vector6};
+use pose_belief::{PoseGaussian, Se3};
 use serde::{Deserialize, Serialize};
 
 use crate::ActiveError;
@@ -580,11 +580,10 @@ pub fn t_world_object_from_opencv(
     tvec: [f64; 3],
     t_world_camera: &Se3,
 ) -> Result<Se3, ActiveError> {
-    if rvec.iter().chain(tvec.iter()).any(|v| !v.is_finite()) {
-        return Err(ActiveError::NonFinite {
-            field: "OpenCV rvec/tvec",
-        });
-    }
-    let t_camera_object = Se3::from_parts(So3::exp(&Vector3::from(rvec)), Vector3::from(tvec));
+    let t_camera_object =
+        Se3::from_opencv_rvec_tvec(rvec, tvec).map_err(|source| ActiveError::PoseBelief {
+            context: "OpenCV rvec/tvec",
+            source,
+        })?;
     Ok(t_world_camera.compose(&t_camera_object))
 }

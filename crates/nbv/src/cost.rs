@@ -150,10 +150,9 @@ impl CostModel for WeightedMotionCost {
     }
 }
 
-/// The angle in $[0, \pi]$ of $R_a^\top R_b$, in radians.
-///
-/// Computed as `2·atan2(‖v‖, |w|)` of the relative unit quaternion, which is
-/// accurate for small angles (unlike `2·acos(w)`) and folds the double cover.
+/// The angle in $[0, \pi]$ of $R_a^\top R_b$, in radians: [`pose_belief::So3::angle_to`]
+/// of the two poses' rotations (`2·atan2(‖v‖, |w|)` of the relative unit quaternion,
+/// accurate for small angles and folding the double cover).
 ///
 /// ```
 /// use nbv::cost::rotation_angle_rad;
@@ -163,11 +162,7 @@ impl CostModel for WeightedMotionCost {
 /// approx::assert_relative_eq!(rotation_angle_rad(&a, &b), 0.25, epsilon = 1e-14);
 /// ```
 pub fn rotation_angle_rad(a: &Se3, b: &Se3) -> f64 {
-    let q_a = a.rotation().unit_quaternion();
-    let q_b = b.rotation().unit_quaternion();
-    let relative = q_a.inverse() * q_b;
-    let q = relative.quaternion();
-    2.0 * q.imag().norm().atan2(q.w.abs())
+    a.rotation().angle_to(b.rotation())
 }
 
 #[cfg(test)]
