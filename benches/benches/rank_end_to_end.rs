@@ -120,7 +120,9 @@ fn bench_view_kernel(c: &mut Criterion) {
 }
 
 fn bench_select(c: &mut Criterion) {
-    let problem = scene(1000, 10_000).information_problem(None).unwrap();
+    let problem = scene(1000, 10_000)
+        .information_problem(Default::default())
+        .unwrap();
     let mut group = c.benchmark_group("select_k10_n10000");
     group.sample_size(10);
     for algorithm in [SelectionAlgorithm::LazyGreedy, SelectionAlgorithm::Greedy] {

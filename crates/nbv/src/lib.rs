@@ -28,6 +28,7 @@
 //!   deviation per axis and the reason when a view sees nothing;
 //! - [`select`]: greedy, lazy greedy and distorted greedy selection of `k`
 //!   views, each with data-dependent upper bounds (certificates);
+//! - [`parallel`]: [`parallel::Parallelism`], how many threads a run uses;
 //! - [`progress`]: progress callbacks for long runs;
 //! - [`viewpoints`]: candidate generators (look-at, view spheres).
 //!
@@ -66,7 +67,7 @@
 
 pub mod cost;
 pub mod error;
-mod parallel;
+pub mod parallel;
 mod prior;
 pub mod problem;
 pub mod progress;
@@ -82,6 +83,7 @@ pub use error::NbvError;
 pub mod prelude {
     pub use crate::NbvError;
     pub use crate::cost::{CostModel, WeightedMotionCost};
+    pub use crate::parallel::Parallelism;
     pub use crate::problem::{Candidate, ViewProblem};
     pub use crate::progress::Progress;
     pub use crate::rank::{RankOptions, RankedView, Ranking};

@@ -1,28 +1,98 @@
-//! The parallel helpers shared by ranking and selection: a local thread pool
-//! of the requested size, and an evaluation of every view collected in input
-//! order (so a parallel run is bit-identical to a serial one).
+//! How many threads ranking and selection use ([`Parallelism`]), and the
+//! helpers they share: a local thread pool of the requested size, and an
+//! evaluation of every view collected in input order, so a parallel run is
+//! bit-identical to a serial one.
+
+use std::num::NonZeroUsize;
 
 use rayon::prelude::*;
 
 use crate::NbvError;
 use crate::progress::{ProgressCounter, ProgressTally};
 
-/// Runs `f` with the requested parallelism: `Some(n)` for `n ≥ 2` in a local
-/// pool of `n` threads, otherwise directly (rayon's global pool, or serial
-/// code paths when `Some(1)`).
+/// How many threads a ranking or selection runs on. Results never depend on it.
+///
+/// ```
+/// use std::num::NonZeroUsize;
+/// use nbv::parallel::Parallelism;
+/// assert_eq!(Parallelism::default(), Parallelism::Available);
+/// assert!(Parallelism::Serial.is_serial());
+/// // One thread is the serial path.
+/// assert!(Parallelism::threads(1).is_serial());
+/// assert_eq!(Parallelism::threads(4), Parallelism::Threads(NonZeroUsize::new(4).unwrap()));
+/// assert_eq!(Parallelism::threads(0), Parallelism::Available);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Parallelism {
+    /// rayon's global pool: every core (or `RAYON_NUM_THREADS`).
+    #[default]
+    Available,
+    /// On the calling thread, without rayon.
+    Serial,
+    /// A local pool of exactly this many threads; one thread is [`Parallelism::Serial`].
+    Threads(NonZeroUsize),
+}
+
+impl Parallelism {
+    /// `n` threads: [`Parallelism::Threads`], with 0 meaning every core
+    /// ([`Parallelism::Available`], as rayon's `num_threads(0)`).
+    pub fn threads(n: usize) -> Self {
+        NonZeroUsize::new(n).map_or(Self::Available, Self::Threads)
+    }
+
+    /// From an optional thread count, as the command line's `--threads` gives it:
+    /// `None` is [`Parallelism::Available`], `Some(n)` is [`Parallelism::threads`].
+    ///
+    /// ```
+    /// use nbv::parallel::Parallelism;
+    /// assert_eq!(Parallelism::from_count(None), Parallelism::Available);
+    /// assert!(Parallelism::from_count(Some(1)).is_serial());
+    /// ```
+    pub fn from_count(threads: Option<usize>) -> Self {
+        threads.map_or(Self::Available, Self::threads)
+    }
+
+    /// Whether the work runs on the calling thread only.
+    pub fn is_serial(&self) -> bool {
+        match self {
+            Self::Serial => true,
+            Self::Threads(n) => n.get() == 1,
+            Self::Available => false,
+        }
+    }
+
+    /// The thread count of a local pool, if this asks for one (two or more threads).
+    ///
+    /// ```
+    /// use nbv::parallel::Parallelism;
+    /// assert_eq!(Parallelism::threads(3).pool_size(), Some(3));
+    /// assert_eq!(Parallelism::Available.pool_size(), None);
+    /// assert_eq!(Parallelism::threads(1).pool_size(), None);
+    /// ```
+    pub fn pool_size(&self) -> Option<usize> {
+        match self {
+            Self::Threads(n) if n.get() >= 2 => Some(n.get()),
+            _ => None,
+        }
+    }
+}
+
+/// Runs `f` with the requested parallelism: in a local pool of `n ≥ 2`
+/// threads, otherwise directly (rayon's global pool, or the serial code
+/// paths).
 pub(crate) fn with_threads<R: Send>(
-    threads: Option<usize>,
+    parallelism: Parallelism,
     f: impl FnOnce() -> R + Send,
 ) -> Result<R, NbvError> {
-    match threads {
-        Some(n) if n >= 2 => {
+    match parallelism.pool_size() {
+        Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
                 .build()
                 .map_err(|source| NbvError::ThreadPool { threads: n, source })?;
             Ok(pool.install(f))
         }
-        _ => Ok(f()),
+        None => Ok(f()),
     }
 }
 

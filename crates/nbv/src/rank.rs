@@ -20,7 +20,7 @@
 use serde::Serialize;
 
 use crate::NbvError;
-use crate::parallel::{evaluate_all, with_threads};
+use crate::parallel::{Parallelism, evaluate_all, with_threads};
 use crate::problem::ViewProblem;
 pub use crate::progress::Progress;
 use crate::progress::ProgressCounter;
@@ -33,22 +33,33 @@ const DIM: usize = 6;
 /// Options for [`ViewProblem::rank`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct RankOptions {
-    /// Worker threads: `Some(1)` runs serially without rayon, `Some(n)` uses
-    /// a local pool of `n` threads, `None` or `Some(0)` rayon's default.
-    /// Results do not depend on this.
-    pub threads: Option<usize>,
+    /// How many threads to use; results do not depend on this.
+    pub parallelism: Parallelism,
 }
 
 impl RankOptions {
-    /// Options with the given thread count (see [`RankOptions::threads`]).
+    /// Options with an optional thread count ([`Parallelism::from_count`]: `None`
+    /// every core, `Some(1)` serial, `Some(n)` a pool of `n`).
     ///
     /// ```
+    /// use nbv::parallel::Parallelism;
     /// use nbv::rank::RankOptions;
-    /// assert_eq!(RankOptions::with_threads(Some(2)).threads, Some(2));
-    /// assert_eq!(RankOptions::default().threads, None);
+    /// assert_eq!(RankOptions::with_threads(Some(2)).parallelism, Parallelism::threads(2));
+    /// assert_eq!(RankOptions::default().parallelism, Parallelism::Available);
     /// ```
     pub fn with_threads(threads: Option<usize>) -> Self {
-        Self { threads }
+        Self::new(Parallelism::from_count(threads))
+    }
+
+    /// Options with the given parallelism.
+    ///
+    /// ```
+    /// use nbv::parallel::Parallelism;
+    /// use nbv::rank::RankOptions;
+    /// assert!(RankOptions::new(Parallelism::Serial).parallelism.is_serial());
+    /// ```
+    pub fn new(parallelism: Parallelism) -> Self {
+        Self { parallelism }
     }
 }
 
@@ -109,7 +120,7 @@ impl ViewProblem {
     /// Scores every candidate and sorts them (score descending, then id
     /// ascending). Views that see nothing are kept with gain 0 and
     /// [`RankedView::not_seen`] set. The result does not depend on
-    /// `options.threads`.
+    /// `options.parallelism`.
     ///
     /// Errors: a cost model returning NaN or infinity; a thread pool that
     /// cannot be built.
@@ -175,12 +186,12 @@ impl ViewProblem {
     ) -> Result<Ranking, NbvError> {
         // Borrowed, not cloned: each id is copied once, into its `RankedView`.
         let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
-        let parallel = options.threads != Some(1);
+        let parallel = !options.parallelism.is_serial();
         let prior_std = self.prepared_belief().prior_std();
         let scorer = self.scorer();
         let belief = self.prepared_belief();
         let current = self.current_view();
-        let views = with_threads(options.threads, || {
+        let views = with_threads(options.parallelism, || {
             rank_evaluations(&ids, self.lambda(), parallel, progress, |index| {
                 scorer.evaluate(belief, index, current)
             })

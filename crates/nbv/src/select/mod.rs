@@ -48,7 +48,7 @@ use rayon::prelude::*;
 
 use crate::NbvError;
 use crate::cost::validate_lambda;
-use crate::parallel::{evaluate_all, with_threads};
+use crate::parallel::{Parallelism, evaluate_all, with_threads};
 use crate::prior::{PreparedCovariance, validated_information};
 use crate::problem::ViewProblem;
 use crate::progress::{Progress, ProgressCounter};
@@ -295,11 +295,11 @@ impl InformationProblem {
     /// assert!(selection.gain_upper_bound_nats >= selection.total_gain_nats);
     /// ```
     pub fn select(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
-        with_threads(options.threads, || self.select_in_pool(options))?
+        with_threads(options.parallelism, || self.select_in_pool(options))?
     }
 
     fn select_in_pool(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
-        let parallel = options.threads != Some(1);
+        let parallel = !options.parallelism.is_serial();
         let k = options.k.min(self.len());
         let singleton_gains =
             self.marginal_gains(&self.prior, &vec![false; self.len()], parallel)?;
@@ -380,20 +380,20 @@ impl ViewProblem {
     /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
     /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
-    /// let info = problem.information_problem(Some(1))?;
+    /// let info = problem.information_problem(nbv::parallel::Parallelism::Serial)?;
     /// approx::assert_relative_eq!(info.set_gain_nats(&[0])?, (1.0 + 6.25f64).ln(), max_relative = 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn information_problem(
         &self,
-        threads: Option<usize>,
+        parallelism: Parallelism,
     ) -> Result<InformationProblem, NbvError> {
-        self.information_problem_reporting(threads, None)
+        self.information_problem_reporting(parallelism, None)
     }
 
     fn information_problem_reporting(
         &self,
-        threads: Option<usize>,
+        parallelism: Parallelism,
         progress: Option<&ProgressCounter<'_>>,
     ) -> Result<InformationProblem, NbvError> {
         let n = self.candidates().len();
@@ -405,10 +405,10 @@ impl ViewProblem {
                 cost: self.cost(index)?,
             })
         };
-        let terms: Vec<InformationTerm> = if threads == Some(1) {
+        let terms: Vec<InformationTerm> = if parallelism.is_serial() {
             evaluate_all(n, false, progress, term)?
         } else {
-            with_threads(threads, || evaluate_all(n, true, progress, term))??
+            with_threads(parallelism, || evaluate_all(n, true, progress, term))??
         };
         InformationProblem::new(*self.belief().covariance(), terms, self.lambda())
     }
@@ -435,13 +435,14 @@ impl ViewProblem {
     /// assert!(selection.gain_upper_bound_nats >= selection.total_gain_nats);
     /// approx::assert_relative_eq!(
     ///     selection.total_gain_nats,
-    ///     problem.information_problem(None)?.set_gain_nats(&[0, 1])?,
+    ///     problem.information_problem(Default::default())?.set_gain_nats(&[0, 1])?,
     ///     max_relative = 1e-10
     /// );
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn select(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
-        self.information_problem(options.threads)?.select(options)
+        self.information_problem(options.parallelism)?
+            .select(options)
     }
 
     /// [`ViewProblem::select`], calling `progress` as the candidates' Fisher
@@ -471,7 +472,7 @@ impl ViewProblem {
         progress: &(dyn Fn(Progress) + Sync),
     ) -> Result<Selection, NbvError> {
         let counter = ProgressCounter::new(progress, self.candidates().len());
-        self.information_problem_reporting(options.threads, Some(&counter))?
+        self.information_problem_reporting(options.parallelism, Some(&counter))?
             .select(options)
     }
 }
@@ -532,10 +533,8 @@ pub struct SelectOptions {
     pub k: usize,
     /// The algorithm.
     pub algorithm: SelectionAlgorithm,
-    /// Worker threads: `Some(1)` runs serially without rayon, `Some(n)` uses
-    /// a local pool of `n` threads, `None` or `Some(0)` rayon's default.
-    /// Results do not depend on this.
-    pub threads: Option<usize>,
+    /// How many threads to use; results do not depend on this.
+    pub parallelism: Parallelism,
 }
 
 impl SelectOptions {
@@ -551,7 +550,7 @@ impl SelectOptions {
         Self {
             k,
             algorithm: SelectionAlgorithm::default(),
-            threads: None,
+            parallelism: Parallelism::Available,
         }
     }
 
@@ -567,14 +566,26 @@ impl SelectOptions {
         self
     }
 
-    /// The same options with a thread count (see [`SelectOptions::threads`]).
+    /// The same options with an optional thread count ([`Parallelism::from_count`]).
     ///
     /// ```
+    /// use nbv::parallel::Parallelism;
     /// use nbv::select::SelectOptions;
-    /// assert_eq!(SelectOptions::new(3).with_threads(Some(2)).threads, Some(2));
+    /// assert_eq!(SelectOptions::new(3).with_threads(Some(2)).parallelism, Parallelism::threads(2));
     /// ```
-    pub fn with_threads(mut self, threads: Option<usize>) -> Self {
-        self.threads = threads;
+    pub fn with_threads(self, threads: Option<usize>) -> Self {
+        self.with_parallelism(Parallelism::from_count(threads))
+    }
+
+    /// The same options with the given parallelism.
+    ///
+    /// ```
+    /// use nbv::parallel::Parallelism;
+    /// use nbv::select::SelectOptions;
+    /// assert!(SelectOptions::new(3).with_parallelism(Parallelism::Serial).parallelism.is_serial());
+    /// ```
+    pub fn with_parallelism(mut self, parallelism: Parallelism) -> Self {
+        self.parallelism = parallelism;
         self
     }
 }
