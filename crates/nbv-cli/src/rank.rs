@@ -86,45 +86,20 @@ fn stderr_is_terminal() -> bool {
     std::io::stderr().is_terminal()
 }
 
-#[derive(Serialize)]
-struct RankedJson<'a> {
-    id: &'a str,
-    rank: usize,
-    gain: f64,
-    cost: f64,
-    score: f64,
-    seen: usize,
-    posterior_std: [f64; 6],
-}
-
+/// `nbv rank --format json`: the output version, then the library's [`Ranking`] as it
+/// serialises itself.
 #[derive(Serialize)]
 struct RankingJson<'a> {
     version: u32,
-    prior_entropy: f64,
-    views: Vec<RankedJson<'a>>,
+    #[serde(flatten)]
+    ranking: &'a Ranking,
 }
 
 fn to_json(ranking: &Ranking, top: usize) -> Result<String, CliError> {
-    let doc = RankingJson {
+    json_text(&RankingJson {
         version: OUTPUT_VERSION,
-        prior_entropy: ranking.prior_entropy_nats,
-        views: ranking
-            .views
-            .iter()
-            .take(top)
-            .enumerate()
-            .map(|(i, v)| RankedJson {
-                id: &v.id,
-                rank: i + 1,
-                gain: v.gain_nats,
-                cost: v.cost,
-                score: v.score,
-                seen: v.seen,
-                posterior_std: v.posterior_std,
-            })
-            .collect(),
-    };
-    json_text(&doc)
+        ranking: &ranking.top(top),
+    })
 }
 
 fn json_text<T: Serialize>(doc: &T) -> Result<String, CliError> {
@@ -195,24 +170,14 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
     write_stdout(&text)
 }
 
-#[derive(Serialize)]
-struct PickJson<'a> {
-    id: &'a str,
-    marginal_gain: f64,
-    cost: f64,
-    score: f64,
-}
-
+/// `nbv select --format json`: the output version and method, then the library's
+/// [`nbv::select::Selection`] as it serialises itself.
 #[derive(Serialize)]
 struct SelectionJson<'a> {
     version: u32,
     method: &'static str,
-    selected: Vec<PickJson<'a>>,
-    total_gain: f64,
-    total_cost: f64,
-    total_score: f64,
-    upper_bound: f64,
-    posterior_std: [f64; 6],
+    #[serde(flatten)]
+    selection: &'a nbv::select::Selection,
 }
 
 pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
@@ -235,21 +200,7 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
     let doc = SelectionJson {
         version: OUTPUT_VERSION,
         method,
-        selected: selection
-            .picks
-            .iter()
-            .map(|p| PickJson {
-                id: &p.id,
-                marginal_gain: p.marginal_gain_nats,
-                cost: p.cost,
-                score: p.marginal_score,
-            })
-            .collect(),
-        total_gain: selection.total_gain_nats,
-        total_cost: selection.total_cost,
-        total_score: selection.total_score,
-        upper_bound: selection.gain_upper_bound_nats,
-        posterior_std: selection.posterior_std,
+        selection: &selection,
     };
     write_stdout(&json_text(&doc)?)
 }

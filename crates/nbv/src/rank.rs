@@ -64,13 +64,17 @@ impl RankOptions {
 }
 
 /// One ranked candidate.
+///
+/// Serialised (serde) in the `nbv rank --format json` shape: `id`, `rank`, `gain`, `cost`,
+/// `score`, `seen`, `posterior_std`, in SI units and nats.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RankedView {
     /// Candidate id.
     pub id: String,
-    /// Position of the candidate in the input order.
-    pub index: usize,
+    /// Position in the ranking, from 1.
+    pub rank: usize,
     /// Expected information gain $\tfrac12 \log\det(I + \Sigma J_v)$, nats.
+    #[serde(rename = "gain")]
     pub gain_nats: f64,
     /// Motion cost $c(v)$ (before multiplication by lambda).
     pub cost: f64,
@@ -81,17 +85,25 @@ pub struct RankedView {
     /// Posterior standard deviation per tangent axis after this view,
     /// $[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$ (metres, radians).
     pub posterior_std: [f64; DIM],
+    /// Position of the candidate in the input order.
+    #[serde(skip)]
+    pub index: usize,
     /// Why the view sees nothing (`None` when it sees at least one point).
+    #[serde(skip)]
     pub not_seen: Option<NotSeen>,
 }
 
 /// The full ranking of a problem's candidates.
+///
+/// Serialised (serde) in the `nbv rank --format json` shape: `prior_entropy` and `views`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Ranking {
     /// Differential entropy of the prior belief,
     /// $\tfrac12 \log((2\pi e)^6 \det \Sigma)$, nats.
+    #[serde(rename = "prior_entropy")]
     pub prior_entropy_nats: f64,
     /// Prior standard deviation per tangent axis (metres, radians).
+    #[serde(skip)]
     pub prior_std: [f64; DIM],
     /// Every candidate, best score first (ties: smaller id first).
     pub views: Vec<RankedView>,
@@ -103,7 +115,7 @@ impl Ranking {
     /// ```
     /// use nbv::rank::{Ranking, RankedView};
     /// let view = |id: &str, score: f64| RankedView {
-    ///     id: id.into(), index: 0, gain_nats: score, cost: 0.0, score, seen: 1,
+    ///     id: id.into(), rank: 1, index: 0, gain_nats: score, cost: 0.0, score, seen: 1,
     ///     posterior_std: [0.0; 6], not_seen: None,
     /// };
     /// let ranking = Ranking { prior_entropy_nats: 0.0, prior_std: [1.0; 6], views: vec![view("a", 2.0), view("b", 1.0)] };
@@ -113,6 +125,26 @@ impl Ranking {
     /// ```
     pub fn best(&self) -> Option<&RankedView> {
         self.views.first()
+    }
+
+    /// The same ranking with only its best `n` views (all of them when there are fewer).
+    ///
+    /// ```
+    /// use nbv::rank::{Ranking, RankedView};
+    /// let view = |id: &str, rank: usize| RankedView {
+    ///     id: id.into(), rank, index: rank - 1, gain_nats: 1.0, cost: 0.0, score: 1.0, seen: 1,
+    ///     posterior_std: [0.0; 6], not_seen: None,
+    /// };
+    /// let ranking = Ranking { prior_entropy_nats: 0.0, prior_std: [1.0; 6], views: vec![view("a", 1), view("b", 2)] };
+    /// assert_eq!(ranking.top(1).views.len(), 1);
+    /// assert_eq!(ranking.top(5), ranking);
+    /// ```
+    pub fn top(&self, n: usize) -> Self {
+        Self {
+            prior_entropy_nats: self.prior_entropy_nats,
+            prior_std: self.prior_std,
+            views: self.views.iter().take(n).cloned().collect(),
+        }
     }
 }
 
@@ -234,10 +266,11 @@ where
         .map(|(index, e)| (e.gain_nats - lambda * e.cost, index))
         .collect();
     order.sort_by(|&(sa, a), &(sb, b)| ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref())));
-    let view = |&(score, index): &(f64, usize)| {
+    let view = |(position, &(score, index)): (usize, &(f64, usize))| {
         let e = &evaluations[index];
         RankedView {
             id: ids[index].as_ref().to_string(),
+            rank: position + 1,
             index,
             gain_nats: e.gain_nats,
             cost: e.cost,
@@ -248,9 +281,9 @@ where
         }
     };
     let views = if parallel {
-        order.par_iter().map(view).collect()
+        order.par_iter().enumerate().map(view).collect()
     } else {
-        order.iter().map(view).collect()
+        order.iter().enumerate().map(view).collect()
     };
     Ok(views)
 }

@@ -591,28 +591,40 @@ impl SelectOptions {
 }
 
 /// One selected view, in pick order.
+///
+/// Serialised (serde) in the `nbv select --format json` shape: `id`, `marginal_gain`,
+/// `cost`, `score`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct SelectedView {
     /// Candidate id.
     pub id: String,
     /// Position of the candidate in the input order.
+    #[serde(skip)]
     pub index: usize,
     /// Marginal gain given all earlier picks, in nats.
+    #[serde(rename = "marginal_gain")]
     pub marginal_gain_nats: f64,
     /// The view's cost (before multiplication by lambda).
     pub cost: f64,
     /// `marginal_gain_nats − lambda · cost`.
+    #[serde(rename = "score")]
     pub marginal_score: f64,
     /// Gain of this pick and all earlier ones together, in nats.
+    #[serde(skip)]
     pub cumulative_gain_nats: f64,
 }
 
 /// The result of a set selection.
+///
+/// Serialised (serde) in the `nbv select --format json` shape: `selected`, `total_gain`,
+/// `total_cost`, `total_score`, `upper_bound` (the gain bound), `posterior_std`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Selection {
     /// The picks in the order they were made.
+    #[serde(rename = "selected")]
     pub picks: Vec<SelectedView>,
     /// $f(S)$: gain of the whole set in nats (sum of the marginal gains).
+    #[serde(rename = "total_gain")]
     pub total_gain_nats: f64,
     /// $c(S)$: sum of the picks' costs.
     pub total_cost: f64,
@@ -621,6 +633,7 @@ pub struct Selection {
     /// Upper bound on $\max_{|O| \le k} f(O)$: the smaller of
     /// $f(A) + \sum$ (the `k` largest $\Delta(v \mid A)$) over $A = \emptyset$
     /// and $A = S$. The gap to `total_gain_nats` bounds the suboptimality.
+    #[serde(rename = "upper_bound")]
     pub gain_upper_bound_nats: f64,
     /// Upper bound on the best score $f(O) - \lambda c(O)$ of the sets the method
     /// chooses among, built the same way: over $|O| = k$ from the `k` largest
@@ -628,12 +641,14 @@ pub struct Selection {
     /// fill the set), over $|O| \le k$ from the `k` largest
     /// $\max(0, \Delta(v \mid A) - \lambda c(v))$ for distorted greedy (which may
     /// return fewer views, or none).
+    #[serde(skip)]
     pub score_upper_bound: f64,
     /// Posterior standard deviation per tangent axis after all picks
     /// ($[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$, metres then radians).
     pub posterior_std: [f64; DIM],
     /// How many marginal gains were evaluated while selecting (excluding the
     /// bound computation); shows what lazy evaluation saves.
+    #[serde(skip)]
     pub gain_evaluations: usize,
 }
 
