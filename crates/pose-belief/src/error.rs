@@ -63,6 +63,23 @@ pub enum PoseError {
         /// Largest admitted difference (relative tolerance times the largest entry).
         allowed: f64,
     },
+    /// A diagonal entry of a covariance or information matrix (a variance, or the information
+    /// along one axis) is not positive and finite, so the matrix cannot be positive definite.
+    /// Reported before any factorisation (see [`crate::try_spd_cholesky6`]).
+    #[error(
+        "{what} is not positive definite: its diagonal entry {index} (the variance of axis \
+         {axis}) is {value:e}, must be positive and finite"
+    )]
+    InvalidVariance {
+        /// Which matrix.
+        what: &'static str,
+        /// Index of the entry on the diagonal (0-based, tangent order `ρx ρy ρz φx φy φz`).
+        index: usize,
+        /// Name of the tangent axis of that entry.
+        axis: &'static str,
+        /// The value that was found.
+        value: f64,
+    },
     /// Cholesky factorisation failed: the matrix is not (numerically) positive definite.
     #[error(
         "{what} is not positive definite: Cholesky pivot {pivot} (axis {axis}) is {value:e}, \
@@ -77,7 +94,10 @@ pub enum PoseError {
         axis: &'static str,
         /// The pivot value (a conditional variance) that was found.
         value: f64,
-        /// The smallest admitted pivot.
+        /// The smallest admitted pivot: the `min_pivot` given to [`crate::try_cholesky6`], or,
+        /// for [`crate::try_spd_cholesky6`] (every `PoseGaussian` constructor),
+        /// [`crate::PD_PIVOT_RELATIVE_TOLERANCE`] times the diagonal entry of this axis, which is
+        /// the test on the correlation matrix.
         threshold: f64,
     },
     /// A matrix that must be positive semidefinite has a negative eigenvalue.

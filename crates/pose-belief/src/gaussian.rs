@@ -4,8 +4,8 @@ use nalgebra::{DMatrix, Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::linalg::{
-    SYMMETRY_RELATIVE_TOLERANCE, check_finite6, cholesky6, inverse_from_cholesky, sandwich,
-    solve_lower, solve_lower_mat, symmetrize, symmetrize_checked,
+    SYMMETRY_RELATIVE_TOLERANCE, check_finite6, inverse_from_cholesky, sandwich, solve_lower,
+    solve_lower_mat, symmetrize, symmetrize_checked, try_spd_cholesky6,
 };
 use crate::{PoseError, Se3};
 
@@ -21,9 +21,10 @@ const LN_2_PI_E: f64 = 2.837_877_066_409_345_5;
 /// lives in the object's own (body) frame.
 ///
 /// The covariance is validated (finite, symmetric within
-/// [`crate::SYMMETRY_RELATIVE_TOLERANCE`], positive definite with pivots above
-/// [`crate::PD_PIVOT_RELATIVE_TOLERANCE`]), stored symmetrised, and its
-/// Cholesky factor is cached.
+/// [`crate::SYMMETRY_RELATIVE_TOLERANCE`], and positive definite by
+/// [`crate::try_spd_cholesky6`]: positive variances and a correlation matrix whose Cholesky
+/// pivots exceed [`crate::PD_PIVOT_RELATIVE_TOLERANCE`], a test free of units), stored
+/// symmetrised, and its Cholesky factor is cached.
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -43,15 +44,32 @@ pub struct PoseGaussian {
 }
 
 impl PoseGaussian {
-    /// Validates and builds a belief. Errors name the failing entry (for
-    /// asymmetry) or the failing Cholesky pivot and its tangent axis.
+    /// Validates and builds a belief. The covariance is accepted when it is finite,
+    /// symmetric within [`crate::SYMMETRY_RELATIVE_TOLERANCE`], its variances are positive and
+    /// its correlation matrix is positive definite to [`crate::PD_PIVOT_RELATIVE_TOLERANCE`]
+    /// ([`crate::try_spd_cholesky6`]); so the verdict does not depend on units.
+    ///
+    /// # Errors
+    /// [`PoseError::NonFinite`]; [`PoseError::NotSymmetric`] naming the entry;
+    /// [`PoseError::InvalidVariance`] naming the diagonal entry and its axis;
+    /// [`PoseError::NotPositiveDefinite`] naming the failing Cholesky pivot and its axis.
     ///
     /// ```
-    /// use pose_belief::{Matrix6, PoseError, PoseGaussian, Se3};
-    /// let mut cov = Matrix6::identity();
-    /// cov[(4, 4)] = -1.0;
-    /// let err = PoseGaussian::try_new(Se3::identity(), cov).unwrap_err();
-    /// assert!(matches!(err, PoseError::NotPositiveDefinite { pivot: 4, .. }));
+    /// use pose_belief::{Matrix6, PoseError, PoseGaussian, Se3, Vector6};
+    /// // Translation std 1 µm, rotation std 1 rad: variances 12 decades apart are fine.
+    /// let cov = Matrix6::from_diagonal(&Vector6::new(1e-12, 1e-12, 1e-12, 1.0, 1.0, 1.0));
+    /// assert!(PoseGaussian::try_new(Se3::identity(), cov).is_ok());
+    /// // ρy and φy perfectly correlated: pivot 4 fails.
+    /// let mut singular = cov;
+    /// singular[(4, 1)] = 1e-6;
+    /// singular[(1, 4)] = 1e-6;
+    /// let err = PoseGaussian::try_new(Se3::identity(), singular).unwrap_err();
+    /// assert!(matches!(err, PoseError::NotPositiveDefinite { pivot: 4, axis: "phi_y", .. }));
+    /// // A negative variance is named.
+    /// let mut negative = cov;
+    /// negative[(4, 4)] = -1.0;
+    /// let err = PoseGaussian::try_new(Se3::identity(), negative).unwrap_err();
+    /// assert!(matches!(err, PoseError::InvalidVariance { index: 4, axis: "phi_y", .. }));
     /// ```
     pub fn try_new(mean: Se3, covariance: Matrix6<f64>) -> Result<Self, PoseError> {
         let m = mean.to_homogeneous();
@@ -67,7 +85,7 @@ impl PoseGaussian {
         covariance: Matrix6<f64>,
         what: &'static str,
     ) -> Result<Self, PoseError> {
-        let cholesky_lower = cholesky6(&covariance, what)?;
+        let cholesky_lower = try_spd_cholesky6(&covariance, what)?;
         Ok(Self {
             mean,
             covariance,
@@ -76,7 +94,8 @@ impl PoseGaussian {
     }
 
     /// Builds a belief from its information matrix `Σ⁻¹` (finite, symmetric,
-    /// positive definite), inverting through the Cholesky factor.
+    /// positive definite by the same test as [`PoseGaussian::try_new`]), inverting through the
+    /// Cholesky factor.
     ///
     /// ```
     /// use approx::assert_relative_eq;
@@ -86,7 +105,7 @@ impl PoseGaussian {
     /// ```
     pub fn try_from_information(mean: Se3, information: Matrix6<f64>) -> Result<Self, PoseError> {
         let information = symmetrize_checked(&information, "information")?;
-        let l = cholesky6(&information, "information")?;
+        let l = try_spd_cholesky6(&information, "information")?;
         Self::try_new(mean, inverse_from_cholesky(&l))
     }
 
@@ -383,7 +402,7 @@ impl PoseGaussian {
         check_psd(&j, "information")?;
         let l = &self.cholesky_lower;
         let m = symmetrize(&(Matrix6::identity() + l.transpose() * j * l));
-        let k = cholesky6(&m, "I + LᵀJL")?;
+        let k = try_spd_cholesky6(&m, "I + LᵀJL")?;
         // Σ' = L K⁻ᵀ K⁻¹ Lᵀ = Bᵀ B with B = K⁻¹ Lᵀ.
         let b = solve_lower_mat(&k, &l.transpose());
         let cov = symmetrize(&(b.transpose() * b));
@@ -410,7 +429,7 @@ impl PoseGaussian {
         check_psd(&j, "information")?;
         let l = &self.cholesky_lower;
         let m = symmetrize(&(Matrix6::identity() + l.transpose() * j * l));
-        let k = cholesky6(&m, "I + LᵀJL")?;
+        let k = try_spd_cholesky6(&m, "I + LᵀJL")?;
         Ok((0..6).map(|i| k[(i, i)].ln()).sum::<f64>().max(0.0))
     }
 
@@ -440,7 +459,7 @@ impl PoseGaussian {
         let sigma1 = &self.covariance;
         let sigma2 = sandwich(&jr_inv, &other.covariance);
         let s = symmetrize(&(sigma1 + sigma2));
-        let ls = cholesky6(&s, "sum of the two covariances")?;
+        let ls = try_spd_cholesky6(&s, "sum of the two covariances")?;
         // K = Σ₁ S⁻¹ = (S⁻¹ Σ₁)ᵀ.
         let s_inv = inverse_from_cholesky(&ls);
         let gain = sigma1 * s_inv;
@@ -508,7 +527,7 @@ fn check_psd(m: &Matrix6<f64>, what: &'static str) -> Result<(), PoseError> {
         }
     } else {
         let eps = SYMMETRY_RELATIVE_TOLERANCE * scale;
-        if cholesky6(&(m + Matrix6::identity() * eps), what).is_ok() {
+        if try_spd_cholesky6(&(m + Matrix6::identity() * eps), what).is_ok() {
             return Ok(());
         }
     }

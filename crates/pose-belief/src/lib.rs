@@ -97,7 +97,7 @@ pub mod so3;
 pub use error::PoseError;
 pub use gaussian::PoseGaussian;
 pub use linalg::{
-    PD_PIVOT_RELATIVE_TOLERANCE, SYMMETRY_RELATIVE_TOLERANCE, pd_pivot_threshold6, try_cholesky6,
+    PD_PIVOT_RELATIVE_TOLERANCE, SYMMETRY_RELATIVE_TOLERANCE, try_cholesky6, try_spd_cholesky6,
 };
 pub use se3::{ISOMETRY_QUATERNION_NORM_TOLERANCE, Se3};
 pub use so3::{

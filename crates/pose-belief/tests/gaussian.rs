@@ -5,6 +5,8 @@
 
 mod common;
 
+use approx::assert_relative_eq;
+
 use common::{assert_close, assert_covariance_matches, sample_covariance};
 use pose_belief::{Matrix6, PoseError, PoseGaussian, Se3, So3, Vector3, Vector6};
 use rand::SeedableRng;
@@ -41,18 +43,33 @@ fn validation_errors_name_the_problem() {
         }
         other => panic!("{other:?}"),
     }
+    // A zero variance is named as such, before any factorisation.
     let mut c = Matrix6::identity();
     c[(5, 5)] = 0.0;
+    match PoseGaussian::try_new(m, c) {
+        Err(e @ PoseError::InvalidVariance { index: 5, .. }) => {
+            assert!(
+                e.to_string()
+                    .contains("diagonal entry 5 (the variance of axis phi_z) is 0e0"),
+                "{e}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        PoseGaussian::try_new(m, Matrix6::zeros()),
+        Err(PoseError::InvalidVariance { index: 0, .. })
+    ));
+    // φz perfectly correlated with ρz: the failing pivot and its axis are named.
+    let mut c = Matrix6::identity();
+    c[(5, 2)] = 1.0;
+    c[(2, 5)] = 1.0;
     match PoseGaussian::try_new(m, c) {
         Err(e @ PoseError::NotPositiveDefinite { pivot: 5, .. }) => {
             assert!(e.to_string().contains("pivot 5 (axis phi_z)"), "{e}");
         }
         other => panic!("{other:?}"),
     }
-    assert!(matches!(
-        PoseGaussian::try_new(m, Matrix6::zeros()),
-        Err(PoseError::NotPositiveDefinite { pivot: 0, .. })
-    ));
     // Rank one: v vᵀ fails at pivot 1.
     let v = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
     assert!(matches!(
@@ -77,6 +94,92 @@ fn validation_errors_name_the_problem() {
     assert_eq!(*g.covariance(), g.covariance().transpose());
 }
 
+/// `S Σ S` with `S = diag(1e3, 1e3, 1e3, 1, 1, 1)`: the same belief with ρ in millimetres.
+fn in_millimetres(sigma: &Matrix6<f64>) -> Matrix6<f64> {
+    let s = Matrix6::from_diagonal(&Vector6::new(1e3, 1e3, 1e3, 1.0, 1.0, 1.0));
+    s * sigma * s
+}
+
+/// Issue #17: whether a covariance is accepted must not depend on its units. The test is on
+/// the correlation matrix, so a diagonal covariance is valid however far apart its variances
+/// are, and the verdict is the same in metres and in millimetres.
+#[test]
+fn covariance_verdict_is_free_of_units() {
+    let m = mean();
+    // Variances over 18 decades; the correlation matrix is the identity.
+    let wide = Matrix6::from_diagonal(&Vector6::new(1e-12, 1e-6, 1.0, 1e-10, 1e-4, 1e6));
+    let g = PoseGaussian::try_new(m, wide).unwrap();
+    assert_eq!(*g.covariance(), wide);
+    for i in 0..6 {
+        assert_eq!(g.cholesky_lower()[(i, i)], wide[(i, i)].sqrt());
+    }
+    // A 6 nm translation standard deviation next to a 0.1 rad rotation one.
+    let tiny_translation =
+        Matrix6::from_diagonal(&Vector6::new(4e-17, 4e-17, 4e-17, 1e-2, 1e-2, 1e-2));
+    // Correlation 0.9 between the two smallest variances.
+    let mut correlated = wide;
+    correlated[(0, 3)] = 0.9 * (1e-12_f64 * 1e-10).sqrt();
+    correlated[(3, 0)] = correlated[(0, 3)];
+    // Correlation 1 − 2⁻⁵²: singular to rounding (pivot ≈ 4e-16 of its variance).
+    let mut singular = Matrix6::from_diagonal(&Vector6::new(1e-4, 1e-4, 1e-4, 1e-2, 1e-2, 1e-2));
+    singular[(0, 5)] = (1.0 - f64::EPSILON) * 1e-3;
+    singular[(5, 0)] = singular[(0, 5)];
+    let v = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
+    for (name, sigma, valid) in [
+        ("wide", wide, true),
+        ("tiny translation", tiny_translation, true),
+        ("correlated", correlated, true),
+        ("cov()", cov(), true),
+        ("singular", singular, false),
+        ("rank one", v * v.transpose(), false),
+    ] {
+        assert_eq!(
+            PoseGaussian::try_new(m, sigma).is_ok(),
+            valid,
+            "{name} in m"
+        );
+        assert_eq!(
+            PoseGaussian::try_new(m, in_millimetres(&sigma)).is_ok(),
+            valid,
+            "{name} in mm"
+        );
+    }
+}
+
+/// A finite SPD covariance with an entry near the largest f64 is accepted unchanged (it used
+/// to overflow while being symmetrised and fail as "pivot 0 is inf, needs to exceed inf").
+#[test]
+fn covariance_near_f64_max_is_accepted() {
+    let huge = Matrix6::from_diagonal(&Vector6::new(1e308, 1.0, 1e-300, 1.0, 1.0, 1e300));
+    let g = PoseGaussian::try_new(mean(), huge).unwrap();
+    assert_eq!(*g.covariance(), huge);
+    assert_relative_eq!(g.std_per_axis()[0], 1e154, max_relative = 1e-15);
+    // Not positive definite through a huge correlation: the message says which pivot.
+    let mut bad = Matrix6::identity();
+    bad[(1, 0)] = 1e308;
+    bad[(0, 1)] = 1e308;
+    let err = PoseGaussian::try_new(mean(), bad).unwrap_err().to_string();
+    assert!(err.contains("pivot 1 (axis rho_y)"), "{err}");
+    assert!(!err.contains("exceed inf"), "{err}");
+}
+
+/// A non-positive or non-finite variance is named by its index and axis before any
+/// factorisation.
+#[test]
+fn non_positive_variance_is_named() {
+    for value in [-1.0, 0.0] {
+        let mut c = cov();
+        c[(4, 4)] = value;
+        let err = PoseGaussian::try_new(mean(), c).unwrap_err().to_string();
+        assert!(
+            err.contains(&format!(
+                "diagonal entry 4 (the variance of axis phi_y) is {value:e}"
+            )),
+            "{err}"
+        );
+    }
+}
+
 #[test]
 fn from_information_inverts() {
     let info = brute_inverse(&cov());
@@ -91,8 +194,21 @@ fn from_information_inverts() {
     bad[(4, 4)] = -1.0;
     assert!(matches!(
         PoseGaussian::try_from_information(mean(), bad),
+        Err(PoseError::InvalidVariance {
+            what: "information",
+            index: 4,
+            ..
+        })
+    ));
+    // Information along φx entirely determined by ρx: singular.
+    let mut singular = Matrix6::identity();
+    singular[(3, 0)] = 1.0;
+    singular[(0, 3)] = 1.0;
+    assert!(matches!(
+        PoseGaussian::try_from_information(mean(), singular),
         Err(PoseError::NotPositiveDefinite {
             what: "information",
+            pivot: 3,
             ..
         })
     ));

@@ -218,16 +218,24 @@ fn gaussian_error_cases() {
     let mean = json!({"translation": [0, 0, 0], "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}});
     let mut asym = identity_cov_json();
     asym[0][1] = 1e-3;
-    let mut not_pd = identity_cov_json();
-    not_pd[2][2] = -1.0;
+    let mut negative = identity_cov_json();
+    negative[2][2] = -1.0;
+    // ρz and φx perfectly correlated (identity_cov_json has variances 0.01).
+    let mut singular = identity_cov_json();
+    singular[3][2] = 0.01;
+    singular[2][3] = 0.01;
     let cases: Vec<(Value, &str)> = vec![
         (
             json!({"mean": mean, "covariance": asym}),
             "not symmetric: entry (0, 1)",
         ),
         (
-            json!({"mean": mean, "covariance": not_pd}),
-            "pivot 2 (axis rho_z)",
+            json!({"mean": mean, "covariance": negative}),
+            "diagonal entry 2 (the variance of axis rho_z) is -1e0",
+        ),
+        (
+            json!({"mean": mean, "covariance": singular}),
+            "not positive definite: Cholesky pivot 3 (axis phi_x)",
         ),
         (
             json!({"mean": mean, "covariance": identity_cov_json(), "extra": 1}),
