@@ -64,19 +64,54 @@ pub enum FisherError {
         /// faer's does not).
         pivot_value: Option<f64>,
     },
-    /// A matrix that must be symmetric positive semidefinite has a clearly negative eigenvalue.
+    /// A matrix that must be symmetric positive semidefinite has a diagonal entry below zero
+    /// (step 1 of the test described at [`PSD_REL_TOL`](crate::PSD_REL_TOL)).
     #[error(
-        "{matrix} is not positive semidefinite: smallest eigenvalue {} is below -{tolerance:e}",
+        "{matrix} is not positive semidefinite: diagonal entry ({index}, {index}) is {value:e}, \
+         must not be negative"
+    )]
+    NegativeDiagonal {
+        /// Which input matrix.
+        matrix: &'static str,
+        /// Index of the first negative diagonal entry.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A matrix that must be symmetric positive semidefinite has a zero diagonal entry in a
+    /// row that is not zero (step 2 of the test described at
+    /// [`PSD_REL_TOL`](crate::PSD_REL_TOL)): then a 2x2 principal minor is negative.
+    #[error(
+        "{matrix} is not positive semidefinite: diagonal entry ({index}, {index}) is 0 but \
+         entry ({index}, {col}) is {value:e} (a zero diagonal entry needs a zero row)"
+    )]
+    ZeroDiagonalCoupling {
+        /// Which input matrix.
+        matrix: &'static str,
+        /// Index of the zero diagonal entry.
+        index: usize,
+        /// Column of the first non-zero entry in its row.
+        col: usize,
+        /// That entry's value.
+        value: f64,
+    },
+    /// A matrix that must be symmetric positive semidefinite has a clearly negative eigenvalue
+    /// of its correlation matrix (step 3 of the test described at
+    /// [`PSD_REL_TOL`](crate::PSD_REL_TOL)).
+    #[error(
+        "{matrix} is not positive semidefinite: the smallest eigenvalue of its correlation \
+         matrix D^-1/2 A D^-1/2 (D = diag A) is {}, below -{tolerance:e}",
         describe_eigenvalue(*.min_eigenvalue)
     )]
     NotPositiveSemidefinite {
         /// Which input matrix.
         matrix: &'static str,
-        /// Its smallest eigenvalue, when the eigenvalue solver converged (nalgebra's, on the 6x6
-        /// path, always does; faer's reports non-convergence, and then this is `None` rather than
-        /// a made-up NaN).
+        /// The smallest eigenvalue of the correlation matrix (dimensionless), when the
+        /// eigenvalue solver converged (nalgebra's, on the 6x6 path, always does; faer's reports
+        /// non-convergence, and then this is `None` rather than a made-up NaN).
         min_eigenvalue: Option<f64>,
-        /// The absolute tolerance (see [`PSD_REL_TOL`](crate::PSD_REL_TOL)).
+        /// The tolerance on that eigenvalue, [`PSD_REL_TOL`](crate::PSD_REL_TOL) times the
+        /// dimension.
         tolerance: f64,
     },
     /// A criterion weight is not finite and strictly positive.

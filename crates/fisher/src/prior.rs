@@ -2,7 +2,9 @@
 
 use faer::{Mat, MatRef, Par, Side};
 
-use crate::validate::{check_finite, check_square_symmetric, psd_shift};
+use crate::validate::{
+    check_finite, check_square_symmetric, psd_diagonal_roots, psd_shift, shifted_correlation,
+};
 use crate::{FisherError, Information6};
 
 /// A validated $n \times n$ Fisher information matrix $J$ (finite, symmetric and positive
@@ -33,25 +35,9 @@ impl Information {
         const NAME: &str = "information";
         let n = j.nrows();
         let get = |r: usize, c: usize| j[(r, c)];
-        let max_abs = check_square_symmetric(NAME, n, j.nrows(), j.ncols(), get)?;
-        let matrix = Mat::from_fn(n, n, |r, c| 0.5 * (j[(r, c)] + j[(c, r)]));
-        if max_abs > 0.0 {
-            let shift = psd_shift(n, max_abs);
-            let shifted = Mat::from_fn(n, n, |r, c| {
-                matrix[(r, c)] + if r == c { shift } else { 0.0 }
-            });
-            if shifted.llt(Side::Lower).is_err() {
-                let min_eigenvalue = matrix
-                    .self_adjoint_eigenvalues(Side::Lower)
-                    .ok()
-                    .map(|ev| ev.into_iter().fold(f64::INFINITY, f64::min));
-                return Err(FisherError::NotPositiveSemidefinite {
-                    matrix: NAME,
-                    min_eigenvalue,
-                    tolerance: shift,
-                });
-            }
-        }
+        check_square_symmetric(NAME, n, j.nrows(), j.ncols(), get)?;
+        let matrix = Mat::from_fn(n, n, |r, c| j[(r, c)].midpoint(j[(c, r)]));
+        check_psd(NAME, matrix.as_ref())?;
         Ok(Self { matrix })
     }
 
@@ -492,26 +478,10 @@ pub fn measurement_space_gain_nats(
     r: MatRef<'_, f64>,
 ) -> Result<f64, FisherError> {
     let n = h.ncols();
-    let max_abs = check_square_symmetric("sigma", n, sigma.nrows(), sigma.ncols(), |a, b| {
+    check_square_symmetric("sigma", n, sigma.nrows(), sigma.ncols(), |a, b| {
         sigma[(a, b)]
     })?;
-    if max_abs > 0.0 {
-        let shift = psd_shift(n, max_abs);
-        let shifted = Mat::from_fn(n, n, |a, b| {
-            sigma[(a, b)] + if a == b { shift } else { 0.0 }
-        });
-        if shifted.llt(Side::Lower).is_err() {
-            let min_eigenvalue = sigma
-                .self_adjoint_eigenvalues(Side::Lower)
-                .ok()
-                .map(|ev| ev.into_iter().fold(f64::INFINITY, f64::min));
-            return Err(FisherError::NotPositiveSemidefinite {
-                matrix: "sigma",
-                min_eigenvalue,
-                tolerance: shift,
-            });
-        }
-    }
+    check_psd("sigma", sigma)?;
     let g = whiten(h, r)?;
     let gsg = g.as_ref() * (sigma * g.transpose());
     let m = g.nrows();
@@ -519,6 +489,33 @@ pub fn measurement_space_gain_nats(
         0.5 * (gsg[(a, b)] + gsg[(b, a)]) + if a == b { 1.0 } else { 0.0 }
     });
     half_logdet_spd(mat.as_ref(), "I + G sigma G^T")
+}
+
+/// The PSD test of [`PSD_REL_TOL`](crate::PSD_REL_TOL) on a finite square matrix (only its lower
+/// triangle is used after the diagonal checks, which read whole rows).
+fn check_psd(name: &'static str, a: MatRef<'_, f64>) -> Result<(), FisherError> {
+    let n = a.nrows();
+    let mut roots = vec![0.0; n];
+    psd_diagonal_roots(name, n, |r, c| a[(r, c)], &mut roots)?;
+    let shift = psd_shift(n);
+    let shifted = Mat::from_fn(n, n, |r, c| {
+        shifted_correlation(r, c, a[(r.max(c), r.min(c))], &roots, shift)
+    });
+    if shifted.llt(Side::Lower).is_err() {
+        let correlation = Mat::from_fn(n, n, |r, c| {
+            shifted[(r, c)] - if r == c { shift } else { 0.0 }
+        });
+        let min_eigenvalue = correlation
+            .self_adjoint_eigenvalues(Side::Lower)
+            .ok()
+            .map(|ev| ev.into_iter().fold(f64::INFINITY, f64::min));
+        return Err(FisherError::NotPositiveSemidefinite {
+            matrix: name,
+            min_eigenvalue,
+            tolerance: shift,
+        });
+    }
+    Ok(())
 }
 
 /// Checks and factors an SPD matrix with faer; the lower factor.
@@ -599,7 +596,7 @@ fn right_solve_lower_transpose(b: MatRef<'_, f64>, c: MatRef<'_, f64>) -> Mat<f6
 pub(crate) fn symmetric_gram(a: MatRef<'_, f64>) -> Mat<f64> {
     let p = a * a.transpose();
     let n = p.nrows();
-    Mat::from_fn(n, n, |r, c| 0.5 * (p[(r, c)] + p[(c, r)]))
+    Mat::from_fn(n, n, |r, c| p[(r, c)].midpoint(p[(c, r)]))
 }
 
 /// $A^\top A$, exactly symmetric.

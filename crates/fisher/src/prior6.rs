@@ -4,7 +4,9 @@ use nalgebra::{Matrix6, Vector6};
 
 use crate::FisherError;
 use crate::fixed6::{DIM6, llt_identity_plus6, llt6, right_solve_lower_transpose6};
-use crate::validate::{check_finite, check_symmetric, psd_shift};
+use crate::validate::{
+    check_finite, check_symmetric, psd_diagonal_roots, psd_shift, shifted_correlation,
+};
 
 /// A validated 6x6 Fisher information matrix $J$: finite, symmetric and positive semidefinite
 /// within [`SYMMETRY_REL_TOL`](crate::SYMMETRY_REL_TOL) and [`PSD_REL_TOL`](crate::PSD_REL_TOL),
@@ -20,35 +22,50 @@ pub struct Information6 {
 impl Information6 {
     /// Validates `j` and stores $\tfrac12 (J + J^\top)$.
     ///
+    /// Positive semidefiniteness is tested on the correlation matrix (see
+    /// [`PSD_REL_TOL`](crate::PSD_REL_TOL)), so the verdict is the same whatever the units of
+    /// the tangent (metres or millimetres, radians or degrees).
+    ///
     /// # Errors
-    /// [`FisherError::NonFinite`], [`FisherError::NotSymmetric`] or
+    /// [`FisherError::NonFinite`], [`FisherError::NotSymmetric`],
+    /// [`FisherError::NegativeDiagonal`], [`FisherError::ZeroDiagonalCoupling`] or
     /// [`FisherError::NotPositiveSemidefinite`] (with `matrix: "information"`).
     ///
     /// # Example
     /// ```
     /// use approx::assert_relative_eq;
-    /// use nalgebra::Matrix6;
+    /// use nalgebra::{Matrix6, Vector6};
     /// let j = fisher::Information6::try_new(&Matrix6::from_diagonal_element(2.0)).unwrap();
     /// assert_relative_eq!(j.matrix()[(5, 5)], 2.0);
     /// assert!(fisher::Information6::try_new(&Matrix6::from_diagonal_element(-1.0)).is_err());
+    /// // 1e12 m⁻² on translation does not hide an indefinite rotation block (eigenvalue -1).
+    /// let mut j = Matrix6::from_diagonal(&Vector6::new(1e12, 1e12, 1e12, 1.0, 1.0, 1.0));
+    /// j[(3, 4)] = 2.0;
+    /// j[(4, 3)] = 2.0;
+    /// assert!(matches!(
+    ///     fisher::Information6::try_new(&j),
+    ///     Err(fisher::FisherError::NotPositiveSemidefinite { .. })
+    /// ));
     /// ```
     pub fn try_new(j: &Matrix6<f64>) -> Result<Self, FisherError> {
         const NAME: &str = "information";
         let get = |r: usize, c: usize| j[(r, c)];
         check_finite(NAME, DIM6, DIM6, get)?;
-        let max_abs = check_symmetric(NAME, DIM6, get)?;
-        let matrix = (j + j.transpose()) * 0.5;
-        if max_abs > 0.0 {
-            let shift = psd_shift(DIM6, max_abs);
-            let shifted = matrix + Matrix6::from_diagonal_element(shift);
-            if llt6(&shifted, NAME).is_err() {
-                let min_eigenvalue = Some(matrix.symmetric_eigenvalues().min());
-                return Err(FisherError::NotPositiveSemidefinite {
-                    matrix: NAME,
-                    min_eigenvalue,
-                    tolerance: shift,
-                });
-            }
+        check_symmetric(NAME, DIM6, get)?;
+        let matrix = symmetrize6(j);
+        let mut roots = [0.0; DIM6];
+        psd_diagonal_roots(NAME, DIM6, |r, c| matrix[(r, c)], &mut roots)?;
+        let shift = psd_shift(DIM6);
+        let shifted = Matrix6::from_fn(|r, c| {
+            shifted_correlation(r, c, matrix[(r.max(c), r.min(c))], &roots, shift)
+        });
+        if llt6(&shifted, NAME).is_err() {
+            let correlation = shifted - Matrix6::from_diagonal_element(shift);
+            return Err(FisherError::NotPositiveSemidefinite {
+                matrix: NAME,
+                min_eigenvalue: Some(correlation.symmetric_eigenvalues().min()),
+                tolerance: shift,
+            });
         }
         Ok(Self { matrix })
     }
@@ -190,6 +207,11 @@ pub struct GaussianPrior6 {
 impl GaussianPrior6 {
     /// Prepares the prior $\mathcal N(\bar\xi, \Sigma)$: checks $\Sigma$ and factors
     /// $\Sigma = L L^\top$ (hand-written 6x6 Cholesky).
+    ///
+    /// Any positive pivot is accepted, a test that, like pose-belief's stricter
+    /// [`try_spd_cholesky6`](pose_belief::try_spd_cholesky6) behind every `PoseGaussian` (which
+    /// also rejects correlation matrices singular to rounding), does not depend on units:
+    /// variances of any spread are fine.
     ///
     /// # Errors
     /// [`FisherError::NonFinite`], [`FisherError::NotSymmetric`], or
@@ -471,8 +493,13 @@ impl GaussianPrior6 {
 
 /// $A A^\top$ computed as an exactly symmetric matrix.
 pub(crate) fn symmetric_product(a: &Matrix6<f64>) -> Matrix6<f64> {
-    let p = a * a.transpose();
-    (p + p.transpose()) * 0.5
+    symmetrize6(&(a * a.transpose()))
+}
+
+/// $\tfrac12 (A + A^\top)$ with [`f64::midpoint`], which cannot overflow (`a + b` turns two
+/// entries of 1e308 into infinity) and equals `(a + b) / 2` otherwise.
+pub(crate) fn symmetrize6(a: &Matrix6<f64>) -> Matrix6<f64> {
+    Matrix6::from_fn(|r, c| a[(r, c)].midpoint(a[(c, r)]))
 }
 
 fn row_norms(a: &Matrix6<f64>) -> Vector6<f64> {

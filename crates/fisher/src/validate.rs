@@ -13,13 +13,28 @@ use crate::FisherError;
 /// assembled wrongly (a transposed block, a missing mirror).
 pub const SYMMETRY_REL_TOL: f64 = 1e-9;
 
-/// Relative tolerance for positive semidefiniteness of an information matrix $J$ ($n \times n$):
-/// $J$ is accepted when $\lambda_{\min}(J) > -\tau_{\mathrm{psd}} \cdot s$ with
-/// $s = n \cdot \max_{kl} |J_{kl}|$, an upper bound on the spectral radius.
+/// Relative tolerance for positive semidefiniteness of an information matrix $J$ ($n \times n$,
+/// and of the possibly singular prior of
+/// [`measurement_space_gain_nats`](crate::measurement_space_gain_nats)), applied to its
+/// **correlation matrix**, so that the verdict does not depend on units.
 ///
-/// Tested exactly, without an eigen-decomposition, as "the Cholesky factorisation of
-/// $J + \tau_{\mathrm{psd}} s I$ succeeds". Rounding in a summed $J$ produces negative eigenvalues
-/// of order $10^{-13} s$; the same four orders of margin as [`SYMMETRY_REL_TOL`].
+/// $J$ is accepted when
+/// 1. every diagonal entry is $\ge 0$ (a negative one is [`FisherError::NegativeDiagonal`]),
+/// 2. every row whose diagonal entry is 0 is zero ([`FisherError::ZeroDiagonalCoupling`]
+///    otherwise), and
+/// 3. the Jacobi-scaled matrix $C = D^{-1/2} J D^{-1/2}$, $D = \mathrm{diag}(J)$ (zero rows left
+///    zero), has $\lambda_{\min}(C) > -\tau_{\mathrm{psd}}\, n$.
+///
+/// $C$ has unit diagonal, so $n$ bounds its spectral radius. Rescaling axes (metres to
+/// millimetres: $J \to W J W$ with $W$ diagonal and positive) leaves $C$, and so the verdict,
+/// unchanged; a margin relative to the largest entry of $J$ instead would hide an indefinite
+/// block of small entries (the rotation block next to 1e12 m⁻² of translation information).
+///
+/// Step 3 is tested exactly, without an eigen-decomposition, as "the Cholesky factorisation of
+/// $C + \tau_{\mathrm{psd}} n I$ succeeds". Rounding in a summed $J = \sum g g^\top$ perturbs
+/// entry $J_{ij}$ by at most about $m \epsilon \sqrt{J_{ii} J_{jj}}$ ($m$ terms), i.e. $C$ by
+/// $m\epsilon$: of order $10^{-13}$ for $10^3$ terms, four orders below the margin, as for
+/// [`SYMMETRY_REL_TOL`].
 pub const PSD_REL_TOL: f64 = 1e-9;
 
 /// First non-finite entry, as an error.
@@ -100,10 +115,65 @@ pub(crate) fn check_square_symmetric(
     check_symmetric(matrix, n, get)
 }
 
-/// The shift $\tau_{\mathrm{psd}} n \max|a|$ used by the PSD test, and whether a test is needed at
-/// all (a zero matrix is PSD).
-pub(crate) fn psd_shift(n: usize, max_abs: f64) -> f64 {
-    PSD_REL_TOL * (n as f64) * max_abs
+/// The diagonal shift $\tau_{\mathrm{psd}} n$ of the PSD test on the correlation matrix.
+pub(crate) fn psd_shift(n: usize) -> f64 {
+    PSD_REL_TOL * (n as f64)
+}
+
+/// Steps 1 and 2 of the PSD test ([`PSD_REL_TOL`]) on a symmetric `n x n` matrix with finite
+/// entries: writes $\sqrt{a_{ii}}$ (0 for a zero row) into `roots[..n]`.
+pub(crate) fn psd_diagonal_roots(
+    matrix: &'static str,
+    n: usize,
+    get: impl Fn(usize, usize) -> f64,
+    roots: &mut [f64],
+) -> Result<(), FisherError> {
+    for (index, root) in roots.iter_mut().enumerate().take(n) {
+        let value = get(index, index);
+        if value < 0.0 {
+            return Err(FisherError::NegativeDiagonal {
+                matrix,
+                index,
+                value,
+            });
+        }
+        *root = value.sqrt();
+    }
+    for (index, &root) in roots.iter().enumerate().take(n) {
+        if root == 0.0 {
+            for col in (0..n).filter(|&col| col != index) {
+                let value = get(index, col);
+                if value != 0.0 {
+                    return Err(FisherError::ZeroDiagonalCoupling {
+                        matrix,
+                        index,
+                        col,
+                        value,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Entry `(r, c)` of the Jacobi-scaled matrix $C = D^{-1/2} A D^{-1/2}$ plus `shift` on the
+/// diagonal, from `a_rc` and the `roots` of [`psd_diagonal_roots`]: exactly symmetric if the
+/// caller passes `a_rc` for `r >= c` (so that the same operations are done for both halves).
+/// Divided one root at a time, which cannot overflow for a PSD matrix
+/// ($|a_{rc}| \le \sqrt{a_{rr} a_{cc}}$).
+#[inline]
+pub(crate) fn shifted_correlation(r: usize, c: usize, a_rc: f64, roots: &[f64], shift: f64) -> f64 {
+    let (hi, lo) = if r >= c { (r, c) } else { (c, r) };
+    if hi == lo {
+        // Unit diagonal, or 0 for a zero row; only the shift makes the latter positive.
+        let unit = if roots[hi] == 0.0 { 0.0 } else { 1.0 };
+        unit + shift
+    } else if roots[hi] == 0.0 || roots[lo] == 0.0 {
+        0.0
+    } else {
+        a_rc / roots[hi] / roots[lo]
+    }
 }
 
 /// Checks that criterion weights are finite, strictly positive and `n` of them.

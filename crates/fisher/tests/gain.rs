@@ -66,6 +66,84 @@ fn diagonal_sigma_and_j_match_the_product_of_one_dimensional_gains() {
     assert_relative_eq!(gain9, expected9, max_relative = 1e-14);
 }
 
+/// Issue #17: a diagonal pose belief over 18 decades of variance (its correlation matrix is the
+/// identity) is a valid `PoseGaussian`, and the gain and posterior computed from it match the
+/// closed forms for diagonal Σ and J, in metres and in millimetres.
+#[test]
+fn wide_diagonal_belief_gives_closed_form_gains_in_any_units() {
+    let variances = [1e-12, 1e-6, 1.0, 1e-10, 1e-4, 1e6];
+    let jd = [1e12, 3e5, 0.5, 1e9, 0.0, 2e-7];
+    // Metres, then millimetres.
+    for scale in [1.0, 1e3] {
+        // Translation variances scale by scale², their information by 1/scale².
+        let s = |i: usize| if i < 3 { scale } else { 1.0 };
+        let v = Vector6::from_fn(|i, _| variances[i] * s(i) * s(i));
+        let j = Vector6::from_fn(|i, _| jd[i] / (s(i) * s(i)));
+        let belief = pose_belief::PoseGaussian::try_new(
+            pose_belief::Se3::identity(),
+            Matrix6::from_diagonal(&v),
+        )
+        .unwrap();
+        let prior = prior6(belief.covariance());
+        let info = info6(&Matrix6::from_diagonal(&j));
+        let expected: f64 = (0..6).map(|i| 0.5 * (v[i] * j[i]).ln_1p()).sum();
+        let score = prior.score_view(&info).unwrap();
+        assert_relative_eq!(score.gain_nats, expected, max_relative = 1e-12);
+        assert_relative_eq!(
+            prior.gain_nats(&info).unwrap(),
+            expected,
+            max_relative = 1e-12
+        );
+        for i in 0..6 {
+            let expected_std = (v[i] / (1.0 + v[i] * j[i])).sqrt();
+            assert_relative_eq!(score.posterior_std[i], expected_std, max_relative = 1e-12);
+            let post = prior.posterior(&info).unwrap().std()[i];
+            assert_relative_eq!(post, expected_std, max_relative = 1e-12);
+        }
+    }
+}
+
+/// Issue #17: the PSD test of an information matrix does not depend on units. In metres, a
+/// rotation block with eigenvalue −1 next to 1e12 m⁻² of translation information used to pass
+/// (the margin was relative to the largest entry), in millimetres it failed; it now fails in both.
+/// Rounding-level negative eigenvalues of the correlation matrix pass in both.
+#[test]
+fn information_psd_verdict_is_free_of_units() {
+    let to_mm = |j: &Matrix6<f64>| {
+        let s = Matrix6::from_diagonal(&Vector6::new(1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0));
+        s * j * s
+    };
+    let mut indefinite = Matrix6::from_diagonal(&Vector6::new(1e12, 1e12, 1e12, 1.0, 1.0, 1.0));
+    indefinite[(3, 4)] = 2.0;
+    indefinite[(4, 3)] = 2.0;
+    // Correlation 1 + 1e-12 between ρx and φx: eigenvalue −1e-12 of the correlation matrix.
+    let mut rounding = Matrix6::from_diagonal(&Vector6::new(1e12, 1e10, 1e8, 1.0, 1e-2, 1e-4));
+    rounding[(0, 3)] = 1e6 * (1.0 + 1e-12);
+    rounding[(3, 0)] = rounding[(0, 3)];
+    for (name, j, valid) in [
+        ("indefinite", indefinite, false),
+        ("rounding", rounding, true),
+    ] {
+        assert_eq!(Information6::try_new(&j).is_ok(), valid, "{name} in m");
+        assert_eq!(
+            Information6::try_new(&to_mm(&j)).is_ok(),
+            valid,
+            "{name} in mm"
+        );
+        let dynamic = Information::try_new(to_faer6(&j).as_ref()).is_ok();
+        assert_eq!(dynamic, valid, "{name}, dynamic path");
+    }
+}
+
+/// Entries near the largest f64 survive validation and symmetrisation (they used to overflow
+/// to infinity in `(A + Aᵀ) / 2`).
+#[test]
+fn entries_near_f64_max_do_not_overflow() {
+    let huge = Matrix6::from_diagonal(&Vector6::new(1e308, 1.0, 1.0, 1.0, 1.0, 1.0));
+    assert_eq!(prior6(&huge).covariance()[(0, 0)], 1e308);
+    assert_eq!(info6(&huge).matrix()[(0, 0)], 1e308);
+}
+
 #[test]
 fn rank_one_information_matches_the_matrix_determinant_lemma() {
     let mut rng = rng(11);
@@ -589,12 +667,48 @@ fn bad_inputs_are_errors_that_name_the_problem() {
         }
         other => panic!("expected NotPositiveSemidefinite, got {other:?}"),
     }
-    // Negative eigenvalues within PSD_REL_TOL are accepted and give a non-negative gain.
+    // Negative eigenvalues of the correlation matrix within PSD_REL_TOL are accepted and give a
+    // non-negative gain (here -1e-12, from a correlation of 1 + 1e-12).
+    let mut j = Matrix6::zeros();
+    j[(0, 0)] = 1.0;
+    j[(1, 1)] = 4.0;
+    j[(0, 1)] = 2.0 * (1.0 + 1e-12);
+    j[(1, 0)] = j[(0, 1)];
+    let j = Information6::try_new(&j).unwrap();
+    assert!(prior6(&Matrix6::identity()).gain_nats(&j).unwrap() >= 0.0);
+    // A negative diagonal entry is never rounding (a diagonal entry of J = sum g g^T is a sum of
+    // squares), however small: it is named.
     let mut j = Matrix6::zeros();
     j[(0, 0)] = 1.0;
     j[(1, 1)] = -1e-12;
-    let j = Information6::try_new(&j).unwrap();
-    assert!(prior6(&Matrix6::identity()).gain_nats(&j).unwrap() >= 0.0);
+    assert_eq!(
+        Information6::try_new(&j),
+        Err(FisherError::NegativeDiagonal {
+            matrix: "information",
+            index: 1,
+            value: -1e-12
+        })
+    );
+    // A zero diagonal entry in a non-zero row: the 2x2 minor is negative.
+    let mut j = Matrix6::zeros();
+    j[(0, 0)] = 1.0;
+    j[(2, 0)] = 1e-30;
+    j[(0, 2)] = 1e-30;
+    let err = Information6::try_new(&j).unwrap_err();
+    assert_eq!(
+        err,
+        FisherError::ZeroDiagonalCoupling {
+            matrix: "information",
+            index: 2,
+            col: 0,
+            value: 1e-30
+        }
+    );
+    assert!(err.to_string().contains("entry (2, 0) is 1e-30"), "{err}");
+    // Zero rows are fine: no information along those axes.
+    let mut j = Matrix6::zeros();
+    j[(3, 3)] = 1.0;
+    assert!(Information6::try_new(&j).is_ok());
 
     let mut sigma = Matrix6::identity();
     sigma[(0, 0)] = f64::INFINITY;
@@ -646,20 +760,31 @@ fn bad_inputs_are_errors_that_name_the_problem() {
         Err(FisherError::NotPositiveDefinite { .. })
     ));
 
-    // The measurement-space form accepts a singular prior but not an indefinite one.
-    let indefinite = faer::mat![[1.0, 0.0], [0.0, -0.5]];
+    // The measurement-space form accepts a singular prior but not an indefinite one. The
+    // eigenvalue reported is that of the correlation matrix [[1, 2], [2, 1]] (its second
+    // axis is in other units).
+    let indefinite = faer::mat![[1.0, 200.0], [200.0, 1e4]];
     let h2 = faer::mat![[1.0, 1.0]];
-    match measurement_space_gain_nats(indefinite.as_ref(), h2.as_ref(), faer::mat![[1.0]].as_ref())
-    {
+    let r1 = faer::mat![[1.0]];
+    match measurement_space_gain_nats(indefinite.as_ref(), h2.as_ref(), r1.as_ref()) {
         Err(FisherError::NotPositiveSemidefinite {
             matrix: "sigma",
             min_eigenvalue: Some(min_eigenvalue),
             ..
         }) => {
-            assert_relative_eq!(min_eigenvalue, -0.5, max_relative = 1e-12);
+            assert_relative_eq!(min_eigenvalue, -1.0, max_relative = 1e-12);
         }
         other => panic!("expected NotPositiveSemidefinite, got {other:?}"),
     }
+    let negative = faer::mat![[1.0, 0.0], [0.0, -0.5]];
+    assert!(matches!(
+        measurement_space_gain_nats(negative.as_ref(), h2.as_ref(), r1.as_ref()),
+        Err(FisherError::NegativeDiagonal {
+            matrix: "sigma",
+            index: 1,
+            ..
+        })
+    ));
 
     // Finite but extreme inputs that overflow are errors, not NaN or inf.
     let huge = prior6(&Matrix6::from_diagonal_element(1e300));
