@@ -100,18 +100,6 @@ pub enum PoseError {
         /// the test on the correlation matrix.
         threshold: f64,
     },
-    /// A matrix that must be positive semidefinite has a negative eigenvalue.
-    #[error(
-        "{what} is not positive semidefinite: eigenvalue {eigenvalue:e} (admitted down to {allowed:e})"
-    )]
-    NotPositiveSemidefinite {
-        /// Which matrix.
-        what: &'static str,
-        /// The most negative eigenvalue.
-        eigenvalue: f64,
-        /// The most negative admitted value.
-        allowed: f64,
-    },
     /// Direction vectors given to a standard-deviation query are unusable.
     #[error("invalid directions: {reason}")]
     InvalidDirections {

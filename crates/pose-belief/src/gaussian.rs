@@ -4,8 +4,7 @@ use nalgebra::{DMatrix, Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::linalg::{
-    SYMMETRY_RELATIVE_TOLERANCE, check_finite6, inverse_from_cholesky, sandwich, solve_lower,
-    solve_lower_mat, symmetrize, symmetrize_checked, try_spd_cholesky6,
+    inverse_from_cholesky, sandwich, solve_lower, symmetrize, symmetrize_checked, try_spd_cholesky6,
 };
 use crate::{PoseError, Se3};
 
@@ -377,62 +376,6 @@ impl PoseGaussian {
         principal_std3(&self.covariance.fixed_view::<3, 3>(3, 3).into_owned())
     }
 
-    /// Adds information $J$ (symmetric positive semidefinite, in the same
-    /// tangent) and returns the belief with $\Sigma' = (\Sigma^{-1} + J)^{-1}$ and the
-    /// same mean. Computed without inverting $\Sigma$: with $\Sigma = L L^\top$,
-    ///
-    /// $$
-    /// \Sigma' = L (I + L^\top J L)^{-1} L^\top
-    /// $$
-    ///
-    /// where $I + L^\top J L$ is symmetric positive definite and is factored by
-    /// Cholesky; the result is symmetrised. See
-    /// `docs/derivations/covariance-conversions.md`.
-    ///
-    /// ```
-    /// use approx::assert_relative_eq;
-    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
-    /// let g = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 2.0).unwrap();
-    /// let post = g.information_update(&(Matrix6::identity() * 0.5)).unwrap();
-    /// // 1 / (1/2 + 1/2) = 1
-    /// assert_relative_eq!(post.covariance().as_slice(), (Matrix6::identity()).as_slice(), epsilon = 1e-14);
-    /// ```
-    pub fn information_update(&self, information: &Matrix6<f64>) -> Result<Self, PoseError> {
-        let j = symmetrize_checked(information, "information")?;
-        check_psd(&j, "information")?;
-        let l = &self.cholesky_lower;
-        let m = symmetrize(&(Matrix6::identity() + l.transpose() * j * l));
-        let k = try_spd_cholesky6(&m, "I + LᵀJL")?;
-        // Σ' = L K⁻ᵀ K⁻¹ Lᵀ = Bᵀ B with B = K⁻¹ Lᵀ.
-        let b = solve_lower_mat(&k, &l.transpose());
-        let cov = symmetrize(&(b.transpose() * b));
-        Self::from_symmetric(self.mean, cov, "updated covariance")
-    }
-
-    /// The entropy reduction (nats) that adding information $J$ would cause,
-    /// $H(\Sigma) - H((\Sigma^{-1} + J)^{-1}) = \frac{1}{2} \ln \det(I + L^\top J L)$, computed from the
-    /// Cholesky factor of `I + Lᵀ J L` without forming the posterior. `J` is
-    /// validated as in [`PoseGaussian::information_update`]. Always `≥ 0`.
-    ///
-    /// ```
-    /// use approx::assert_relative_eq;
-    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
-    /// let g = PoseGaussian::try_new(Se3::identity(), Matrix6::identity()).unwrap();
-    /// let j = Matrix6::identity() * 3.0; // variance 1 -> 1/4 on every axis
-    /// let gain = g.entropy_reduction_nats(&j).unwrap();
-    /// assert_relative_eq!(gain, 3.0 * 4.0_f64.ln(), epsilon = 1e-14);
-    /// let post = g.information_update(&j).unwrap();
-    /// assert_relative_eq!(gain, g.entropy_nats() - post.entropy_nats(), epsilon = 1e-13);
-    /// ```
-    pub fn entropy_reduction_nats(&self, information: &Matrix6<f64>) -> Result<f64, PoseError> {
-        let j = symmetrize_checked(information, "information")?;
-        check_psd(&j, "information")?;
-        let l = &self.cholesky_lower;
-        let m = symmetrize(&(Matrix6::identity() + l.transpose() * j * l));
-        let k = try_spd_cholesky6(&m, "I + LᵀJL")?;
-        Ok((0..6).map(|i| k[(i, i)].ln()).sum::<f64>().max(0.0))
-    }
-
     /// Fuses two independent estimates of the same pose (first order).
     ///
     /// The second estimate is expressed in the first's tangent: with
@@ -510,33 +453,6 @@ impl PoseGaussian {
             ..*self
         }
     }
-}
-
-/// Fails if the symmetric matrix has an eigenvalue below about
-/// `−SYMMETRY_RELATIVE_TOLERANCE · max |diagonal|`. Fast path: Cholesky of
-/// `M + ε I` (no allocation, ~100 flops), which succeeds exactly when no
-/// eigenvalue is below `−ε`; only on failure is an eigendecomposition run to
-/// report the offending eigenvalue.
-fn check_psd(m: &Matrix6<f64>, what: &'static str) -> Result<(), PoseError> {
-    check_finite6(m, what)?;
-    let scale = (0..6).map(|i| m[(i, i)].abs()).fold(0.0_f64, f64::max);
-    if scale == 0.0 {
-        // A PSD matrix with zero diagonal is zero.
-        if m.amax() == 0.0 {
-            return Ok(());
-        }
-    } else {
-        let eps = SYMMETRY_RELATIVE_TOLERANCE * scale;
-        if try_spd_cholesky6(&(m + Matrix6::identity() * eps), what).is_ok() {
-            return Ok(());
-        }
-    }
-    let eigenvalue = SymmetricEigen::new(*m).eigenvalues.min();
-    Err(PoseError::NotPositiveSemidefinite {
-        what,
-        eigenvalue,
-        allowed: -SYMMETRY_RELATIVE_TOLERANCE * scale,
-    })
 }
 
 fn principal_std3(m: &Matrix3<f64>) -> Vector3<f64> {

@@ -52,9 +52,14 @@
 //!   interpolation, the angle between two rotations
 //!   ([`So3::angle_to`]), validated conversions (quaternions, matrices,
 //!   OpenCV's `(rvec, tvec)`, nalgebra's `Isometry3` both ways).
-//! - [`PoseGaussian`]: a validated Gaussian in the mean's right tangent:
-//!   sampling, Mahalanobis distance, entropy (nats), standard deviations,
-//!   the stable information update, fusion.
+//! - [`PoseGaussian`]: a validated Gaussian in the mean's right tangent
+//!   (covariance accepted when its correlation matrix is positive definite,
+//!   [`try_spd_cholesky6`], whatever its units): sampling, Mahalanobis
+//!   distance, entropy (nats), standard deviations, fusion, the inverse pose.
+//!
+//! Information gains and information (measurement) updates live in the
+//! `fisher` crate (`GaussianPrior6::gain_nats`, `GaussianPrior6::posterior`,
+//! built from [`PoseGaussian::covariance`]); this crate has no copy of them.
 //! - [`covariance`]: explicit conversions to left perturbation, GTSAM,
 //!   ROS, other reference frames and the inverse pose.
 //! - [`serde_types`]: the JSON shapes (never nalgebra's own serde).
@@ -78,11 +83,16 @@
 //! let world_side = Se3::exp(&(ad * xi)) * t_world_object;
 //! assert_relative_eq!(world_side.log().as_slice(), perturbed.log().as_slice(), epsilon = 1e-14);
 //!
-//! // A belief, and what a measurement with information J does to it.
-//! let prior = PoseGaussian::try_new(t_world_object, Matrix6::identity() * 1e-2).unwrap();
-//! let posterior = prior.information_update(&(Matrix6::identity() * 100.0)).unwrap();
-//! assert_relative_eq!(posterior.covariance()[(0, 0)], 1.0 / (100.0 + 100.0), epsilon = 1e-15);
-//! assert!(posterior.entropy_nats() < prior.entropy_nats());
+//! // A belief: 1 cm and 0.1 rad standard deviations in the object's own frame.
+//! let sigma = Matrix6::from_diagonal(&Vector6::new(1e-4, 1e-4, 1e-4, 1e-2, 1e-2, 1e-2));
+//! let belief = PoseGaussian::try_new(t_world_object, sigma)?;
+//! // `perturbed` is 1 σ along ρx and 0.2 σ along φz from the mean: ξᵀ Σ⁻¹ ξ = 1 + 0.04.
+//! assert_relative_eq!(belief.mahalanobis_squared(&perturbed), 1.04, epsilon = 1e-12);
+//! // Two independent equal estimates fuse to half the covariance.
+//! let fused = belief.fuse(&belief)?;
+//! assert_relative_eq!(fused.covariance()[(0, 0)], 0.5e-4, epsilon = 1e-18);
+//! assert!(fused.entropy_nats() < belief.entropy_nats());
+//! # Ok::<(), pose_belief::PoseError>(())
 //! ```
 
 pub mod covariance;

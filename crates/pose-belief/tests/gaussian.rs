@@ -1,6 +1,6 @@
 //! PoseGaussian: validation errors, sampling, Mahalanobis, entropy, standard
-//! deviations, the information update and fusion, each against a brute-force
-//! or Monte Carlo version.
+//! deviations and fusion, each against a brute-force or Monte Carlo version.
+//! (Information updates and gains live in the fisher crate, and are tested there.)
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
@@ -377,113 +377,6 @@ fn standard_deviations_match_brute_force() {
         1e-12,
         "rotation block",
     );
-}
-
-fn measurement_information(seed: u64, rows: usize, sigma: f64) -> Matrix6<f64> {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut j = Matrix6::zeros();
-    for _ in 0..rows {
-        let h = Vector6::from_fn(|_, _| StandardNormal.sample(&mut rng));
-        j += h * h.transpose() / (sigma * sigma);
-    }
-    j
-}
-
-#[test]
-fn information_update_matches_direct_inverse() {
-    let g = PoseGaussian::try_new(mean(), cov()).unwrap();
-    for (rows, sigma) in [(2, 1.0), (6, 0.1), (12, 1e-3), (1, 1e-4)] {
-        let j = measurement_information(rows as u64, rows, sigma);
-        let post = g.information_update(&j).unwrap();
-        let direct = brute_inverse(&(brute_inverse(&cov()) + j));
-        let scale = direct.amax();
-        for (a, b) in post.covariance().iter().zip(direct.iter()) {
-            assert!((a - b).abs() <= 1e-9 * scale, "rows {rows}: {a} vs {b}");
-        }
-        assert_eq!(
-            *post.covariance(),
-            post.covariance().transpose(),
-            "symmetric"
-        );
-        assert_eq!(post.mean(), g.mean());
-        assert!(post.entropy_nats() < g.entropy_nats());
-        let gain = g.entropy_reduction_nats(&j).unwrap();
-        let brute = 0.5 * (cov().determinant() / direct.determinant()).ln();
-        assert!(
-            (gain - brute).abs() < 1e-9 * brute.max(1.0),
-            "gain {gain} vs {brute}"
-        );
-        let diff = g.entropy_nats() - post.entropy_nats();
-        assert!(
-            (gain - diff).abs() < 1e-9 * gain.max(1.0),
-            "rows {rows}: {gain} vs {diff}"
-        );
-    }
-    assert_eq!(g.entropy_reduction_nats(&Matrix6::zeros()).unwrap(), 0.0);
-    assert!(g.entropy_reduction_nats(&(-Matrix6::identity())).is_err());
-    // Zero information changes nothing; order does not matter.
-    let same = g.information_update(&Matrix6::zeros()).unwrap();
-    assert_close(
-        same.covariance().as_slice(),
-        cov().as_slice(),
-        1e-13,
-        "zero information",
-    );
-    let j1 = measurement_information(21, 2, 0.5);
-    let j2 = measurement_information(22, 3, 0.2);
-    let a = g
-        .information_update(&j1)
-        .unwrap()
-        .information_update(&j2)
-        .unwrap();
-    let b = g
-        .information_update(&j2)
-        .unwrap()
-        .information_update(&j1)
-        .unwrap();
-    let c = g.information_update(&(j1 + j2)).unwrap();
-    assert_close(
-        a.covariance().as_slice(),
-        c.covariance().as_slice(),
-        1e-10,
-        "sequential = joint",
-    );
-    assert_close(
-        b.covariance().as_slice(),
-        c.covariance().as_slice(),
-        1e-10,
-        "order independent",
-    );
-    // Errors: asymmetric, indefinite, non-finite information.
-    let mut bad = j1;
-    bad[(0, 1)] += 1.0;
-    assert!(matches!(
-        g.information_update(&bad),
-        Err(PoseError::NotSymmetric { .. })
-    ));
-    assert!(matches!(
-        g.information_update(&(-Matrix6::identity())),
-        Err(PoseError::NotPositiveSemidefinite { .. })
-    ));
-    // Indefinite with a positive diagonal, and zero diagonal with
-    // off-diagonal entries: both caught.
-    let mut indefinite = Matrix6::identity();
-    indefinite[(0, 1)] = 2.0;
-    indefinite[(1, 0)] = 2.0;
-    assert!(matches!(
-        g.information_update(&indefinite),
-        Err(PoseError::NotPositiveSemidefinite { eigenvalue, .. }) if (eigenvalue + 1.0).abs() < 1e-12
-    ));
-    let mut hollow = Matrix6::zeros();
-    hollow[(2, 5)] = 1.0;
-    hollow[(5, 2)] = 1.0;
-    assert!(g.information_update(&hollow).is_err());
-    // Rank-deficient PSD (a single measurement row) passes.
-    let h = Vector6::new(1.0, 0.0, -2.0, 0.5, 0.0, 0.0);
-    assert!(g.information_update(&(h * h.transpose())).is_ok());
-    let mut nan = j1;
-    nan[(3, 3)] = f64::NAN;
-    assert!(g.information_update(&nan).is_err());
 }
 
 #[test]
