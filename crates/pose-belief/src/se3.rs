@@ -6,11 +6,54 @@ use nalgebra::{
 use crate::PoseError;
 use crate::so3::{So3, hat, jacobian_coefficients};
 
-/// Below this rotation angle (radians) the coefficients of the `Q` block of
-/// the SE(3) Jacobians use their Taylor series, truncated after θ⁶ (the
-/// remainder is below 1e-14 relative here). Above it the closed forms, written
-/// with `1 − cos θ = 2 sin²(θ/2)`, have relative error below ~1e-12.
-const Q_SERIES_ANGLE_RAD: f64 = 0.1;
+/// Below this rotation angle (radians) the coefficients of the `Q` block of the SE(3)
+/// Jacobians use their Taylor series ([`Q_SERIES_TERMS`] terms in θ²). Chosen from the
+/// measurement in `scripts/reference/q_coefficients_mpmath.py --scan`: the closed forms lose
+/// precision as θ decreases (cancellation of terms of size θ in a result of size θ⁵/60 for
+/// `c`), with a worst relative error of 2.5e-10 for θ in [0.1, 0.2], 2e-14 in [1, 1.5],
+/// 3e-15 in [1.5, 2] and 1e-15 above 2; the series is accurate to 2e-16 below 2.
+const Q_SERIES_ANGLE_RAD: f64 = 2.0;
+
+/// Terms of the Taylor series of each `Q` coefficient: the first omitted term is below
+/// 1e-17 relative at θ = [`Q_SERIES_ANGLE_RAD`].
+const Q_SERIES_TERMS: usize = 11;
+
+/// Coefficients of the series in θ² of `a = (θ − sin θ)/θ³`: term `i` is `(−1)ⁱ / (2i + 3)!`.
+const Q_SERIES_A: [f64; Q_SERIES_TERMS] = inverse_factorial_series(3, false);
+/// Of `b = (θ² + 2 cos θ − 2)/(2θ⁴)`: term `i` is `(−1)ⁱ / (2i + 4)!`.
+const Q_SERIES_B: [f64; Q_SERIES_TERMS] = inverse_factorial_series(4, false);
+/// Of `c = (2θ − 3 sin θ + θ cos θ)/(2θ⁵)`: term `i` is `(−1)ⁱ (i + 1) / (2i + 5)!`.
+const Q_SERIES_C: [f64; Q_SERIES_TERMS] = inverse_factorial_series(5, true);
+
+/// `[(−1)ⁱ wᵢ / (2i + offset)!]` for `i < Q_SERIES_TERMS`, with `wᵢ = i + 1` if `weighted`,
+/// else 1. The factorials up to 18! are exact in binary64; the later ones only scale terms
+/// below 1e-16 of the sum.
+const fn inverse_factorial_series(offset: usize, weighted: bool) -> [f64; Q_SERIES_TERMS] {
+    let mut out = [0.0; Q_SERIES_TERMS];
+    let mut factorial = 1.0;
+    let mut n = 2;
+    while n <= offset {
+        factorial *= n as f64;
+        n += 1;
+    }
+    let mut i = 0;
+    while i < Q_SERIES_TERMS {
+        let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+        let weight = if weighted { (i + 1) as f64 } else { 1.0 };
+        out[i] = sign * weight / factorial;
+        // (2i + offset)! -> (2i + 2 + offset)!
+        let next = (2 * i + offset) as f64;
+        factorial *= (next + 1.0) * (next + 2.0);
+        i += 1;
+    }
+    out
+}
+
+/// `Σ cᵢ xⁱ` by Horner's rule.
+#[inline]
+fn horner(coefficients: &[f64; Q_SERIES_TERMS], x: f64) -> f64 {
+    coefficients.iter().rev().fold(0.0, |acc, &c| acc * x + c)
+}
 
 /// How far the bottom row of a homogeneous matrix may be from `[0 0 0 1]`.
 const HOMOGENEOUS_ROW_TOLERANCE: f64 = 1e-12;
@@ -89,26 +132,7 @@ pub(crate) fn blocks(
 /// with `P = [ρ]×`, `Φ = [φ]×`, `a = (θ − sin θ)/θ³`,
 /// `b = (θ² + 2 cos θ − 2)/(2θ⁴)`, `c = (2θ − 3 sin θ + θ cos θ)/(2θ⁵)`.
 fn q_matrix(rho: &Vector3<f64>, phi: &Vector3<f64>) -> Matrix3<f64> {
-    let theta2 = phi.norm_squared();
-    let (a, b, c) = if theta2 < Q_SERIES_ANGLE_RAD * Q_SERIES_ANGLE_RAD {
-        let t4 = theta2 * theta2;
-        let t6 = t4 * theta2;
-        (
-            1.0 / 6.0 - theta2 / 120.0 + t4 / 5040.0 - t6 / 362_880.0,
-            1.0 / 24.0 - theta2 / 720.0 + t4 / 40320.0 - t6 / 3_628_800.0,
-            1.0 / 120.0 - theta2 / 2520.0 + t4 / 120_960.0 - t6 / 9_979_200.0,
-        )
-    } else {
-        let theta = theta2.sqrt();
-        let (s, co) = theta.sin_cos();
-        let half_sin = (0.5 * theta).sin();
-        // θ² + 2 cos θ − 2 = θ² − 4 sin²(θ/2), free of the cancellation in 2 cos θ − 2.
-        (
-            (theta - s) / (theta2 * theta),
-            (theta2 - 4.0 * half_sin * half_sin) / (2.0 * theta2 * theta2),
-            (2.0 * theta - 3.0 * s + theta * co) / (2.0 * theta2 * theta2 * theta),
-        )
-    };
+    let (a, b, c) = q_coefficients(phi.norm_squared());
     let p = hat(rho);
     let f = hat(phi);
     let fp = f * p;
@@ -116,6 +140,29 @@ fn q_matrix(rho: &Vector3<f64>, phi: &Vector3<f64>) -> Matrix3<f64> {
     let fpf = fp * f;
     let ff = f * f;
     p * 0.5 + (fp + pf + fpf) * a + (ff * p + pf * f - fpf * 3.0) * b + (fpf * f + ff * pf) * c
+}
+
+/// The coefficients `(a, b, c)` of [`q_matrix`] as functions of `θ²`: Taylor series below
+/// [`Q_SERIES_ANGLE_RAD`], closed forms above (there `θ² + 2 cos θ − 2` is written
+/// `θ² − 4 sin²(θ/2)`, free of the cancellation in `2 cos θ − 2`). Relative error below 5e-16
+/// at every angle measured (`q_coefficients_match_mpmath_reference`).
+fn q_coefficients(theta2: f64) -> (f64, f64, f64) {
+    if theta2 < Q_SERIES_ANGLE_RAD * Q_SERIES_ANGLE_RAD {
+        (
+            horner(&Q_SERIES_A, theta2),
+            horner(&Q_SERIES_B, theta2),
+            horner(&Q_SERIES_C, theta2),
+        )
+    } else {
+        let theta = theta2.sqrt();
+        let (s, co) = theta.sin_cos();
+        let half_sin = (0.5 * theta).sin();
+        (
+            (theta - s) / (theta2 * theta),
+            (theta2 - 4.0 * half_sin * half_sin) / (2.0 * theta2 * theta2),
+            (2.0 * theta - 3.0 * s + theta * co) / (2.0 * theta2 * theta2 * theta),
+        )
+    }
 }
 
 impl Se3 {
@@ -748,9 +795,69 @@ impl std::ops::Mul<Point3<f64>> for Se3 {
 mod tests {
     use super::*;
     use crate::sampling::standard_normal;
+
     use rand::SeedableRng;
     use rand::rngs::StdRng;
     use std::f64::consts::{FRAC_PI_2, PI};
+
+    /// `(θ², a, b, c)` at θ = 1e-3, 1e-2, 0.1, 0.3, 1, 1.9, 2.1, 3, π, 5: the coefficients of `Q`
+    /// evaluated with mpmath at 60 digits from the binary64 θ² and rounded to the nearest
+    /// binary64, by `scripts/reference/q_coefficients_mpmath.py` (mpmath 1.3.0).
+    #[rustfmt::skip]
+    const Q_COEFFICIENTS_MPMATH: [(f64, f64, f64, f64); 10] = [
+        (1e-06, 0.16666665833333352, 0.0416666652777778, 0.008333332936507945),
+        (0.0001, 0.16666583333531745, 0.04166652777802579, 0.008333293650876322),
+        (0.010000000000000002, 0.1665833531718477, 0.041652780257660955, 0.008329365905984456),
+        (0.09, 0.16591827180223795, 0.04154186735876786, 0.008297685938905468),
+        (1.0, 0.1585290151921035, 0.040302305868139716, 0.0079446757222251),
+        (3.61, 0.13904357957611685, 0.036963377593518816, 0.007003951778525415),
+        (4.41, 0.13354828132503252, 0.03600114640505461, 0.0067358162836041275),
+        (9.0, 0.10588444414593084, 0.030987746955550056, 0.005363503057652391),
+        (9.869604401089358, 0.10132118364233778, 0.030128627311800216, 0.005132991127342168),
+        (25.0, 0.04767139419730511, 0.018853859496741163, 0.0022872134002088875),
+    ];
+
+    /// Each coefficient of `Q` against the mpmath reference: to 2ε below `Q_SERIES_ANGLE_RAD`
+    /// (the series), to 5ε above (the closed forms, measured up to 4.5ε by the script's scan). With the old threshold of 0.1 rad the closed forms lost up to
+    /// 9e-11 relative (`c` at θ = 0.1; `a` 2e-14, `b` 2e-13).
+    #[test]
+    fn q_coefficients_match_mpmath_reference() {
+        let mut worst = [0.0_f64; 3];
+        for (theta2, a, b, c) in Q_COEFFICIENTS_MPMATH {
+            let got = q_coefficients(theta2);
+            for (k, (g, r)) in [(got.0, a), (got.1, b), (got.2, c)].into_iter().enumerate() {
+                let rel = (g - r).abs() / r;
+                worst[k] = worst[k].max(rel);
+                let allowed = if theta2 < Q_SERIES_ANGLE_RAD * Q_SERIES_ANGLE_RAD {
+                    2.0
+                } else {
+                    5.0
+                } * f64::EPSILON;
+                assert!(
+                    rel <= allowed,
+                    "coefficient {k} at θ² = {theta2}: {g:e} vs {r:e}, relative error {rel:e}"
+                );
+            }
+        }
+        eprintln!(
+            "worst relative error of (a, b, c): {:.1e} {:.1e} {:.1e}",
+            worst[0], worst[1], worst[2]
+        );
+    }
+
+    /// The series coefficients are the closed forms' Taylor coefficients.
+    #[test]
+    fn q_series_coefficients_are_the_taylor_coefficients() {
+        assert_eq!(Q_SERIES_A[..3], [1.0 / 6.0, -1.0 / 120.0, 1.0 / 5040.0]);
+        assert_eq!(Q_SERIES_B[..3], [1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0]);
+        assert_eq!(
+            Q_SERIES_C[..3],
+            [1.0 / 120.0, -2.0 / 5040.0, 3.0 / 362_880.0]
+        );
+        // Term 10 of c: (−1)¹⁰ · 11 / 25!.
+        let f25: f64 = (2..=25).map(|n| n as f64).product();
+        assert_eq!(Q_SERIES_C[10], 11.0 / f25);
+    }
 
     /// The bits of a pose's stored quaternion `[w, x, y, z]` and translation.
     fn bits(t: &Se3) -> [u64; 7] {
