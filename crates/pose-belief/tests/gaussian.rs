@@ -1,9 +1,11 @@
 //! PoseGaussian: validation errors, sampling, Mahalanobis, entropy, standard
-//! deviations, the information update and fusion, each against a brute-force
-//! or Monte Carlo version.
+//! deviations and fusion, each against a brute-force or Monte Carlo version.
+//! (Information updates and gains live in the fisher crate, and are tested there.)
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
+
+use approx::assert_relative_eq;
 
 use common::{assert_close, assert_covariance_matches, sample_covariance};
 use pose_belief::{Matrix6, PoseError, PoseGaussian, Se3, So3, Vector3, Vector6};
@@ -41,18 +43,33 @@ fn validation_errors_name_the_problem() {
         }
         other => panic!("{other:?}"),
     }
+    // A zero variance is named as such, before any factorisation.
     let mut c = Matrix6::identity();
     c[(5, 5)] = 0.0;
+    match PoseGaussian::try_new(m, c) {
+        Err(e @ PoseError::InvalidVariance { index: 5, .. }) => {
+            assert!(
+                e.to_string()
+                    .contains("diagonal entry 5 (the variance of axis phi_z) is 0e0"),
+                "{e}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        PoseGaussian::try_new(m, Matrix6::zeros()),
+        Err(PoseError::InvalidVariance { index: 0, .. })
+    ));
+    // φz perfectly correlated with ρz: the failing pivot and its axis are named.
+    let mut c = Matrix6::identity();
+    c[(5, 2)] = 1.0;
+    c[(2, 5)] = 1.0;
     match PoseGaussian::try_new(m, c) {
         Err(e @ PoseError::NotPositiveDefinite { pivot: 5, .. }) => {
             assert!(e.to_string().contains("pivot 5 (axis phi_z)"), "{e}");
         }
         other => panic!("{other:?}"),
     }
-    assert!(matches!(
-        PoseGaussian::try_new(m, Matrix6::zeros()),
-        Err(PoseError::NotPositiveDefinite { pivot: 0, .. })
-    ));
     // Rank one: v vᵀ fails at pivot 1.
     let v = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
     assert!(matches!(
@@ -77,6 +94,92 @@ fn validation_errors_name_the_problem() {
     assert_eq!(*g.covariance(), g.covariance().transpose());
 }
 
+/// `S Σ S` with `S = diag(1e3, 1e3, 1e3, 1, 1, 1)`: the same belief with ρ in millimetres.
+fn in_millimetres(sigma: &Matrix6<f64>) -> Matrix6<f64> {
+    let s = Matrix6::from_diagonal(&Vector6::new(1e3, 1e3, 1e3, 1.0, 1.0, 1.0));
+    s * sigma * s
+}
+
+/// Issue #17: whether a covariance is accepted must not depend on its units. The test is on
+/// the correlation matrix, so a diagonal covariance is valid however far apart its variances
+/// are, and the verdict is the same in metres and in millimetres.
+#[test]
+fn covariance_verdict_is_free_of_units() {
+    let m = mean();
+    // Variances over 18 decades; the correlation matrix is the identity.
+    let wide = Matrix6::from_diagonal(&Vector6::new(1e-12, 1e-6, 1.0, 1e-10, 1e-4, 1e6));
+    let g = PoseGaussian::try_new(m, wide).unwrap();
+    assert_eq!(*g.covariance(), wide);
+    for i in 0..6 {
+        assert_eq!(g.cholesky_lower()[(i, i)], wide[(i, i)].sqrt());
+    }
+    // A 6 nm translation standard deviation next to a 0.1 rad rotation one.
+    let tiny_translation =
+        Matrix6::from_diagonal(&Vector6::new(4e-17, 4e-17, 4e-17, 1e-2, 1e-2, 1e-2));
+    // Correlation 0.9 between the two smallest variances.
+    let mut correlated = wide;
+    correlated[(0, 3)] = 0.9 * (1e-12_f64 * 1e-10).sqrt();
+    correlated[(3, 0)] = correlated[(0, 3)];
+    // Correlation 1 − 2⁻⁵²: singular to rounding (pivot ≈ 4e-16 of its variance).
+    let mut singular = Matrix6::from_diagonal(&Vector6::new(1e-4, 1e-4, 1e-4, 1e-2, 1e-2, 1e-2));
+    singular[(0, 5)] = (1.0 - f64::EPSILON) * 1e-3;
+    singular[(5, 0)] = singular[(0, 5)];
+    let v = Vector6::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0);
+    for (name, sigma, valid) in [
+        ("wide", wide, true),
+        ("tiny translation", tiny_translation, true),
+        ("correlated", correlated, true),
+        ("cov()", cov(), true),
+        ("singular", singular, false),
+        ("rank one", v * v.transpose(), false),
+    ] {
+        assert_eq!(
+            PoseGaussian::try_new(m, sigma).is_ok(),
+            valid,
+            "{name} in m"
+        );
+        assert_eq!(
+            PoseGaussian::try_new(m, in_millimetres(&sigma)).is_ok(),
+            valid,
+            "{name} in mm"
+        );
+    }
+}
+
+/// A finite SPD covariance with an entry near the largest f64 is accepted unchanged (it used
+/// to overflow while being symmetrised and fail as "pivot 0 is inf, needs to exceed inf").
+#[test]
+fn covariance_near_f64_max_is_accepted() {
+    let huge = Matrix6::from_diagonal(&Vector6::new(1e308, 1.0, 1e-300, 1.0, 1.0, 1e300));
+    let g = PoseGaussian::try_new(mean(), huge).unwrap();
+    assert_eq!(*g.covariance(), huge);
+    assert_relative_eq!(g.std_per_axis()[0], 1e154, max_relative = 1e-15);
+    // Not positive definite through a huge correlation: the message says which pivot.
+    let mut bad = Matrix6::identity();
+    bad[(1, 0)] = 1e308;
+    bad[(0, 1)] = 1e308;
+    let err = PoseGaussian::try_new(mean(), bad).unwrap_err().to_string();
+    assert!(err.contains("pivot 1 (axis rho_y)"), "{err}");
+    assert!(!err.contains("exceed inf"), "{err}");
+}
+
+/// A non-positive or non-finite variance is named by its index and axis before any
+/// factorisation.
+#[test]
+fn non_positive_variance_is_named() {
+    for value in [-1.0, 0.0] {
+        let mut c = cov();
+        c[(4, 4)] = value;
+        let err = PoseGaussian::try_new(mean(), c).unwrap_err().to_string();
+        assert!(
+            err.contains(&format!(
+                "diagonal entry 4 (the variance of axis phi_y) is {value:e}"
+            )),
+            "{err}"
+        );
+    }
+}
+
 #[test]
 fn from_information_inverts() {
     let info = brute_inverse(&cov());
@@ -91,8 +194,21 @@ fn from_information_inverts() {
     bad[(4, 4)] = -1.0;
     assert!(matches!(
         PoseGaussian::try_from_information(mean(), bad),
+        Err(PoseError::InvalidVariance {
+            what: "information",
+            index: 4,
+            ..
+        })
+    ));
+    // Information along φx entirely determined by ρx: singular.
+    let mut singular = Matrix6::identity();
+    singular[(3, 0)] = 1.0;
+    singular[(0, 3)] = 1.0;
+    assert!(matches!(
+        PoseGaussian::try_from_information(mean(), singular),
         Err(PoseError::NotPositiveDefinite {
             what: "information",
+            pivot: 3,
             ..
         })
     ));
@@ -261,113 +377,6 @@ fn standard_deviations_match_brute_force() {
         1e-12,
         "rotation block",
     );
-}
-
-fn measurement_information(seed: u64, rows: usize, sigma: f64) -> Matrix6<f64> {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut j = Matrix6::zeros();
-    for _ in 0..rows {
-        let h = Vector6::from_fn(|_, _| StandardNormal.sample(&mut rng));
-        j += h * h.transpose() / (sigma * sigma);
-    }
-    j
-}
-
-#[test]
-fn information_update_matches_direct_inverse() {
-    let g = PoseGaussian::try_new(mean(), cov()).unwrap();
-    for (rows, sigma) in [(2, 1.0), (6, 0.1), (12, 1e-3), (1, 1e-4)] {
-        let j = measurement_information(rows as u64, rows, sigma);
-        let post = g.information_update(&j).unwrap();
-        let direct = brute_inverse(&(brute_inverse(&cov()) + j));
-        let scale = direct.amax();
-        for (a, b) in post.covariance().iter().zip(direct.iter()) {
-            assert!((a - b).abs() <= 1e-9 * scale, "rows {rows}: {a} vs {b}");
-        }
-        assert_eq!(
-            *post.covariance(),
-            post.covariance().transpose(),
-            "symmetric"
-        );
-        assert_eq!(post.mean(), g.mean());
-        assert!(post.entropy_nats() < g.entropy_nats());
-        let gain = g.entropy_reduction_nats(&j).unwrap();
-        let brute = 0.5 * (cov().determinant() / direct.determinant()).ln();
-        assert!(
-            (gain - brute).abs() < 1e-9 * brute.max(1.0),
-            "gain {gain} vs {brute}"
-        );
-        let diff = g.entropy_nats() - post.entropy_nats();
-        assert!(
-            (gain - diff).abs() < 1e-9 * gain.max(1.0),
-            "rows {rows}: {gain} vs {diff}"
-        );
-    }
-    assert_eq!(g.entropy_reduction_nats(&Matrix6::zeros()).unwrap(), 0.0);
-    assert!(g.entropy_reduction_nats(&(-Matrix6::identity())).is_err());
-    // Zero information changes nothing; order does not matter.
-    let same = g.information_update(&Matrix6::zeros()).unwrap();
-    assert_close(
-        same.covariance().as_slice(),
-        cov().as_slice(),
-        1e-13,
-        "zero information",
-    );
-    let j1 = measurement_information(21, 2, 0.5);
-    let j2 = measurement_information(22, 3, 0.2);
-    let a = g
-        .information_update(&j1)
-        .unwrap()
-        .information_update(&j2)
-        .unwrap();
-    let b = g
-        .information_update(&j2)
-        .unwrap()
-        .information_update(&j1)
-        .unwrap();
-    let c = g.information_update(&(j1 + j2)).unwrap();
-    assert_close(
-        a.covariance().as_slice(),
-        c.covariance().as_slice(),
-        1e-10,
-        "sequential = joint",
-    );
-    assert_close(
-        b.covariance().as_slice(),
-        c.covariance().as_slice(),
-        1e-10,
-        "order independent",
-    );
-    // Errors: asymmetric, indefinite, non-finite information.
-    let mut bad = j1;
-    bad[(0, 1)] += 1.0;
-    assert!(matches!(
-        g.information_update(&bad),
-        Err(PoseError::NotSymmetric { .. })
-    ));
-    assert!(matches!(
-        g.information_update(&(-Matrix6::identity())),
-        Err(PoseError::NotPositiveSemidefinite { .. })
-    ));
-    // Indefinite with a positive diagonal, and zero diagonal with
-    // off-diagonal entries: both caught.
-    let mut indefinite = Matrix6::identity();
-    indefinite[(0, 1)] = 2.0;
-    indefinite[(1, 0)] = 2.0;
-    assert!(matches!(
-        g.information_update(&indefinite),
-        Err(PoseError::NotPositiveSemidefinite { eigenvalue, .. }) if (eigenvalue + 1.0).abs() < 1e-12
-    ));
-    let mut hollow = Matrix6::zeros();
-    hollow[(2, 5)] = 1.0;
-    hollow[(5, 2)] = 1.0;
-    assert!(g.information_update(&hollow).is_err());
-    // Rank-deficient PSD (a single measurement row) passes.
-    let h = Vector6::new(1.0, 0.0, -2.0, 0.5, 0.0, 0.0);
-    assert!(g.information_update(&(h * h.transpose())).is_ok());
-    let mut nan = j1;
-    nan[(3, 3)] = f64::NAN;
-    assert!(g.information_update(&nan).is_err());
 }
 
 #[test]
