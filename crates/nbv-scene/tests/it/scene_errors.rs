@@ -524,7 +524,7 @@ fn covariance_not_positive_definite_names_the_pivot() {
     assert_error(
         &doc,
         "object.covariance",
-        "not positive definite: Cholesky pivot 4 (axis phi_y)",
+        "not positive definite: its diagonal entry 4 (the variance of axis phi_y) is -1e-3, must be positive and finite",
     );
 
     // Singular through correlation: rows 0 and 1 identical.
@@ -542,8 +542,20 @@ fn covariance_not_positive_definite_names_the_pivot() {
     assert_error(
         &doc,
         "object.covariance",
-        "not positive definite: Cholesky pivot 0",
+        "not positive definite: its diagonal entry 0 (the variance of axis rho_x) is 0",
     );
+
+    // Free of units: a diagonal covariance over 18 decades is valid (its correlation matrix
+    // is the identity); the test on pivots relative to the largest variance rejected it.
+    let mut doc = base();
+    let variances = [1e-12, 1e-6, 1.0, 1e-10, 1e-4, 1e6];
+    let mut cov = [[0.0_f64; 6]; 6];
+    for (i, v) in variances.iter().enumerate() {
+        cov[i][i] = *v;
+    }
+    doc["object"]["covariance"] = serde_json::to_value(cov).expect("json");
+    let text = serde_json::to_string(&doc).expect("json");
+    assert!(nbv_scene::scene::Scene::from_json_str(&text).is_ok());
 }
 
 #[test]
