@@ -1,7 +1,6 @@
 //! Gaussian beliefs over SE(3) in the right-perturbation tangent of the mean.
 
 use nalgebra::{DMatrix, Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
-use rand_distr::{Distribution, StandardNormal};
 
 use crate::linalg::{
     inverse_from_cholesky, sandwich, solve_lower, symmetrize, symmetrize_checked, try_spd_cholesky6,
@@ -174,8 +173,8 @@ impl PoseGaussian {
     /// assert_relative_eq!(mean_sq, 1e-2, epsilon = 1e-3);
     /// ```
     pub fn sample<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> Se3 {
-        let z = Vector6::from_fn(|_, _| StandardNormal.sample(rng));
-        self.mean.compose(&Se3::exp(&(self.cholesky_lower * z)))
+        let xi = crate::sampling::tangent_sample(&self.cholesky_lower, rng);
+        self.mean.compose(&Se3::exp(&xi))
     }
 
     /// The tangent offset `ξ = Log(mean⁻¹ · T)` of a pose from the mean.
