@@ -70,6 +70,33 @@ impl Information6 {
         Ok(Self { matrix })
     }
 
+    /// Wraps a $J = \sum_i H_i^\top H_i / \sigma^2$ as the fused kernel
+    /// ([`crate::accumulate::view_information`]) returns it: positive semidefinite by
+    /// construction (a sum of outer products, symmetrised), so only finiteness is checked.
+    /// The definiteness test of [`Information6::try_new`] costs a square root per axis and
+    /// a $6 \times 6$ Cholesky, about a fifth of a 1000-point view's fixed cost, and can
+    /// only pass on such a sum; use `try_new` for a matrix from anywhere else.
+    ///
+    /// # Errors
+    /// [`FisherError::NonFinite`] (with `matrix: "information"`).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::{Matrix6, Vector6};
+    /// let h = Vector6::new(1.0, 0.0, 0.5, 0.0, 2.0, 0.0);
+    /// let j = fisher::Information6::try_from_sum_of_outer_products(&(h * h.transpose()))?;
+    /// assert_eq!(j.matrix()[(4, 2)], 1.0);
+    /// let nan = Matrix6::from_element(f64::NAN);
+    /// assert!(fisher::Information6::try_from_sum_of_outer_products(&nan).is_err());
+    /// # Ok::<(), fisher::FisherError>(())
+    /// ```
+    pub fn try_from_sum_of_outer_products(j: &Matrix6<f64>) -> Result<Self, FisherError> {
+        check_finite("information", DIM6, DIM6, |r, c| j[(r, c)])?;
+        Ok(Self {
+            matrix: symmetrize6(j),
+        })
+    }
+
     /// The zero information (no measurement).
     ///
     /// # Example

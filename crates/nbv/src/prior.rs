@@ -76,7 +76,24 @@ impl PreparedCovariance {
     }
 }
 
-/// Validates a view's information matrix (finite, symmetric, PSD).
+/// Validates a view's information matrix from the fused kernel: finite (it is a sum of
+/// outer products, so positive semidefinite by construction; see
+/// [`Information6::try_from_sum_of_outer_products`]).
+pub(crate) fn kernel_information(
+    id: &str,
+    index: usize,
+    j: &Matrix6<f64>,
+) -> Result<Information6, NbvError> {
+    Information6::try_from_sum_of_outer_products(j).map_err(|source| {
+        NbvError::InvalidInformation {
+            id: id.to_string(),
+            index,
+            source,
+        }
+    })
+}
+
+/// Validates a view's information matrix given by a caller (finite, symmetric, PSD).
 pub(crate) fn validated_information(
     id: &str,
     index: usize,

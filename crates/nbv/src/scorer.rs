@@ -27,7 +27,7 @@ use serde::Serialize;
 
 use crate::NbvError;
 use crate::cost::{CostModel, WeightedMotionCost};
-use crate::prior::{PreparedCovariance, validated_information};
+use crate::prior::{PreparedCovariance, kernel_information};
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -504,7 +504,7 @@ impl ViewScorer {
             });
         }
         let id = &self.candidates[index].id;
-        let j = validated_information(id, index, &j)?;
+        let j = kernel_information(id, index, &j)?;
         let (gain_nats, posterior_std) =
             belief
                 .prior
