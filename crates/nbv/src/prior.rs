@@ -84,12 +84,10 @@ pub(crate) fn kernel_information(
     index: usize,
     j: &Matrix6<f64>,
 ) -> Result<Information6, NbvError> {
-    Information6::try_from_sum_of_outer_products(j).map_err(|source| {
-        NbvError::InvalidInformation {
-            id: id.to_string(),
-            index,
-            source,
-        }
+    Information6::try_from_sum_of_outer_products(j).map_err(|source| NbvError::InvalidInformation {
+        id: id.to_string(),
+        index,
+        source,
     })
 }
 
