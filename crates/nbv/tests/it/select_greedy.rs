@@ -175,6 +175,85 @@ fn greedy_meets_its_guarantee_and_the_bound_covers_the_optimum() {
     }
 }
 
+/// Every method's bounds cover the best achievable value over the sets it chooses among:
+/// the gain bound over |O| ≤ k, the score bound over |O| = k for greedy and lazy greedy
+/// (which always fill the set) and over |O| ≤ k, the empty set included, for distorted
+/// greedy (which may stop early). Brute force over every subset.
+#[test]
+fn every_methods_bounds_cover_the_brute_force_optimum() {
+    let mut rng = StdRng::seed_from_u64(0xb0_0b5);
+    for case in 0..200 {
+        let n = rng.random_range(1..=8);
+        let k = rng.random_range(1..=3);
+        let lambda = [0.0, 0.1, 0.5, 2.0, 10.0][case % 5];
+        let problem = random_problem(&mut rng, n, lambda);
+        let k_eff = k.min(n);
+        let mut best_gain = f64::NEG_INFINITY;
+        let mut best_exactly_k = f64::NEG_INFINITY;
+        let mut best_at_most_k = f64::NEG_INFINITY;
+        for o in subsets(n, k) {
+            let gain = problem.set_gain_nats(&o).unwrap();
+            let score = gain - lambda * problem.set_cost(&o).unwrap();
+            best_gain = best_gain.max(gain);
+            best_at_most_k = best_at_most_k.max(score);
+            if o.len() == k_eff {
+                best_exactly_k = best_exactly_k.max(score);
+            }
+        }
+        for (algorithm, best_score) in [
+            (SelectionAlgorithm::Greedy, best_exactly_k),
+            (SelectionAlgorithm::LazyGreedy, best_exactly_k),
+            (SelectionAlgorithm::DistortedGreedy, best_at_most_k),
+        ] {
+            let s = problem
+                .select(&SelectOptions::new(k).with_algorithm(algorithm))
+                .unwrap();
+            let what = format!("case {case}, {algorithm:?}, n {n}, k {k}, lambda {lambda}");
+            assert!(
+                s.gain_upper_bound_nats >= best_gain - ROUNDING_SLACK,
+                "{what}: gain bound {} < optimum {best_gain}",
+                s.gain_upper_bound_nats
+            );
+            assert!(
+                s.score_upper_bound >= best_score - ROUNDING_SLACK,
+                "{what}: score bound {} < optimum {best_score}",
+                s.score_upper_bound
+            );
+            // What the method achieved is one of the sets it chooses among.
+            assert!(
+                s.score_upper_bound >= s.total_score - ROUNDING_SLACK,
+                "{what}"
+            );
+        }
+    }
+}
+
+/// The smallest case the old distorted-greedy bound got wrong: k = 1 and one view worth
+/// less than its cost. Distorted greedy picks nothing (score 0); the bound over sets of
+/// exactly one view was Δ − λc < 0, below what was achieved.
+#[test]
+fn distorted_greedy_bound_covers_the_empty_set() {
+    let term = InformationTerm {
+        id: "dear".into(),
+        information: Matrix6::identity(),
+        cost: 10.0,
+    };
+    let problem = InformationProblem::new(Matrix6::identity(), vec![term], 1.0).unwrap();
+    let s = problem
+        .select(&SelectOptions::new(1).with_algorithm(SelectionAlgorithm::DistortedGreedy))
+        .unwrap();
+    assert!(s.picks.is_empty());
+    assert_eq!(s.total_score, 0.0);
+    // Δ = 3 ln 2 ≈ 2.08 < λc = 10: the only positive part is the empty set's 0.
+    assert_eq!(s.score_upper_bound, 0.0);
+    let greedy = problem.select(&SelectOptions::new(1)).unwrap();
+    approx::assert_relative_eq!(
+        greedy.score_upper_bound,
+        3.0 * 2f64.ln() - 10.0,
+        max_relative = 1e-12
+    );
+}
+
 #[test]
 fn distorted_greedy_meets_its_guarantee() {
     let mut rng = StdRng::seed_from_u64(0xd157);
