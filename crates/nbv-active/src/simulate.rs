@@ -27,7 +27,7 @@ use crate::stopping::stats::chi_square_quantile;
 /// Camera pose at `centre` looking at `target`, image "down" towards world −z (`up` = +z).
 ///
 /// The optical axis $z_c$ points at the target, $y_c$ is the part of world-down orthogonal
-/// to it, $x_c = y_c \times z_c$ ([`crate::viewpoints::look_at`] with up = +z). Fails when
+/// to it, $x_c = y_c \times z_c$ ([`nbv::viewpoints::look_at`] with up = +z). Fails when
 /// the line of sight is vertical.
 ///
 /// ```

@@ -131,8 +131,6 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
 }
 
 /// A people-readable rendering: the first trial's step log, then the summary.
-///
-/// ```
 fn format_table(report: &SimulationReport) -> String {
     let mut out = String::new();
     if let Some(first) = report.trials.first() {

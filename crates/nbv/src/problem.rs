@@ -201,7 +201,7 @@ impl ViewProblem {
         Ok(self)
     }
 
-    /// The same problem with another cost model: a [`WeightedMotionCost`] or
+    /// The same problem with another cost model: a [`WeightedMotionCost`](crate::cost::WeightedMotionCost) or
     /// any closure `Fn(&Se3, Option<&Se3>) -> f64` of the candidate's and the
     /// current `t_world_camera`.
     ///

@@ -17,7 +17,7 @@ pub const PROGRESS_CHUNK_VIEWS: usize = 32;
 /// How far a ranking or selection has got: `done` of `total` views scored.
 ///
 /// A progress callback (`&(dyn Fn(Progress) + Sync)`, see
-/// [`ViewProblem::rank_with_progress`]) is called from whichever thread
+/// [`ViewProblem::rank_with_progress`](crate::problem::ViewProblem::rank_with_progress)) is called from whichever thread
 /// finishes a chunk of [`PROGRESS_CHUNK_VIEWS`] views, never by two threads
 /// at once, with `done` strictly increasing from call to call; the last call
 /// has `done == total` (unless the run fails).
