@@ -581,14 +581,19 @@ proptest! {
                 prop_assert!(twice.is_err());
             }
             Some((reference, _)) => {
-                let (Ok(once), Ok(twice)) = (&once, &twice) else {
+                let Ok(once) = &once else {
                     return Err(TestCaseError::fail(format!("{once:?} / {twice:?}")));
                 };
-                // The sequential posterior is only checked for being finite:
-                // its intermediate belief may hold entries below 2^-1022 with
-                // few significant bits, which the second update can lift
-                // above 1e-290. The joint update never forms that belief.
-                prop_assert!(twice.probabilities().iter().all(|v| v.is_finite()));
+                // The sequential posterior is only checked for being finite when it
+                // exists: its intermediate belief may hold entries below 2^-1022 with
+                // few significant bits, which the second update can lift above
+                // 1e-290, or that underflow to 0 so that the second update has zero
+                // evidence (belief [3.7e-285, 1], camera row [4e-272, 1], touch row
+                // [1, 0]: the joint evidence is 1.5e-556, the sequential one 0). The
+                // joint update never forms that belief.
+                if let Ok(twice) = &twice {
+                    prop_assert!(twice.probabilities().iter().all(|v| v.is_finite()));
+                }
                 for (x, &want) in reference.iter().enumerate() {
                     let got = once.probabilities()[x];
                     prop_assert!(got.is_finite());
