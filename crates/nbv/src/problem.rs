@@ -31,7 +31,6 @@ use crate::scorer::{NotSeen, PreparedBelief, ViewScorer, check_pose};
 #[derive(Clone)]
 pub struct ViewProblem {
     scorer: ViewScorer,
-    sigma_px: f64,
     belief: PoseGaussian,
     prepared: PreparedBelief,
     current_view: Option<Se3>,
@@ -109,7 +108,6 @@ impl ViewProblem {
     pub fn from_scorer(scorer: ViewScorer, belief: PoseGaussian) -> Result<Self, NbvError> {
         let prepared = PreparedBelief::try_new(&belief)?;
         Ok(Self {
-            sigma_px: scorer.noise().sigma_px(),
             scorer,
             belief,
             prepared,
@@ -259,7 +257,7 @@ impl ViewProblem {
 
     /// Pixel noise standard deviation, pixels.
     pub fn sigma_px(&self) -> f64 {
-        self.sigma_px
+        self.scorer.noise().sigma_px()
     }
 
     /// The object-pose belief (mean `T_world_object`).

@@ -263,7 +263,7 @@ where
     let mut order: Vec<(f64, usize)> = evaluations
         .iter()
         .enumerate()
-        .map(|(index, e)| (e.gain_nats - lambda * e.cost, index))
+        .map(|(index, e)| (e.score(lambda), index))
         .collect();
     order.sort_by(|&(sa, a), &(sb, b)| ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref())));
     let view = |(position, &(score, index)): (usize, &(f64, usize))| {
