@@ -1,5 +1,4 @@
 use nalgebra::{Matrix2, Vector2};
-use serde::{Deserialize, Serialize};
 
 use crate::CameraError;
 use crate::intrinsics::check_finite;
@@ -240,67 +239,22 @@ fn radial_domain(k1: f64, k2: f64, k3: f64) -> f64 {
 
 /// The lens distortion of a [`Camera`](crate::Camera): none, or Brown–Conrady.
 ///
-/// JSON shape: `{"model": "none"}` or
-/// `{"model": "plumb_bob", "k1": .., "k2": .., "p1": .., "p2": .., "k3": ..}`
-/// (the ROS `distortion_model` name; unknown fields rejected).
+/// Files write it as [`json::DistortionJson`](crate::json::DistortionJson).
 ///
 /// ```
 /// use camera::{BrownConrady, Distortion};
-/// let d: Distortion = serde_json::from_str(
-///     r#"{"model": "plumb_bob", "k1": -0.1, "k2": 0.0, "p1": 0.0, "p2": 0.0, "k3": 0.0}"#,
-/// )?;
-/// assert_eq!(d, Distortion::BrownConrady(BrownConrady::try_new(-0.1, 0.0, 0.0, 0.0, 0.0)?));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// let d = Distortion::BrownConrady(BrownConrady::try_new(-0.1, 0.0, 0.0, 0.0, 0.0)?);
+/// assert!(d.in_domain(&nalgebra::Vector2::new(0.5, 0.0)));
+/// assert_eq!(Distortion::default(), Distortion::None);
+/// # Ok::<(), camera::CameraError>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(try_from = "DistortionSpec", into = "DistortionSpec")]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Distortion {
     /// An ideal pinhole: distorted coordinates equal normalized coordinates.
     #[default]
     None,
     /// Brown–Conrady radial–tangential distortion.
     BrownConrady(BrownConrady),
-}
-
-/// The file shape of [`Distortion`].
-#[derive(Serialize, Deserialize)]
-#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
-enum DistortionSpec {
-    None,
-    PlumbBob {
-        k1: f64,
-        k2: f64,
-        p1: f64,
-        p2: f64,
-        k3: f64,
-    },
-}
-
-impl TryFrom<DistortionSpec> for Distortion {
-    type Error = CameraError;
-    fn try_from(s: DistortionSpec) -> Result<Self, CameraError> {
-        Ok(match s {
-            DistortionSpec::None => Distortion::None,
-            DistortionSpec::PlumbBob { k1, k2, p1, p2, k3 } => {
-                Distortion::BrownConrady(BrownConrady::try_new(k1, k2, p1, p2, k3)?)
-            }
-        })
-    }
-}
-
-impl From<Distortion> for DistortionSpec {
-    fn from(d: Distortion) -> Self {
-        match d {
-            Distortion::None => DistortionSpec::None,
-            Distortion::BrownConrady(b) => DistortionSpec::PlumbBob {
-                k1: b.k1,
-                k2: b.k2,
-                p1: b.p1,
-                p2: b.p2,
-                k3: b.k3,
-            },
-        }
-    }
 }
 
 impl Distortion {
@@ -378,27 +332,5 @@ mod tests {
         // Barrel-free models are capped.
         let d = BrownConrady::try_new(0.1, 0.0, 0.0, 0.0, 0.0).unwrap();
         assert_relative_eq!(d.max_radius_squared(), 100.0);
-    }
-
-    #[test]
-    fn serde_round_trip_and_rejects_unknown_fields() {
-        let d = Distortion::BrownConrady(BrownConrady::try_new(-0.1, 0.2, 0.3, 0.4, 0.5).unwrap());
-        let s = serde_json::to_string(&d).unwrap();
-        let back: Distortion = serde_json::from_str(&s).unwrap();
-        assert_eq!(back, d);
-        let none: Distortion = serde_json::from_str(r#"{"model":"none"}"#).unwrap();
-        assert_eq!(none, Distortion::None);
-        assert!(
-            serde_json::from_str::<Distortion>(
-                r#"{"model":"plumb_bob","k1":0,"k2":0,"p1":0,"p2":0,"k3":0,"k4":1}"#
-            )
-            .is_err()
-        );
-        assert!(
-            serde_json::from_str::<Distortion>(
-                r#"{"model":"plumb_bob","k1":0,"k2":0,"p1":0,"p2":0}"#
-            )
-            .is_err()
-        );
     }
 }

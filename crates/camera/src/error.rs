@@ -2,6 +2,7 @@ use thiserror::Error;
 
 /// Errors from building camera models, point sets and noise models.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum CameraError {
     /// A value was NaN or infinite.
     #[error("{field} must be finite, got {value}")]
@@ -60,5 +61,13 @@ pub enum CameraError {
     NonFinitePose {
         /// Which pose (`"t_world_camera"` or `"t_world_object"`).
         which: &'static str,
+    },
+    /// A field of a camera's file shape ([`CameraJson`](crate::json::CameraJson)) was rejected.
+    #[error("{path}: {reason}")]
+    InvalidField {
+        /// The field's path inside the camera object, such as `intrinsics.fx`.
+        path: &'static str,
+        /// What is wrong with it.
+        reason: String,
     },
 }

@@ -1,5 +1,4 @@
 use nalgebra::Vector2;
-use serde::{Deserialize, Serialize};
 
 use crate::CameraError;
 
@@ -9,8 +8,7 @@ use crate::CameraError;
 /// $u = f_x x_n + c_x$, $v = f_y y_n + c_y$. Pixel $(0, 0)$ is the corner of the
 /// image, so a pixel lies in the image when $0 \le u < w$ and $0 \le v < h$.
 ///
-/// JSON shape: `{"fx": .., "fy": .., "cx": .., "cy": .., "width": .., "height": ..}`
-/// (unknown fields are rejected; values are validated like [`PinholeIntrinsics::try_new`]).
+/// Files write intrinsics as [`json::IntrinsicsJson`](crate::json::IntrinsicsJson).
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -20,8 +18,7 @@ use crate::CameraError;
 /// assert_eq!(k.width(), 640);
 /// # Ok::<(), camera::CameraError>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "IntrinsicsSpec", into = "IntrinsicsSpec")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PinholeIntrinsics {
     fx: f64,
     fy: f64,
@@ -29,38 +26,6 @@ pub struct PinholeIntrinsics {
     cy: f64,
     width: u32,
     height: u32,
-}
-
-/// The file shape of [`PinholeIntrinsics`].
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct IntrinsicsSpec {
-    fx: f64,
-    fy: f64,
-    cx: f64,
-    cy: f64,
-    width: u32,
-    height: u32,
-}
-
-impl TryFrom<IntrinsicsSpec> for PinholeIntrinsics {
-    type Error = CameraError;
-    fn try_from(s: IntrinsicsSpec) -> Result<Self, CameraError> {
-        Self::try_new(s.fx, s.fy, s.cx, s.cy, s.width, s.height)
-    }
-}
-
-impl From<PinholeIntrinsics> for IntrinsicsSpec {
-    fn from(k: PinholeIntrinsics) -> Self {
-        Self {
-            fx: k.fx,
-            fy: k.fy,
-            cx: k.cx,
-            cy: k.cy,
-            width: k.width,
-            height: k.height,
-        }
-    }
 }
 
 pub(crate) fn check_finite(field: &'static str, value: f64) -> Result<f64, CameraError> {

@@ -36,6 +36,7 @@
 mod distortion;
 mod error;
 mod intrinsics;
+pub mod json;
 pub mod kernel;
 mod model;
 mod noise;

@@ -1,5 +1,4 @@
 use nalgebra::{Matrix2x3, Point3, Vector2};
-use serde::{Deserialize, Serialize};
 
 use crate::intrinsics::check_positive;
 use crate::{CameraError, Distortion, PinholeIntrinsics};
@@ -9,8 +8,7 @@ use crate::{CameraError, Distortion, PinholeIntrinsics};
 /// A camera-frame point $p_c = (x, y, z)$ projects when $z >$ `near_m`: normalized
 /// $(x / z, y / z)$, then distortion, then intrinsics.
 ///
-/// JSON shape: `{"intrinsics": {..}, "distortion": {..}, "near_m": ..}`;
-/// `distortion` may be left out (no distortion); unknown fields are rejected.
+/// Files describe a camera in the one shape of [`json::CameraJson`](crate::json::CameraJson).
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -21,39 +19,11 @@ use crate::{CameraError, Distortion, PinholeIntrinsics};
 /// assert_relative_eq!(uv.unwrap_or_default().as_slice(), Vector2::new(370.0, 215.0).as_slice());
 /// # Ok::<(), camera::CameraError>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "CameraSpec", into = "CameraSpec")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
     intrinsics: PinholeIntrinsics,
     distortion: Distortion,
     near_m: f64,
-}
-
-/// The file shape of [`Camera`].
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CameraSpec {
-    intrinsics: PinholeIntrinsics,
-    #[serde(default)]
-    distortion: Distortion,
-    near_m: f64,
-}
-
-impl TryFrom<CameraSpec> for Camera {
-    type Error = CameraError;
-    fn try_from(s: CameraSpec) -> Result<Self, CameraError> {
-        Self::try_new(s.intrinsics, s.distortion, s.near_m)
-    }
-}
-
-impl From<Camera> for CameraSpec {
-    fn from(c: Camera) -> Self {
-        Self {
-            intrinsics: c.intrinsics,
-            distortion: c.distortion,
-            near_m: c.near_m,
-        }
-    }
 }
 
 impl Camera {

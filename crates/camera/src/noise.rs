@@ -1,12 +1,10 @@
-use serde::{Deserialize, Serialize};
-
 use crate::CameraError;
 use crate::intrinsics::check_positive;
 
 /// Isotropic pixel noise of the measurement model $z = \pi(x) + v$,
 /// $v \sim \mathcal{N}(0, \sigma^2 I_2)$, with $\sigma$ in pixels.
 ///
-/// JSON shape: a bare positive number (the standard deviation in pixels).
+/// Files write it as `pixel_sigma` of [`json::CameraJson`](crate::json::CameraJson).
 ///
 /// ```
 /// use approx::assert_relative_eq;
@@ -16,8 +14,7 @@ use crate::intrinsics::check_positive;
 /// assert!(camera::PixelNoise::try_new(0.0).is_err());
 /// # Ok::<(), camera::CameraError>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "f64", into = "f64")]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PixelNoise {
     sigma_px: f64,
 }
@@ -54,18 +51,5 @@ impl PixelNoise {
     /// ```
     pub fn inverse_variance(&self) -> f64 {
         1.0 / (self.sigma_px * self.sigma_px)
-    }
-}
-
-impl TryFrom<f64> for PixelNoise {
-    type Error = CameraError;
-    fn try_from(sigma_px: f64) -> Result<Self, CameraError> {
-        Self::try_new(sigma_px)
-    }
-}
-
-impl From<PixelNoise> for f64 {
-    fn from(n: PixelNoise) -> f64 {
-        n.sigma_px
     }
 }

@@ -380,32 +380,6 @@ fn hand_worked_plumb_bob_value() {
 }
 
 #[test]
-fn serde_shapes() {
-    let json = r#"{"intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480},
-                   "distortion": {"model": "plumb_bob", "k1": -0.1, "k2": 0.01, "p1": 0, "p2": 0, "k3": 0},
-                   "near_m": 0.05}"#;
-    let camera: Camera = serde_json::from_str(json).unwrap();
-    assert_relative_eq!(camera.near_m(), 0.05);
-    let back: Camera = serde_json::from_str(&serde_json::to_string(&camera).unwrap()).unwrap();
-    assert_eq!(back, camera);
-    let no_distortion = r#"{"intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480}, "near_m": 0.05}"#;
-    assert_eq!(
-        *serde_json::from_str::<Camera>(no_distortion)
-            .unwrap()
-            .distortion(),
-        Distortion::None
-    );
-    let unknown =
-        r#"{"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480, "skew": 0}"#;
-    assert!(serde_json::from_str::<PinholeIntrinsics>(unknown).is_err());
-    let invalid = r#"{"fx": 500, "fy": 0, "cx": 320, "cy": 240, "width": 640, "height": 480}"#;
-    let err = serde_json::from_str::<PinholeIntrinsics>(invalid).unwrap_err();
-    assert!(err.to_string().contains("fy"), "{err}");
-    let bad_near = r#"{"intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480}, "near_m": -1}"#;
-    assert!(serde_json::from_str::<Camera>(bad_near).is_err());
-}
-
-#[test]
 fn invalid_inputs_are_errors() {
     use camera::{CameraError, ObjectPoints};
     assert!(matches!(

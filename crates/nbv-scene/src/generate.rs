@@ -32,7 +32,9 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 
 use crate::SceneError;
-use crate::scene::{Scene, SceneCamera, SceneCandidate, SceneCost, SceneIntrinsics, SceneObject};
+use camera::json::{CameraJson, IntrinsicsJson};
+
+use crate::scene::{Scene, SceneCamera, SceneCandidate, SceneCost, SceneObject};
 use nbv::viewpoints::{Coverage, ViewSphere, look_at};
 
 /// Box extents (x, y, z), metres: roughly a milk carton cut down to mug size.
@@ -178,20 +180,23 @@ pub fn generate_scene(options: &GenerateOptions) -> Result<Scene, SceneError> {
     let current_eye = Point3::new(r0 * c, 0.0, r0 * s);
     let current_view = Some(look_at(&current_eye, &target, &up)?);
 
-    let scene = Scene {
-        camera: SceneCamera {
-            intrinsics: SceneIntrinsics {
-                fx: 600.0,
-                fy: 600.0,
-                cx: 320.0,
-                cy: 240.0,
-                width: 640,
-                height: 480,
-            },
-            pixel_sigma_px: options.pixel_sigma_px,
-            near_m: 0.05,
-            distortion: None,
+    let (model, noise) = CameraJson {
+        intrinsics: IntrinsicsJson {
+            fx: 600.0,
+            fy: 600.0,
+            cx: 320.0,
+            cy: 240.0,
+            width: 640,
+            height: 480,
         },
+        pixel_sigma: options.pixel_sigma_px,
+        near: Some(0.05),
+        distortion: None,
+    }
+    .to_camera()
+    .map_err(crate::scene::camera_error)?;
+    let scene = Scene {
+        camera: SceneCamera { model, noise },
         object: SceneObject {
             belief: PoseGaussian::try_new(t_world_object, covariance).map_err(|e| {
                 SceneError::Field {

@@ -32,7 +32,7 @@
 //!                   "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}}}]
 //! }"#;
 //! let scene = Scene::from_json_str(json)?;
-//! assert_relative_eq!(scene.camera.near_m, nbv_scene::scene::DEFAULT_NEAR_M);
+//! assert_relative_eq!(scene.camera.model.near_m(), nbv_scene::scene::DEFAULT_NEAR_M);
 //! assert_relative_eq!(scene.object.belief.mean().translation().z, 0.6);
 //! assert_eq!(scene.candidates[0].id, "v000");
 //!
@@ -44,6 +44,7 @@
 //! ```
 
 mod check;
+pub(crate) use check::camera_error;
 mod file;
 mod to_problem;
 mod write;
@@ -55,17 +56,16 @@ use pose_belief::serde_types::{PoseJson, matrix6_to_json};
 use pose_belief::{PoseGaussian, Se3};
 
 use crate::SceneError;
-use file::{
-    CameraFile, CandidateFile, CostFile, DistortionFile, IntrinsicsFile, ObjectFile, SceneFile,
-};
+use camera::json::CameraJson;
+use camera::{Camera, PixelNoise};
+use file::{CandidateFile, CostFile, ObjectFile, SceneFile};
 
 /// The scene format version this build reads and writes.
 pub const SCENE_FORMAT_VERSION: u32 = 1;
 
 /// `camera.near` when absent, metres: points must lie deeper than this to be
-/// seen. One centimetre is closer than any real camera focuses, so the default
-/// only removes points at or behind the camera centre.
-pub const DEFAULT_NEAR_M: f64 = 0.01;
+/// seen (the camera crate's file shape defines it).
+pub use camera::json::DEFAULT_NEAR_M;
 
 /// `cost.translation_weight` when absent (cost per metre travelled): the ranking
 /// core's default, so a scene without a `cost` object costs views as code does.
@@ -95,49 +95,14 @@ pub struct Scene {
     pub cost: SceneCost,
 }
 
-/// The camera: pinhole intrinsics, optional distortion, pixel noise, near plane.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SceneCamera {
-    /// Pinhole intrinsics.
-    pub intrinsics: SceneIntrinsics,
-    /// Standard deviation of each pixel coordinate's noise (independent), px.
-    pub pixel_sigma_px: f64,
-    /// Points must be deeper than this to be seen, metres.
-    pub near_m: f64,
-    /// Brown–Conrady distortion, `None` for none.
-    pub distortion: Option<SceneDistortion>,
-}
-
-/// Pinhole intrinsics as written in the file (pixels).
+/// The camera and its pixel noise, validated. The file shape is the camera
+/// crate's [`CameraJson`], which is also the one place that builds them.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SceneIntrinsics {
-    /// Focal length along x, px.
-    pub fx: f64,
-    /// Focal length along y, px.
-    pub fy: f64,
-    /// Principal point x, px.
-    pub cx: f64,
-    /// Principal point y, px.
-    pub cy: f64,
-    /// Image width, px; seen pixels have `0 ≤ u < width`.
-    pub width: u32,
-    /// Image height, px; seen pixels have `0 ≤ v < height`.
-    pub height: u32,
-}
-
-/// Brown–Conrady distortion coefficients in OpenCV's order.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SceneDistortion {
-    /// Radial r².
-    pub k1: f64,
-    /// Radial r⁴.
-    pub k2: f64,
-    /// Tangential 1.
-    pub p1: f64,
-    /// Tangential 2.
-    pub p2: f64,
-    /// Radial r⁶.
-    pub k3: f64,
+pub struct SceneCamera {
+    /// The camera model: intrinsics, distortion, near plane.
+    pub model: Camera,
+    /// The noise of each pixel coordinate (independent, isotropic).
+    pub noise: PixelNoise,
 }
 
 /// The object: belief over its pose and its model points.
@@ -302,28 +267,9 @@ impl Scene {
     }
 
     fn to_file(&self) -> SceneFile {
-        let k = &self.camera.intrinsics;
         SceneFile {
             version: SCENE_FORMAT_VERSION,
-            camera: CameraFile {
-                intrinsics: IntrinsicsFile {
-                    fx: k.fx,
-                    fy: k.fy,
-                    cx: k.cx,
-                    cy: k.cy,
-                    width: k.width,
-                    height: k.height,
-                },
-                pixel_sigma: self.camera.pixel_sigma_px,
-                near: Some(self.camera.near_m),
-                distortion: self.camera.distortion.map(|d| DistortionFile {
-                    k1: d.k1,
-                    k2: d.k2,
-                    p1: d.p1,
-                    p2: d.p2,
-                    k3: d.k3,
-                }),
-            },
+            camera: CameraJson::from_camera(&self.camera.model, self.camera.noise),
             object: ObjectFile {
                 pose: pose_to_file(self.object.belief.mean()),
                 covariance: matrix6_to_json(self.object.belief.covariance()),

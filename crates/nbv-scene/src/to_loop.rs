@@ -12,7 +12,7 @@ impl Scene {
     /// costs the scene's weighted motion cost (`cost.translation_weight`,
     /// `cost.rotation_weight`) from where the camera is — the scene's `current_view` before
     /// the first view, then the last view taken. The camera and points are built as for
-    /// ranking ([`Scene::camera_model`], [`Scene::object_points`]).
+    /// ranking ([`Scene::camera`], [`Scene::object_points`]).
     ///
     /// ```
     /// let scene = nbv_scene::scene::Scene::from_json_str(include_str!("../../../examples/scenes/demo.json"))?;
@@ -21,14 +21,14 @@ impl Scene {
     /// assert_eq!(loop_scene.candidates[0].fixed_cost, 0.0);
     /// assert!(loop_scene.motion_cost.is_some());
     /// assert_eq!(loop_scene.t_world_camera_start, scene.current_view);
-    /// approx::assert_relative_eq!(loop_scene.sigma_px, scene.camera.pixel_sigma_px);
+    /// approx::assert_relative_eq!(loop_scene.sigma_px, scene.camera.noise.sigma_px());
     /// # Ok::<(), nbv_scene::SceneError>(())
     /// ```
     pub fn to_loop_scene(&self) -> Result<LoopScene, SceneError> {
         let motion_cost =
             WeightedMotionCost::new(self.cost.translation_weight, self.cost.rotation_weight)?;
         Ok(LoopScene {
-            camera: self.camera_model()?,
+            camera: self.camera.model,
             points: self.object_points()?,
             candidates: self
                 .candidates
@@ -36,7 +36,7 @@ impl Scene {
                 .map(|c| Candidate::new(c.id.clone(), c.t_world_camera))
                 .collect(),
             prior: self.object.belief,
-            sigma_px: self.camera.pixel_sigma_px,
+            sigma_px: self.camera.noise.sigma_px(),
             motion_cost: Some(motion_cost),
             t_world_camera_start: self.current_view,
         })

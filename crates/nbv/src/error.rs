@@ -30,12 +30,6 @@ pub enum NbvError {
         /// The rejected value.
         lambda: f64,
     },
-    /// `sigma_px` is not a finite positive number.
-    #[error("sigma_px must be finite and positive, got {sigma_px}")]
-    InvalidSigma {
-        /// The rejected value.
-        sigma_px: f64,
-    },
     /// A weight of the weighted motion cost is negative, NaN or infinite.
     #[error("cost weight {field} must be finite and non-negative, got {value}")]
     InvalidCostWeight {

@@ -56,7 +56,7 @@
 //!     Candidate::new("near", Se3::from_translation(Vector3::new(0.0, 0.0, 1.0))),
 //!     Candidate::new("far", Se3::from_translation(Vector3::new(0.0, 0.0, -2.0))),
 //! ];
-//! let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?;
+//! let problem = ViewProblem::try_new(candidates, camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
 //! let ranking = problem.rank(&RankOptions::default())?;
 //! // Closer is more informative: pixels move twice as far per metre.
 //! assert_eq!(ranking.views[0].id, "near");

@@ -53,8 +53,7 @@ impl ViewProblem {
     /// the default [`crate::cost::WeightedMotionCost`] (1 per metre, 0 per radian).
     ///
     /// Errors: no candidates, duplicate ids, a non-finite candidate pose,
-    /// `sigma_px` not finite and positive, no object points, a belief
-    /// covariance the gain cannot factor.
+    /// no object points, a belief covariance the gain cannot factor.
     ///
     /// ```
     /// # use nbv::problem::{Candidate, ViewProblem};
@@ -65,23 +64,18 @@ impl ViewProblem {
     /// let t_world_object = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, 2.0));
     /// let belief = PoseGaussian::try_new(t_world_object, Matrix6::identity() * 1e-4)?;
     /// let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
     /// assert_eq!(problem.candidates().len(), 1);
-    /// assert!(ViewProblem::try_new(vec![], camera, 1.0, belief, problem.points().clone()).is_err());
+    /// assert!(ViewProblem::try_new(vec![], camera, camera::PixelNoise::try_new(1.0)?, belief, problem.points().clone()).is_err());
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn try_new(
         candidates: Vec<Candidate>,
         camera: Camera,
-        sigma_px: f64,
+        noise: PixelNoise,
         belief: PoseGaussian,
         points: ObjectPoints,
     ) -> Result<Self, NbvError> {
-        if candidates.is_empty() {
-            return Err(NbvError::EmptyCandidates);
-        }
-        let noise =
-            PixelNoise::try_new(sigma_px).map_err(|_| NbvError::InvalidSigma { sigma_px })?;
         let scorer = ViewScorer::try_new(candidates, camera, noise, points)?;
         Self::from_scorer(scorer, belief)
     }
@@ -132,7 +126,7 @@ impl ViewProblem {
     /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
     /// let at = Se3::from_translation(Vector3::new(0.0, 0.0, 2.0));
     /// let wide = PoseGaussian::try_new(at, Matrix6::identity() * 1e-4)?;
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, wide, points)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, wide, points)?;
     /// let narrow = PoseGaussian::try_new(at, Matrix6::identity() * 1e-6)?;
     /// let replanned = problem.clone().with_belief(narrow)?;
     /// // A tighter belief has less to learn from the same view.
@@ -160,7 +154,7 @@ impl ViewProblem {
     /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
     /// let side = Se3::from_translation(Vector3::new(0.5, 0.0, 0.0));
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("side", side)], camera, 1.0, belief, points)?
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("side", side)], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?
     ///     .with_current_view(Some(Se3::identity()))?;
     /// // Default weights: 1 per metre.
     /// approx::assert_relative_eq!(problem.cost(0)?, 0.5);
@@ -187,7 +181,7 @@ impl ViewProblem {
     /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
     /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
     /// let problem = problem.with_lambda(0.25)?;
     /// approx::assert_relative_eq!(problem.lambda(), 0.25);
     /// assert!(problem.with_lambda(-1.0).is_err());
@@ -212,7 +206,7 @@ impl ViewProblem {
     /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
     /// let high = Se3::from_translation(Vector3::new(0.0, -0.4, 0.0));
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("high", high)], camera, 1.0, belief, points)?
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("high", high)], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?
     ///     .with_cost_model(|t: &Se3, _current: Option<&Se3>| 10.0 * t.translation().y.abs());
     /// approx::assert_relative_eq!(problem.cost(0)?, 4.0);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -232,7 +226,7 @@ impl ViewProblem {
     /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
     /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
     /// assert_eq!(problem.candidates()[0].id, "c");
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -293,7 +287,7 @@ impl ViewProblem {
     /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
     /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
     /// // No current view: the weighted cost is 0.
     /// approx::assert_relative_eq!(problem.cost(0)?, 0.0);
     /// assert!(problem.cost(1).is_err());
@@ -318,7 +312,7 @@ impl ViewProblem {
     /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
     /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 2.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(2.0)?, belief, points)?;
     /// let (j, seen) = problem.view_information(0)?;
     /// assert_eq!(seen, 1);
     /// // du/dρx = f / z = 250 px/m, so J[0][0] = 250² / σ².

@@ -169,7 +169,7 @@ impl ViewProblem {
     /// // A camera 2 m in front of the point, and one 2 m behind it looking away.
     /// let behind = Se3::from_translation(Vector3::new(0.0, 0.0, 4.0));
     /// let candidates = vec![Candidate::new("behind", behind), Candidate::new("front", Se3::identity())];
-    /// let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(candidates, camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
     /// let ranking = problem.rank(&RankOptions::default())?;
     /// assert_eq!(ranking.views[0].id, "front");
     /// // One point at the optical centre: J has rank 2 with J[0][0] = J[1][1] = 250²,

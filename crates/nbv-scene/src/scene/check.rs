@@ -9,8 +9,8 @@ use pose_belief::{PoseError, PoseGaussian, Se3};
 
 use super::file::{CameraFile, CandidateFile, CostFile, ObjectFile, PoseFile, SceneFile};
 use super::{
-    DEFAULT_NEAR_M, DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, SCENE_FORMAT_VERSION,
-    Scene, SceneCamera, SceneCandidate, SceneCost, SceneDistortion, SceneIntrinsics, SceneObject,
+    DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, SCENE_FORMAT_VERSION, Scene, SceneCamera,
+    SceneCandidate, SceneCost, SceneObject,
 };
 use crate::SceneError;
 
@@ -108,15 +108,6 @@ fn finite(path: &str, value: f64) -> Result<f64, SceneError> {
     }
 }
 
-fn positive(path: &str, value: f64) -> Result<f64, SceneError> {
-    finite(path, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
-        Err(field(path, format!("must be positive, got {value}")))
-    }
-}
-
 fn non_negative(path: &str, value: f64) -> Result<f64, SceneError> {
     finite(path, value)?;
     if value >= 0.0 {
@@ -159,46 +150,18 @@ pub(crate) fn scene(file: &SceneFile) -> Result<Scene, SceneError> {
 }
 
 fn camera(file: &CameraFile) -> Result<SceneCamera, SceneError> {
-    let k = &file.intrinsics;
-    let p = "camera.intrinsics";
-    let intrinsics = SceneIntrinsics {
-        fx: positive(&format!("{p}.fx"), k.fx)?,
-        fy: positive(&format!("{p}.fy"), k.fy)?,
-        cx: finite(&format!("{p}.cx"), k.cx)?,
-        cy: finite(&format!("{p}.cy"), k.cy)?,
-        width: k.width,
-        height: k.height,
-    };
-    if k.width == 0 {
-        return Err(field(format!("{p}.width"), "must be at least 1 pixel"));
-    }
-    if k.height == 0 {
-        return Err(field(format!("{p}.height"), "must be at least 1 pixel"));
-    }
-    let pixel_sigma_px = positive("camera.pixel_sigma", file.pixel_sigma)?;
-    let near_m = match file.near {
-        Some(n) => positive("camera.near", n)?,
-        None => DEFAULT_NEAR_M,
-    };
-    let distortion = match &file.distortion {
-        Some(d) => {
-            let p = "camera.distortion";
-            Some(SceneDistortion {
-                k1: finite(&format!("{p}.k1"), d.k1)?,
-                k2: finite(&format!("{p}.k2"), d.k2)?,
-                p1: finite(&format!("{p}.p1"), d.p1)?,
-                p2: finite(&format!("{p}.p2"), d.p2)?,
-                k3: finite(&format!("{p}.k3"), d.k3)?,
-            })
+    let (model, noise) = file.to_camera().map_err(camera_error)?;
+    Ok(SceneCamera { model, noise })
+}
+
+/// A camera-crate error as a scene error at `camera.<its path>`.
+pub(crate) fn camera_error(err: camera::CameraError) -> SceneError {
+    match err {
+        camera::CameraError::InvalidField { path, reason } => {
+            field(format!("camera.{path}"), reason)
         }
-        None => None,
-    };
-    Ok(SceneCamera {
-        intrinsics,
-        pixel_sigma_px,
-        near_m,
-        distortion,
-    })
+        other => field("camera", other.to_string()),
+    }
 }
 
 fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {

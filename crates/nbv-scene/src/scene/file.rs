@@ -23,45 +23,8 @@ pub(crate) struct SceneFile {
     pub(crate) cost: Option<CostFile>,
 }
 
-/// `camera`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct CameraFile {
-    pub(crate) intrinsics: IntrinsicsFile,
-    pub(crate) pixel_sigma: f64,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub(crate) near: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub(crate) distortion: Option<DistortionFile>,
-}
-
-/// `camera.intrinsics`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct IntrinsicsFile {
-    pub(crate) fx: f64,
-    pub(crate) fy: f64,
-    pub(crate) cx: f64,
-    pub(crate) cy: f64,
-    pub(crate) width: u32,
-    pub(crate) height: u32,
-}
-
-/// `camera.distortion` (Brown–Conrady, OpenCV's order); absent terms are 0.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct DistortionFile {
-    #[serde(default)]
-    pub(crate) k1: f64,
-    #[serde(default)]
-    pub(crate) k2: f64,
-    #[serde(default)]
-    pub(crate) p1: f64,
-    #[serde(default)]
-    pub(crate) p2: f64,
-    #[serde(default)]
-    pub(crate) k3: f64,
-}
+/// `camera`: the camera crate's one file shape of a camera.
+pub(crate) use camera::json::CameraJson as CameraFile;
 
 /// `object`.
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -1,6 +1,6 @@
 //! From a validated [`Scene`] to the ranking library's [`ViewProblem`].
 
-use camera::{BrownConrady, Camera, Distortion, ObjectPoints, PinholeIntrinsics};
+use camera::ObjectPoints;
 
 use nbv::cost::WeightedMotionCost;
 use nbv::problem::{Candidate, ViewProblem};
@@ -10,33 +10,6 @@ use super::check::field;
 use crate::SceneError;
 
 impl Scene {
-    /// The camera model this scene describes (intrinsics, distortion, near plane),
-    /// built in this one place for ranking and for the active loop.
-    ///
-    /// Errors name the scene field the camera crate rejected.
-    ///
-    /// ```
-    /// # let json = include_str!("../../../../examples/scenes/demo.json");
-    /// let scene = nbv_scene::scene::Scene::from_json_str(json)?;
-    /// let camera = scene.camera_model()?;
-    /// assert_eq!(camera.intrinsics().width(), scene.camera.intrinsics.width);
-    /// # Ok::<(), nbv_scene::SceneError>(())
-    /// ```
-    pub fn camera_model(&self) -> Result<Camera, SceneError> {
-        let k = &self.camera.intrinsics;
-        let intrinsics = PinholeIntrinsics::try_new(k.fx, k.fy, k.cx, k.cy, k.width, k.height)
-            .map_err(|e| field("camera.intrinsics", e.to_string()))?;
-        let distortion = match &self.camera.distortion {
-            Some(d) => Distortion::BrownConrady(
-                BrownConrady::try_new(d.k1, d.k2, d.p1, d.p2, d.k3)
-                    .map_err(|e| field("camera.distortion", e.to_string()))?,
-            ),
-            None => Distortion::None,
-        };
-        Camera::try_new(intrinsics, distortion, self.camera.near_m)
-            .map_err(|e| field("camera.near", e.to_string()))
-    }
-
     /// The object's model points with their normals, as the camera crate stores them.
     ///
     /// Errors name `object.points` when the camera crate rejects them.
@@ -70,7 +43,6 @@ impl Scene {
     /// # Ok::<(), nbv_scene::SceneError>(())
     /// ```
     pub fn to_problem(&self) -> Result<ViewProblem, SceneError> {
-        let camera = self.camera_model()?;
         let points = self.object_points()?;
         let candidates = self
             .candidates
@@ -81,8 +53,8 @@ impl Scene {
             WeightedMotionCost::new(self.cost.translation_weight, self.cost.rotation_weight)?;
         Ok(ViewProblem::try_new(
             candidates,
-            camera,
-            self.camera.pixel_sigma_px,
+            self.camera.model,
+            self.camera.noise,
             self.object.belief,
             points,
         )?

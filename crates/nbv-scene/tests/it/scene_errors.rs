@@ -97,7 +97,10 @@ fn base_scene_is_valid() {
     assert_eq!(scene.candidates.len(), 20);
     assert_eq!(scene.object.points_object.len(), 3);
     assert_eq!(scene.cost.rotation_weight, 0.5);
-    assert_eq!(scene.camera.distortion.map(|d| d.k1), Some(0.01));
+    let camera::Distortion::BrownConrady(d) = scene.camera.model.distortion() else {
+        panic!("distortion was dropped");
+    };
+    assert_eq!(d.k1(), 0.01);
 }
 
 // --- document and version ---
@@ -307,7 +310,10 @@ fn near() {
         "invalid type: boolean",
     );
     let scene = Scene::from_json_str(&without("/camera/near").to_string()).expect("valid");
-    assert_eq!(scene.camera.near_m, nbv_scene::scene::DEFAULT_NEAR_M);
+    assert_eq!(
+        scene.camera.model.near_m(),
+        nbv_scene::scene::DEFAULT_NEAR_M
+    );
 }
 
 #[test]
@@ -332,10 +338,28 @@ fn distortion() {
     // Absent terms are zero; absent distortion is none.
     let scene = Scene::from_json_str(&with("/camera/distortion", json!({"k2": 0.2})).to_string())
         .expect("valid");
-    let d = scene.camera.distortion.expect("present");
-    assert_eq!((d.k1, d.k2, d.k3), (0.0, 0.2, 0.0));
-    let scene = Scene::from_json_str(&without("/camera/distortion").to_string()).expect("valid");
-    assert!(scene.camera.distortion.is_none());
+    let camera::Distortion::BrownConrady(d) = scene.camera.model.distortion() else {
+        panic!("distortion was dropped");
+    };
+    assert_eq!((d.k1(), d.k2(), d.k3()), (0.0, 0.2, 0.0));
+    // Optional fields may be null, meaning absent (docs/scene-format.md).
+    let nulls = json!({"k1": null, "k2": 0.2, "p1": null, "p2": null, "k3": null});
+    let scene =
+        Scene::from_json_str(&with("/camera/distortion", nulls).to_string()).expect("valid");
+    let camera::Distortion::BrownConrady(d) = scene.camera.model.distortion() else {
+        panic!("distortion was dropped");
+    };
+    assert_eq!(
+        (d.k1(), d.k2(), d.p1(), d.p2(), d.k3()),
+        (0.0, 0.2, 0.0, 0.0, 0.0)
+    );
+    for absent in [
+        without("/camera/distortion"),
+        with("/camera/distortion", Value::Null),
+    ] {
+        let scene = Scene::from_json_str(&absent.to_string()).expect("valid");
+        assert_eq!(*scene.camera.model.distortion(), camera::Distortion::None);
+    }
 }
 
 // --- object ---
@@ -779,7 +803,8 @@ fn validate_catches_non_finite_values_set_in_code() {
     assert_eq!(err.to_string(), "object.points[1][1]: not finite (NaN)");
 
     let mut scene = Scene::from_json_str(&base().to_string()).expect("valid");
-    scene.camera.intrinsics.cx = f64::INFINITY;
-    let err = scene.validate().expect_err("infinite cx");
-    assert_eq!(err.to_string(), "camera.intrinsics.cx: not finite (inf)");
+    scene.cost.rotation_weight = f64::INFINITY;
+    let err = scene.validate().expect_err("infinite weight");
+    assert_eq!(err.to_string(), "cost.rotation_weight: not finite (inf)");
+    // The camera is typed (camera::Camera), so code cannot make it invalid.
 }

@@ -566,3 +566,81 @@ fn semantic_rules_are_left_to_the_parser() {
         assert!(Scene::from_json_str(&doc.to_string()).is_err(), "{what}");
     }
 }
+
+#[test]
+fn null_means_absent_in_the_doc_the_schema_and_the_parser() {
+    // docs/scene-format.md: "Optional fields may be absent or `null`".
+    let schema = schema();
+    let validator = Validator::new(&schema);
+    let identity = json!([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+    let with_rotation = |path: &str| {
+        let mut doc = demo_with(&format!("{path}/rotation"), Some(identity.clone()));
+        *doc.pointer_mut(&format!("{path}/quaternion")).unwrap() = Value::Null;
+        doc
+    };
+    let accepted = [
+        ("near null", demo_with("/camera/near", Some(Value::Null))),
+        (
+            "distortion null",
+            demo_with("/camera/distortion", Some(Value::Null)),
+        ),
+        (
+            "distortion terms null",
+            demo_with(
+                "/camera/distortion",
+                Some(json!({"k1": null, "k2": 0.01, "p1": null, "p2": null, "k3": null})),
+            ),
+        ),
+        (
+            "current view null",
+            demo_with("/current_view", Some(Value::Null)),
+        ),
+        ("lambda null", demo_with("/lambda", Some(Value::Null))),
+        ("cost null", demo_with("/cost", Some(Value::Null))),
+        (
+            "a cost weight null",
+            demo_with("/cost", Some(json!({"translation_weight": null}))),
+        ),
+        (
+            "normals null",
+            demo_with("/object/normals", Some(Value::Null)),
+        ),
+        (
+            "quaternion null beside rotation",
+            with_rotation("/object/pose"),
+        ),
+    ];
+    for (what, doc) in &accepted {
+        let parsed = Scene::from_json_str(&doc.to_string());
+        assert!(
+            parsed.is_ok(),
+            "{what}: parser said {}",
+            parsed.unwrap_err()
+        );
+        assert!(
+            validator.errors(doc).is_empty(),
+            "{what}: {:?}",
+            validator.errors(doc)
+        );
+    }
+    let mut both_null = with_rotation("/object/pose");
+    both_null["object"]["pose"]["rotation"] = Value::Null;
+    let rejected = [
+        ("quaternion and rotation both null", both_null),
+        (
+            "pixel_sigma null",
+            demo_with("/camera/pixel_sigma", Some(Value::Null)),
+        ),
+        (
+            "intrinsics fx null",
+            demo_with("/camera/intrinsics/fx", Some(Value::Null)),
+        ),
+    ];
+    for (what, doc) in &rejected {
+        assert!(Scene::from_json_str(&doc.to_string()).is_err(), "{what}");
+        assert!(
+            !validator.errors(doc).is_empty(),
+            "{what}: the schema accepted it"
+        );
+    }
+}

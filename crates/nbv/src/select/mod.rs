@@ -379,7 +379,7 @@ impl ViewProblem {
     /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
     /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
     /// let points = ObjectPoints::try_new(&[Point3::origin()], None)?;
-    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, 1.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
     /// let info = problem.information_problem(nbv::parallel::Parallelism::Serial)?;
     /// approx::assert_relative_eq!(info.set_gain_nats(&[0])?, (1.0 + 6.25f64).ln(), max_relative = 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -429,7 +429,7 @@ impl ViewProblem {
     /// let points = ObjectPoints::try_new(&[Point3::origin(), Point3::new(0.2, 0.1, 0.0)], None)?;
     /// let left = Se3::from_translation(Vector3::new(-0.3, 0.0, 0.0));
     /// let candidates = vec![Candidate::new("front", Se3::identity()), Candidate::new("left", left)];
-    /// let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?;
+    /// let problem = ViewProblem::try_new(candidates, camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
     /// let selection = problem.select(&SelectOptions::new(2))?;
     /// assert_eq!(selection.picks.len(), 2);
     /// assert!(selection.gain_upper_bound_nats >= selection.total_gain_nats);

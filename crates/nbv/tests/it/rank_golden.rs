@@ -121,7 +121,8 @@ fn problem_from(input: &Value) -> ViewProblem {
         p => Some(pose(p)),
     };
     let w = &input["cost"];
-    ViewProblem::try_new(candidates, camera, f(&input["sigma_px"]), belief, points)
+    let noise = camera::PixelNoise::try_new(f(&input["sigma_px"])).unwrap();
+    ViewProblem::try_new(candidates, camera, noise, belief, points)
         .unwrap()
         .with_current_view(current)
         .unwrap()

@@ -5,7 +5,7 @@
 
 use crate::common;
 
-use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
 use nalgebra::{Matrix2, Matrix6, Point3, Vector3};
 use nbv::NbvError;
 use nbv::problem::{Candidate, ViewProblem};
@@ -18,6 +18,10 @@ use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
+
+fn px(sigma_px: f64) -> PixelNoise {
+    PixelNoise::try_new(sigma_px).unwrap()
+}
 
 fn pinhole() -> Camera {
     Camera::pinhole(
@@ -48,7 +52,7 @@ fn single_point_on_the_axis_matches_the_closed_form() {
         let problem = ViewProblem::try_new(
             vec![Candidate::new("c", Se3::identity())],
             pinhole(),
-            sigma_px,
+            px(sigma_px),
             belief,
             points,
         )
@@ -362,7 +366,7 @@ fn more_points_never_lower_the_gain() {
         let problem = ViewProblem::try_new(
             vec![Candidate::new("c", Se3::identity())],
             pinhole(),
-            1.0,
+            px(1.0),
             belief,
             points,
         )
@@ -403,7 +407,7 @@ fn views_that_see_nothing_stay_with_gain_zero_and_a_reason() {
         Candidate::new("sideways", sideways),
         Candidate::new("front", Se3::identity()),
     ];
-    let problem = ViewProblem::try_new(candidates, pinhole(), 1.0, belief, points).unwrap();
+    let problem = ViewProblem::try_new(candidates, pinhole(), px(1.0), belief, points).unwrap();
     let ranking = problem.rank(&RankOptions::default()).unwrap();
     assert_eq!(ranking.views[0].id, "front");
     assert!(ranking.views[0].gain_nats > 0.0);
@@ -448,7 +452,7 @@ fn invalid_problems_are_rejected() {
     let points = ObjectPoints::try_new(&[Point3::origin()], None).unwrap();
     let one = || vec![Candidate::new("a", Se3::identity())];
     assert!(matches!(
-        ViewProblem::try_new(vec![], pinhole(), 1.0, belief, points.clone()),
+        ViewProblem::try_new(vec![], pinhole(), px(1.0), belief, points.clone()),
         Err(NbvError::EmptyCandidates)
     ));
     let dup = vec![
@@ -456,20 +460,14 @@ fn invalid_problems_are_rejected() {
         Candidate::new("a", Se3::identity()),
     ];
     assert!(matches!(
-        ViewProblem::try_new(dup, pinhole(), 1.0, belief, points.clone()),
+        ViewProblem::try_new(dup, pinhole(), px(1.0), belief, points.clone()),
         Err(NbvError::DuplicateCandidateId { .. })
     ));
-    for sigma in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(
-            ViewProblem::try_new(one(), pinhole(), sigma, belief, points.clone()),
-            Err(NbvError::InvalidSigma { .. })
-        ));
-    }
     assert!(matches!(
         ViewProblem::try_new(
             one(),
             pinhole(),
-            1.0,
+            px(1.0),
             belief,
             ObjectPoints::try_new(&[], None).unwrap()
         ),
@@ -480,13 +478,13 @@ fn invalid_problems_are_rejected() {
         ViewProblem::try_new(
             vec![Candidate::new("a", nan_pose)],
             pinhole(),
-            1.0,
+            px(1.0),
             belief,
             points.clone()
         ),
         Err(NbvError::NonFinitePose { .. })
     ));
-    let ok = ViewProblem::try_new(one(), pinhole(), 1.0, belief, points).unwrap();
+    let ok = ViewProblem::try_new(one(), pinhole(), px(1.0), belief, points).unwrap();
     assert!(ok.clone().with_lambda(f64::NAN).is_err());
     assert!(ok.with_current_view(Some(nan_pose)).is_err());
 }
@@ -504,7 +502,7 @@ fn fused_pinhole_kernel_equals_the_general_projector_path() {
     let general = ViewProblem::try_new(
         fast.candidates().to_vec(),
         camera,
-        fast.sigma_px(),
+        px(fast.sigma_px()),
         *fast.belief(),
         fast.points().clone(),
     )
