@@ -21,7 +21,7 @@ use pose_belief::{PoseGaussian, Se3};
 use serde::{Deserialize, Serialize};
 
 use crate::ActiveError;
-use crate::estimate::{UpdateSettings, update_belief};
+use crate::estimate::{UpdateOutcome, UpdateSettings, update_belief};
 use crate::policy::{SelectionPolicy, ViewScore};
 use crate::sensor::Sensor;
 #[cfg(doc)]
@@ -85,8 +85,9 @@ pub struct StepLog {
     pub points_dropped: usize,
     /// Gauss–Newton iterations (0 when nothing was seen and the belief was kept).
     pub iterations: usize,
-    /// Whether Gauss–Newton converged.
-    pub converged: bool,
+    /// How the Gauss–Newton update ended; `None` when nothing was seen and the
+    /// belief was kept.
+    pub outcome: Option<UpdateOutcome>,
     /// Error of the updated belief against the truth, when simulated.
     pub error_after: Option<PoseErrorLog>,
 }
@@ -280,8 +281,8 @@ impl<'a> ActiveLoop<'a> {
             let view = &candidates[score.candidate];
             let measurements = sensor.observe(view)?;
             let entropy_before = belief.entropy_nats();
-            let (iterations, converged, points_dropped) = if measurements.is_empty() {
-                (0, true, 0)
+            let (iterations, outcome, points_dropped) = if measurements.is_empty() {
+                (0, None, 0)
             } else {
                 let out = update_belief(
                     &belief,
@@ -292,7 +293,7 @@ impl<'a> ActiveLoop<'a> {
                     &self.update,
                 )?;
                 belief = out.posterior;
-                (out.iterations, out.converged, out.points_dropped)
+                (out.iterations, Some(out.outcome), out.points_dropped)
             };
             taken[score.candidate] = true;
             current = Some(view.t_world_camera);
@@ -308,7 +309,7 @@ impl<'a> ActiveLoop<'a> {
                 measurements: measurements.len(),
                 points_dropped,
                 iterations,
-                converged,
+                outcome,
                 error_after: truth.map(|t| PoseErrorLog::of(&belief, &t)),
             });
         };

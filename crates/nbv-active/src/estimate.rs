@@ -108,6 +108,29 @@ impl UpdateSettings {
     }
 }
 
+/// How the Gauss–Newton iteration of [`update_belief`] ended.
+///
+/// ```
+/// use nbv_active::estimate::UpdateOutcome;
+/// assert_eq!(serde_json::to_string(&UpdateOutcome::NoDescent)?, "\"no_descent\"");
+/// # Ok::<(), serde_json::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum UpdateOutcome {
+    /// An accepted step was shorter than `step_tolerance`.
+    Converged,
+    /// No step along the Gauss–Newton direction, down to 2⁻¹² of it, was accepted
+    /// (each raised the cost or left a measured point unprojectable). The iterate is
+    /// then either a minimum to the precision the cost is computed with, or a point
+    /// where the objective is not smooth (a point at the near plane or the lens
+    /// domain's edge); the posterior is linearised there either way.
+    NoDescent,
+    /// `max_iterations` steps were taken and the last was not below the tolerance.
+    IterationCap,
+}
+
 /// The outcome of [`update_belief`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UpdateReport {
@@ -115,8 +138,8 @@ pub struct UpdateReport {
     pub posterior: PoseGaussian,
     /// Gauss–Newton iterations taken.
     pub iterations: usize,
-    /// Whether the step fell below the tolerance before the iteration cap.
-    pub converged: bool,
+    /// How the iteration ended.
+    pub outcome: UpdateOutcome,
     /// Measurements used at the solution (those whose point projects there).
     pub measurements_used: usize,
     /// Measurements left out at the prior mean, the first iterate, because their point could
@@ -358,7 +381,7 @@ pub fn map_cost(
 /// use approx::assert_relative_eq;
 /// use camera::{Camera, ObjectPoints, PinholeIntrinsics, ViewProjector};
 /// use nalgebra::{Matrix6, Point3, Vector3, Vector6};
-/// use nbv_active::estimate::{PixelMeasurement, UpdateSettings, update_belief};
+/// use nbv_active::estimate::{PixelMeasurement, UpdateOutcome, UpdateSettings, update_belief};
 /// use pose_belief::{PoseGaussian, Se3, So3};
 ///
 /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(600.0, 600.0, 320.0, 240.0, 640, 480)?, 0.05)?;
@@ -374,7 +397,7 @@ pub fn map_cost(
 /// let prior_mean = truth * Se3::exp(&Vector6::new(0.01, 0.0, 0.0, 0.0, 0.0, 0.0));
 /// let prior = PoseGaussian::try_new(prior_mean, Matrix6::identity() * 1e-2)?;
 /// let out = update_belief(&prior, &camera, &Se3::identity(), &points, &measurements, &UpdateSettings::new(0.5))?;
-/// assert!(out.converged);
+/// assert_eq!(out.outcome, UpdateOutcome::Converged);
 /// // The prior (σ = 0.1) barely pulls: the posterior mean is within 0.1 mm of the truth.
 /// let err = truth.inverse().compose(out.posterior.mean()).log();
 /// assert_relative_eq!(err.norm(), 0.0, epsilon = 1e-4);
@@ -412,7 +435,7 @@ pub fn update_belief(
     }
     let points_dropped_initial = cur.dropped;
     let mut iterations = 0;
-    let mut converged = false;
+    let mut outcome = UpdateOutcome::IterationCap;
     while iterations < settings.max_iterations {
         iterations += 1;
         let chol = (cur.a + cur.a.transpose()) * 0.5;
@@ -439,14 +462,13 @@ pub fn update_belief(
             }
         }
         let Some((cand, next)) = accepted else {
-            // No decrease along the Newton direction: we are at the minimum to precision.
-            converged = true;
+            outcome = UpdateOutcome::NoDescent;
             break;
         };
         t = cand;
         cur = next;
         if step.norm() < settings.step_tolerance {
-            converged = true;
+            outcome = UpdateOutcome::Converged;
             break;
         }
     }
@@ -464,7 +486,7 @@ pub fn update_belief(
     Ok(UpdateReport {
         posterior,
         iterations,
-        converged,
+        outcome,
         measurements_used: cur.used,
         points_dropped_initial,
         points_dropped: cur.dropped,

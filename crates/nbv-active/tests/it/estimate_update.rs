@@ -3,11 +3,12 @@
 //! OpenCV conversion.
 
 use approx::assert_relative_eq;
+use camera::{Camera, ObjectPoints, PinholeIntrinsics, ViewProjector};
 use nalgebra::{Matrix6, Point3, Vector2, Vector3, Vector6};
 use nbv_active::ActiveError;
 use nbv_active::estimate::{
-    PixelMeasurement, UpdateSettings, laplace_belief, map_cost, t_world_object_from_opencv,
-    update_belief, view_information,
+    PixelMeasurement, UpdateOutcome, UpdateSettings, laplace_belief, map_cost,
+    t_world_object_from_opencv, update_belief, view_information,
 };
 use nbv_active::sensor::simulate_pixels;
 use nbv_active::simulate::LoopScene;
@@ -57,7 +58,7 @@ fn noise_free_pixels_and_a_weak_prior_recover_the_truth_in_few_iterations() {
         &UpdateSettings::new(1.0),
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    assert!(out.converged);
+    assert_eq!(out.outcome, UpdateOutcome::Converged);
     assert!(out.iterations <= 8, "took {} iterations", out.iterations);
     let err = truth.inverse().compose(out.posterior.mean()).log();
     // The prior still pulls a little; with σ_prior = 20 cm the bias is far below 0.1 mm.
@@ -413,7 +414,7 @@ fn a_point_behind_the_near_plane_at_the_prior_mean_is_dropped_then_rejoins() {
     assert_eq!(out.points_dropped_initial, 1);
     assert_eq!(out.points_dropped, 0);
     assert_eq!(out.measurements_used, 6);
-    assert!(out.converged);
+    assert_eq!(out.outcome, UpdateOutcome::Converged);
     // Noise-free pixels and a prior of σ = 0.1 m: the MAP is within 0.1 mm of the truth.
     let err = truth.inverse().compose(out.posterior.mean()).log();
     assert!(err.norm() < 1e-4, "error {err}");
@@ -665,4 +666,83 @@ fn huber_with_a_small_threshold_on_gaussian_pixels_errs_on_the_conservative_side
         mean_diff < -5.0 * sd_diff / nf.sqrt(),
         "mean NEES difference {mean_diff} (sd {sd_diff})"
     );
+}
+
+/// A measured point sits 1 nm in front of the near plane, and the other points pull the
+/// object 1 cm towards the camera: every step along the Gauss–Newton direction, down to
+/// 2⁻¹² of it (2.4 µm), pushes that point behind the plane, so none is accepted. The update
+/// must say so (it used to report this case as converged) and keep the prior mean.
+#[test]
+fn a_step_that_no_halving_can_accept_is_reported_as_no_descent() {
+    let near_m = 0.05;
+    let camera = Camera::pinhole(
+        PinholeIntrinsics::try_new(600.0, 600.0, 320.0, 240.0, 640, 480)
+            .unwrap_or_else(|e| panic!("{e}")),
+        near_m,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let depth_m = 1.0;
+    let mut pts: Vec<Point3<f64>> = [
+        (-0.1, -0.1, 0.0),
+        (0.1, -0.1, 0.02),
+        (0.1, 0.1, -0.03),
+        (-0.1, 0.1, 0.0),
+        (0.05, 0.0, 0.04),
+    ]
+    .iter()
+    .map(|&(x, y, z)| Point3::new(x, y, z))
+    .collect();
+    // On the optical axis, 1 nm deeper than the near plane at the prior mean.
+    pts.push(Point3::new(0.0, 0.0, near_m + 1e-9 - depth_m));
+    let points = ObjectPoints::try_new(&pts, None).unwrap_or_else(|e| panic!("{e}"));
+    let prior_mean = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, depth_m));
+    let truth = Se3::from_parts(So3::identity(), Vector3::new(0.0, 0.0, depth_m - 0.01));
+    let pixel = |t: &Se3, p: &Point3<f64>| {
+        ViewProjector::try_new(&camera, &Se3::identity(), t)
+            .unwrap_or_else(|e| panic!("{e}"))
+            .project(p, None)
+            .uv
+            .unwrap_or_else(|| panic!("point {p} not projectable"))
+    };
+    let mut z: Vec<PixelMeasurement> = pts[..5]
+        .iter()
+        .enumerate()
+        .map(|(i, p)| PixelMeasurement {
+            point_index: i,
+            uv: pixel(&truth, p),
+        })
+        .collect();
+    z.push(PixelMeasurement {
+        point_index: 5,
+        uv: pixel(&prior_mean, &pts[5]),
+    });
+    let prior = PoseGaussian::try_new(prior_mean, Matrix6::identity() * 1e-2)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let out = update_belief(
+        &prior,
+        &camera,
+        &Se3::identity(),
+        &points,
+        &z,
+        &UpdateSettings::new(0.5),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(out.outcome, UpdateOutcome::NoDescent);
+    assert_eq!(out.iterations, 1);
+    assert_eq!(out.points_dropped, 0);
+    assert_eq!(out.posterior.mean(), &prior_mean);
+    // Without the point at the plane the same pixels converge to the truth.
+    let points5 = ObjectPoints::try_new(&pts[..5], None).unwrap_or_else(|e| panic!("{e}"));
+    let out = update_belief(
+        &prior,
+        &camera,
+        &Se3::identity(),
+        &points5,
+        &z[..5],
+        &UpdateSettings::new(0.5),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(out.outcome, UpdateOutcome::Converged);
+    let err = truth.inverse().compose(out.posterior.mean()).log();
+    assert!(err.norm() < 1e-4, "error {err}");
 }

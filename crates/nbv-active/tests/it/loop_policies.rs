@@ -219,7 +219,11 @@ fn step_log_is_coherent() {
         // new one. They agree to a few per cent.
         let realised = step.entropy_before_nats - step.entropy_after_nats;
         assert_relative_eq!(realised, step.predicted_gain_nats, max_relative = 0.05);
-        assert!(step.converged && step.measurements > 0);
+        assert_eq!(
+            step.outcome,
+            Some(nbv_active::estimate::UpdateOutcome::Converged)
+        );
+        assert!(step.measurements > 0);
         before = step.entropy_after_nats;
     }
     // Views are not repeated.
