@@ -235,41 +235,160 @@ impl ViewProblem {
     }
 
     /// The view scorer (candidates, camera, noise, points, cost model).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// assert_eq!(problem.scorer().candidates()[0].id, "c");
+    /// approx::assert_relative_eq!(problem.scorer().noise().sigma_px(), 0.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn scorer(&self) -> &ViewScorer {
         &self.scorer
     }
 
-    /// The belief, prepared for scoring.
+    /// The belief, prepared for scoring (its factor, and the mean it linearises at).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// approx::assert_relative_eq!(problem.prepared_belief().prior_std()[0], 1e-2, max_relative = 1e-15);
+    /// assert_eq!(problem.prepared_belief().mean(), problem.belief().mean());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn prepared_belief(&self) -> &PreparedBelief {
         &self.prepared
     }
 
     /// The camera model.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// assert_eq!(problem.camera(), &camera);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn camera(&self) -> &Camera {
         self.scorer.camera()
     }
 
     /// Pixel noise standard deviation, pixels.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// approx::assert_relative_eq!(problem.sigma_px(), 0.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn sigma_px(&self) -> f64 {
         self.scorer.noise().sigma_px()
     }
 
     /// The object-pose belief (mean `T_world_object`).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// assert_eq!(problem.belief(), &belief);
+    /// approx::assert_relative_eq!(problem.belief().mean().translation().z, 2.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn belief(&self) -> &PoseGaussian {
         &self.belief
     }
 
     /// The object points (object frame), with optional normals.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// assert_eq!(problem.points().ys(), [0.0, 0.2]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn points(&self) -> &ObjectPoints {
         self.scorer.points()
     }
 
-    /// The current camera pose, if known.
+    /// The current camera pose, if known (`None` until [`ViewProblem::with_current_view`]).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// assert_eq!(problem.current_view(), None);
+    /// let here = Se3::from_translation(Vector3::new(0.3, 0.0, 0.0));
+    /// assert_eq!(problem.with_current_view(Some(here))?.current_view(), Some(&here));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn current_view(&self) -> Option<&Se3> {
         self.current_view.as_ref()
     }
 
-    /// Nats of gain per unit of cost.
+    /// Nats of gain per unit of cost (0, pure information gain, until
+    /// [`ViewProblem::with_lambda`]).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// assert_eq!(problem.lambda(), 0.0);
+    /// assert_eq!(problem.with_lambda(0.75)?.lambda(), 0.75);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lambda(&self) -> f64 {
         self.lambda
     }

@@ -110,18 +110,31 @@ pub struct Ranking {
 }
 
 impl Ranking {
-    /// The best view (the first in the ranking).
+    /// The best view: the highest score, ties to the smaller id (the first in the
+    /// ranking). `None` only for a ranking built by hand with no views; a problem
+    /// always has candidates.
     ///
     /// ```
-    /// use nbv::rank::{Ranking, RankedView};
-    /// let view = |id: &str, score: f64| RankedView {
-    ///     id: id.into(), rank: 1, index: 0, gain_nats: score, cost: 0.0, score, seen: 1,
-    ///     posterior_std: [0.0; 6], not_seen: None,
-    /// };
-    /// let ranking = Ranking { prior_entropy_nats: 0.0, prior_std: [1.0; 6], views: vec![view("a", 2.0), view("b", 1.0)] };
-    /// let best = ranking.best().unwrap();
-    /// assert_eq!(best.id, "a");
-    /// approx::assert_relative_eq!(best.score, 2.0);
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// use nalgebra::Point3;
+    /// use nbv::problem::{Candidate, ViewProblem};
+    /// use nbv::rank::RankOptions;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(-0.1, 0.05, 0.0)], None)?;
+    /// // Listed worst first: the farther views see the object smaller.
+    /// let candidates = [-3.0, -1.0, 1.0]
+    ///     .iter()
+    ///     .enumerate()
+    ///     .map(|(i, &z)| Candidate::new(format!("c{i}"), Se3::from_translation(Vector3::new(0.0, 0.0, z))))
+    ///     .collect();
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(1.0)?, belief, points)?;
+    /// let ranking = problem.rank(&RankOptions::default())?;
+    /// let best = ranking.best().ok_or("no views")?;
+    /// assert_eq!((best.id.as_str(), best.index), ("c2", 2));
+    /// assert!(ranking.views.iter().all(|v| v.score < best.score || v.id == best.id));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn best(&self) -> Option<&RankedView> {
         self.views.first()

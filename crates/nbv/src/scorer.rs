@@ -344,26 +344,103 @@ impl ViewScorer {
     }
 
     /// The candidates, in input order.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let candidates = ["b", "a"].map(|id| Candidate::new(id, Se3::from_translation(Vector3::new(0.0, 0.0, -1.0)))).to_vec();
+    /// let scorer = ViewScorer::try_new(candidates, camera, PixelNoise::try_new(0.5)?, points)?;
+    /// let ids: Vec<&str> = scorer.candidates().iter().map(|c| c.id.as_str()).collect();
+    /// assert_eq!(ids, ["b", "a"]); // as given, not sorted by id
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn candidates(&self) -> &[Candidate] {
         &self.candidates
     }
 
     /// The camera model.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let candidates = ["b", "a"].map(|id| Candidate::new(id, Se3::from_translation(Vector3::new(0.0, 0.0, -1.0)))).to_vec();
+    /// let scorer = ViewScorer::try_new(candidates, camera, PixelNoise::try_new(0.5)?, points)?;
+    /// assert_eq!(scorer.camera(), &camera);
+    /// assert_eq!((scorer.camera().intrinsics().fx(), scorer.camera().intrinsics().fy()), (500.0, 510.0));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn camera(&self) -> &Camera {
         &self.camera
     }
 
     /// The pixel noise.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let candidates = ["b", "a"].map(|id| Candidate::new(id, Se3::from_translation(Vector3::new(0.0, 0.0, -1.0)))).to_vec();
+    /// let scorer = ViewScorer::try_new(candidates, camera, PixelNoise::try_new(0.5)?, points)?;
+    /// approx::assert_relative_eq!(scorer.noise().inverse_variance(), 4.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn noise(&self) -> PixelNoise {
         self.noise
     }
 
     /// The object points (object frame), with optional normals.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let candidates = ["b", "a"].map(|id| Candidate::new(id, Se3::from_translation(Vector3::new(0.0, 0.0, -1.0)))).to_vec();
+    /// let scorer = ViewScorer::try_new(candidates, camera, PixelNoise::try_new(0.5)?, points)?;
+    /// assert_eq!(scorer.points().len(), 2);
+    /// assert_eq!((scorer.points().xs()[0], scorer.points().ys()[1]), (0.1, 0.2));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn points(&self) -> &ObjectPoints {
         &self.points
     }
 
-    /// The motion cost model.
+    /// The motion cost model ([`WeightedMotionCost`](crate::cost::WeightedMotionCost)'s
+    /// defaults unless replaced: 1 per metre, 0 per radian).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let candidates = ["b", "a"].map(|id| Candidate::new(id, Se3::from_translation(Vector3::new(0.0, 0.0, -1.0)))).to_vec();
+    /// let scorer = ViewScorer::try_new(candidates, camera, PixelNoise::try_new(0.5)?, points)?;
+    /// let start = Se3::from_translation(Vector3::new(3.0, 4.0, -1.0));
+    /// let to = &scorer.candidates()[0].t_world_camera;
+    /// approx::assert_relative_eq!(scorer.cost_model().cost(to, Some(&start)), 5.0);
+    /// approx::assert_relative_eq!(scorer.cost_model().cost(to, None), 0.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn cost_model(&self) -> &Arc<dyn CostModel> {
         &self.cost_model
     }

@@ -12,10 +12,20 @@ use nbv_active::estimate::{
 };
 use nbv_active::sensor::simulate_pixels;
 use nbv_active::simulate::LoopScene;
-use nbv_active::stopping::stats::chi_square_quantile;
 use pose_belief::{PoseGaussian, Se3, So3};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
+
+/// The two-sided 99.9 % band of a χ²_k sum of NEES values: the 0.0005 and 0.9995
+/// quantiles, from mpmath at 50 digits (`scripts/reference/nees_bands_mpmath.py`), not
+/// from the crate's own quantile, so a bug there cannot widen the band unnoticed.
+fn nees_band(k: usize) -> (f64, f64) {
+    match k {
+        1200 => (1_045.319_182_765_192_2, 1_367.780_850_768_842),
+        1800 => (1_609.095_632_871_282_6, 2_004.005_530_267_551_2),
+        _ => panic!("no reference band for k = {k}: add it with the script"),
+    }
+}
 
 /// Central-difference step on the manifold.
 const FD_STEP: f64 = 1e-6;
@@ -149,8 +159,7 @@ fn nees_of_the_update_is_chi_square_over_seeded_trials() {
         .unwrap_or_else(|e| panic!("{e}"));
         total += out.posterior.mahalanobis_squared(&truth);
     }
-    let lo = chi_square_quantile(0.0005, 6 * n);
-    let hi = chi_square_quantile(0.9995, 6 * n);
+    let (lo, hi) = nees_band(6 * n);
     assert!(
         lo <= total && total <= hi,
         "ΣNEES {total} outside [{lo}, {hi}]"
@@ -186,8 +195,7 @@ fn laplace_covariance_matches_the_spread_of_weak_prior_estimates() {
         .unwrap_or_else(|e| panic!("{e}"));
         total += laplace.mahalanobis_squared(out.posterior.mean());
     }
-    let lo = chi_square_quantile(0.0005, 6 * n);
-    let hi = chi_square_quantile(0.9995, 6 * n);
+    let (lo, hi) = nees_band(6 * n);
     assert!(
         lo <= total && total <= hi,
         "ΣNEES {total} outside [{lo}, {hi}]"
@@ -655,10 +663,7 @@ fn huber_with_a_small_threshold_on_gaussian_pixels_errs_on_the_conservative_side
     let mean_diff = diffs.iter().sum::<f64>() / nf;
     let sd_diff = (diffs.iter().map(|d| (d - mean_diff).powi(2)).sum::<f64>() / (nf - 1.0)).sqrt();
     // Least squares is consistent (99.9 % two-sided band) ...
-    let (lo, hi) = (
-        chi_square_quantile(0.0005, 6 * n),
-        chi_square_quantile(0.9995, 6 * n),
-    );
+    let (lo, hi) = nees_band(6 * n);
     assert!(lo <= sum_ls && sum_ls <= hi, "least squares ΣNEES {sum_ls}");
     // ... and the small-threshold Huber NEES is lower, by more than 5 standard errors of
     // the paired difference.

@@ -509,3 +509,65 @@ fn nan_and_out_of_range_values_in_code_and_on_the_command_line_name_the_field() 
         .to_string();
     assert!(e.contains("7 numbers"), "{e}");
 }
+
+/// Φ(1) − Φ(−1), the mass of a one-sigma interval (mpmath, 30 digits: 0.682689492137085897170465091264).
+const ONE_SIGMA_MASS: f64 = 0.682_689_492_137_085_9;
+
+/// P(|x| < 1, |y| < 1) for a standard bivariate normal with correlation `rho`, by Simpson's
+/// rule on x ↦ φ(x)·P(|y| < 1 | x) (the conditional is normal: mean ρx, variance 1 − ρ²).
+fn bivariate_unit_square(rho: f64) -> f64 {
+    use nbv_active::stopping::stats::normal_cdf;
+    let s = (1.0 - rho * rho).sqrt();
+    let f = |x: f64| {
+        let phi = (-0.5 * x * x).exp() / (2.0 * std::f64::consts::PI).sqrt();
+        phi * (normal_cdf((1.0 - rho * x) / s) - normal_cdf((-1.0 - rho * x) / s))
+    };
+    let n = 2000;
+    let h = 2.0 / f64::from(n);
+    let mut sum = f(-1.0) + f(1.0);
+    for i in 1..n {
+        let x = -1.0 + h * f64::from(i);
+        sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(x);
+    }
+    sum * h / 3.0
+}
+
+#[test]
+fn box_bounds_are_tight_on_a_correlated_pair() {
+    // Two tangent axes with correlation 0.6, a one-sigma box on each, the rest free. The
+    // bounds are closed forms (Šidák: the product of the marginals; above: the smallest
+    // marginal), and the exact probability lies between them, close to the lower one. A
+    // vacuous [0, 1] fails every assertion below.
+    let rho = 0.6;
+    let (sx, sy) = (0.01, 0.05);
+    let mut cov = Matrix6::from_diagonal(&Vector6::new(sx * sx, sy * sy, 1e-4, 1e-2, 1e-2, 1e-2));
+    cov[(0, 1)] = rho * sx * sy;
+    cov[(1, 0)] = rho * sx * sy;
+    let inf = f64::INFINITY;
+    let region = SuccessRegion::try_box(
+        Matrix6::identity(),
+        Vector6::new(sx, sy, inf, inf, inf, inf),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let b = gaussian_success_bounds(&cov, &region).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(b.method, BoundMethod::Sidak);
+    assert_relative_eq!(
+        b.lower,
+        ONE_SIGMA_MASS * ONE_SIGMA_MASS,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(b.upper, ONE_SIGMA_MASS, max_relative = 1e-12);
+    let exact = bivariate_unit_square(rho);
+    // The same integral in Python (math.erfc, Simpson with 4000 panels): 0.5138684875445214.
+    assert_relative_eq!(exact, 0.513_868_487_544_521_4, max_relative = 1e-9);
+    // Independent axes would give exactly the lower bound; correlation raises it.
+    assert!(b.lower < exact && exact < b.upper, "{exact} outside {b:?}");
+    assert!(
+        exact - b.lower < 0.05,
+        "Šidák is {} below the exact {exact}",
+        exact - b.lower
+    );
+    let est = monte_carlo_success(&cov, &region, &mc(31, IntervalKind::Wilson))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(est.interval.contains(exact), "{est:?} misses {exact}");
+}
