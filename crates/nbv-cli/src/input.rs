@@ -11,7 +11,14 @@ use super::CliError;
 const STDIN_NAME: &str = "<stdin>";
 
 /// Reads and validates a scene; `-` is stdin. Returns the display name too.
+/// File references in the scene (a version-2 `viewpoints` file) resolve against
+/// the scene file's folder, or the working directory for stdin.
 pub(crate) fn read_scene(path: &Path) -> Result<(String, Scene), CliError> {
+    let base_dir = match path.parent() {
+        _ if path.as_os_str() == "-" => Path::new("."),
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
     let (name, text) = if path.as_os_str() == "-" {
         let mut text = String::new();
         std::io::stdin()
@@ -24,7 +31,8 @@ pub(crate) fn read_scene(path: &Path) -> Result<(String, Scene), CliError> {
             .map_err(|e| CliError::new(name.clone(), format!("cannot read: {e}")))?;
         (name, text)
     };
-    let scene = Scene::from_json_str(&text).map_err(|e| CliError::new(name.clone(), e))?;
+    let scene =
+        Scene::from_json_str_in(&text, base_dir).map_err(|e| CliError::new(name.clone(), e))?;
     Ok((name, scene))
 }
 

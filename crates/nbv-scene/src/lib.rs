@@ -1,10 +1,12 @@
 //! `nbv-scene`: the JSON scene format of the `nbv` tools and everything else
 //! they read as files or text.
 //!
-//! - [`scene`]: scene documents (format version 1): read with field paths in
+//! - [`scene`]: scene documents (format versions 1 and 2): read with field paths in
 //!   every error, check, write; [`scene::Scene::to_problem`] gives the ranking
 //!   core's problem and [`scene::Scene::to_loop_scene`] the active loop's inputs,
 //!   from one camera builder;
+//! - [`viewpoint_set`]: viewpoint-set documents, the candidate half of a scene
+//!   (camera and candidate poses), which version-2 scenes reference or inline;
 //! - [`generate`]: seeded benchmark scenes (box, cylinder, sphere);
 //! - [`rules`]: stopping rules and policies as text (`--stop`, `--policy`) and
 //!   JSON files, and gripper poses.
@@ -26,5 +28,6 @@ pub mod generate;
 pub mod rules;
 pub mod scene;
 mod to_loop;
+pub mod viewpoint_set;
 
 pub use error::SceneError;

@@ -43,13 +43,14 @@
 //! # Ok::<(), nbv_scene::SceneError>(())
 //! ```
 
-mod check;
+pub(crate) mod check;
 pub(crate) use check::camera_error;
-mod file;
+pub(crate) mod file;
 mod to_problem;
-mod write;
+pub(crate) mod write;
 
 use std::io::Read;
+use std::path::Path;
 
 use nalgebra::{Point3, Vector3};
 use pose_belief::serde_types::{PoseJson, matrix6_to_json};
@@ -60,8 +61,12 @@ use camera::json::CameraJson;
 use camera::{Camera, PixelNoise};
 use file::{CandidateFile, CostFile, ObjectFile, SceneFile};
 
-/// The scene format version this build reads and writes.
+/// The scene format version this build writes: every scene it can hold fits
+/// version 1 (a version-2 file's `viewpoints` are written inline as `candidates`).
 pub const SCENE_FORMAT_VERSION: u32 = 1;
+
+/// The newest scene format version this build reads (it reads 1 and 2).
+pub const NEWEST_SCENE_FORMAT_VERSION: u32 = 2;
 
 /// `camera.near` when absent, metres: points must lie deeper than this to be
 /// seen (the camera crate's file shape defines it).
@@ -159,46 +164,99 @@ fn path_error(err: serde_path_to_error::Error<serde_json::Error>) -> SceneError 
     }
 }
 
+/// The typed parse shared by every document of the format: syntax first, then
+/// `pre` on the JSON value (the version, so a newer file says so instead of
+/// listing unknown fields; then object shapes), then the typed parse with
+/// paths. `what` names the document in the "expected a … object" message.
+pub(crate) fn parse_document<T: serde::de::DeserializeOwned>(
+    json: &str,
+    what: &str,
+    pre: impl FnOnce(&serde_json::Value) -> Result<(), SceneError>,
+) -> Result<T, SceneError> {
+    let value: serde_json::Value = match serde_json::from_str(json) {
+        Ok(value) => value,
+        // The typed parse fails at the same spot and knows the path there.
+        Err(e) => {
+            let mut de = serde_json::Deserializer::from_str(json);
+            return Err(match serde_path_to_error::deserialize::<_, T>(&mut de) {
+                Err(typed) => path_error(typed),
+                Ok(_) => check::field(".", e.to_string()),
+            });
+        }
+    };
+    if !value.is_object() {
+        return Err(check::field(
+            ".",
+            format!(
+                "invalid type: {}, expected a {what} object",
+                check::kind(&value)
+            ),
+        ));
+    }
+    pre(&value)?;
+    let mut de = serde_json::Deserializer::from_str(json);
+    serde_path_to_error::deserialize(&mut de).map_err(path_error)
+}
+
 impl Scene {
-    /// Parses and validates a scene document.
+    /// Parses and validates a scene document (format version 1 or 2).
+    ///
+    /// A version-2 `viewpoints` file reference needs the scene's folder: use
+    /// [`Scene::from_path`] or [`Scene::from_json_str_in`] for those.
     ///
     /// ```
-    /// let err = nbv_scene::scene::Scene::from_json_str(r#"{"version": 2}"#).unwrap_err();
+    /// let err = nbv_scene::scene::Scene::from_json_str(r#"{"version": 3}"#).unwrap_err();
     /// assert_eq!(
     ///     err.to_string(),
-    ///     "version: unsupported version 2 (this build reads scene format version 1)"
+    ///     "version: unsupported version 3 (this build reads scene format versions 1 and 2)"
     /// );
     /// ```
     pub fn from_json_str(json: &str) -> Result<Self, SceneError> {
-        // Syntax first, then the version (a newer file should say so, not
-        // list unknown fields), then object shapes, then the typed parse.
-        let value: serde_json::Value = match serde_json::from_str(json) {
-            Ok(value) => value,
-            // The typed parse fails at the same spot and knows the path there.
-            Err(e) => {
-                let mut de = serde_json::Deserializer::from_str(json);
-                return Err(
-                    match serde_path_to_error::deserialize::<_, SceneFile>(&mut de) {
-                        Err(typed) => path_error(typed),
-                        Ok(_) => check::field(".", e.to_string()),
-                    },
-                );
-            }
-        };
-        if !value.is_object() {
-            return Err(check::field(
-                ".",
-                format!(
-                    "invalid type: {}, expected a scene object",
-                    check::kind(&value)
-                ),
-            ));
-        }
-        check::check_version(value.get("version"))?;
-        check::object_shapes(&value)?;
-        let mut de = serde_json::Deserializer::from_str(json);
-        let file: SceneFile = serde_path_to_error::deserialize(&mut de).map_err(path_error)?;
-        check::scene(&file)
+        Self::parse(json, None)
+    }
+
+    /// Parses and validates a scene document whose file references (a version-2
+    /// `viewpoints` file name) resolve against `base_dir`, the scene file's folder.
+    ///
+    /// ```
+    /// # let demo: serde_json::Value = serde_json::from_str(include_str!("../../../examples/scenes/demo.json"))?;
+    /// let dir = std::env::temp_dir().join(format!("nbv-doc-{}", std::process::id()));
+    /// std::fs::create_dir_all(&dir)?;
+    /// let views = serde_json::json!({"version": 1, "camera": demo["camera"], "candidates": demo["candidates"]});
+    /// std::fs::write(dir.join("views.json"), views.to_string())?;
+    /// let mut v2 = demo.clone();
+    /// v2["version"] = 2.into();
+    /// v2.as_object_mut().ok_or("not an object")?.remove("candidates");
+    /// v2["viewpoints"] = "views.json".into();
+    /// let scene = nbv_scene::scene::Scene::from_json_str_in(&v2.to_string(), &dir)?;
+    /// assert_eq!(scene, nbv_scene::scene::Scene::from_json_str(&demo.to_string())?);
+    /// # std::fs::remove_dir_all(&dir)?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_json_str_in(json: &str, base_dir: &Path) -> Result<Self, SceneError> {
+        Self::parse(json, Some(base_dir))
+    }
+
+    /// Reads and validates the scene file at `path`; file references resolve
+    /// against its folder.
+    ///
+    /// ```
+    /// let err = nbv_scene::scene::Scene::from_path("no/such/scene.json".as_ref()).unwrap_err();
+    /// assert!(err.to_string().starts_with(".: cannot read no/such/scene.json: "), "{err}");
+    /// ```
+    pub fn from_path(path: &Path) -> Result<Self, SceneError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| check::field(".", format!("cannot read {}: {e}", path.display())))?;
+        let dir = path.parent().unwrap_or_else(|| Path::new("."));
+        Self::parse(&text, Some(dir))
+    }
+
+    fn parse(json: &str, base_dir: Option<&Path>) -> Result<Self, SceneError> {
+        let file: SceneFile = parse_document(json, "scene", |value| {
+            check::check_version(value.get("version"))?;
+            check::object_shapes(value)
+        })?;
+        check::scene(&file, base_dir)
     }
 
     /// Reads a whole document from `reader`, then parses it as
@@ -230,7 +288,7 @@ impl Scene {
     /// ```
     pub fn validate(&self) -> Result<(), SceneError> {
         // One set of rules, one place: check the file form.
-        check::scene(&self.to_file())?;
+        check::scene(&self.to_file(), None)?;
         // Normals are stored unit length; code must keep them so.
         if let Some(normals) = &self.object.normals_object {
             for (i, n) in normals.iter().enumerate() {
@@ -269,7 +327,10 @@ impl Scene {
     fn to_file(&self) -> SceneFile {
         SceneFile {
             version: SCENE_FORMAT_VERSION,
-            camera: CameraJson::from_camera(&self.camera.model, self.camera.noise),
+            camera: Some(CameraJson::from_camera(
+                &self.camera.model,
+                self.camera.noise,
+            )),
             object: ObjectFile {
                 pose: pose_to_file(self.object.belief.mean()),
                 covariance: matrix6_to_json(self.object.belief.covariance()),
@@ -286,14 +347,8 @@ impl Scene {
                     .map(|ns| ns.iter().map(|n| [n.x, n.y, n.z]).collect()),
             },
             current_view: self.current_view.as_ref().map(pose_to_file),
-            candidates: self
-                .candidates
-                .iter()
-                .map(|c| CandidateFile {
-                    id: c.id.clone(),
-                    pose: pose_to_file(&c.t_world_camera),
-                })
-                .collect(),
+            candidates: Some(candidates_to_file(&self.candidates)),
+            viewpoints: None,
             lambda: Some(self.lambda),
             cost: Some(CostFile {
                 translation_weight: Some(self.cost.translation_weight),
@@ -315,6 +370,16 @@ impl std::str::FromStr for Scene {
     }
 }
 
-fn pose_to_file(t: &Se3) -> PoseJson {
+pub(crate) fn candidates_to_file(candidates: &[SceneCandidate]) -> Vec<CandidateFile> {
+    candidates
+        .iter()
+        .map(|c| CandidateFile {
+            id: c.id.clone(),
+            pose: pose_to_file(&c.t_world_camera),
+        })
+        .collect()
+}
+
+pub(crate) fn pose_to_file(t: &Se3) -> PoseJson {
     PoseJson::from(*t)
 }

@@ -196,3 +196,47 @@ fn no_subcommand_is_a_usage_error() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("Usage"));
 }
+
+/// A version-2 scene whose candidates live in a viewpoint-set file beside it ranks
+/// exactly as the version-1 demo does, from any working directory.
+#[test]
+fn rank_reads_a_version_2_scene_with_a_viewpoint_file_beside_it() {
+    let demo: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(demo_path()).unwrap()).unwrap();
+    let dir = std::env::temp_dir().join(format!("nbv-cli-v2-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("views")).unwrap();
+    let set = serde_json::json!({"version": 1, "camera": demo["camera"], "candidates": demo["candidates"]});
+    std::fs::write(dir.join("views/set.json"), set.to_string()).unwrap();
+    let mut v2 = demo.clone();
+    let map = v2.as_object_mut().unwrap();
+    map.remove("candidates");
+    map.remove("camera");
+    map.insert("version".into(), 2.into());
+    map.insert("viewpoints".into(), "views/set.json".into());
+    let scene = dir.join("scene.json");
+    std::fs::write(&scene, v2.to_string()).unwrap();
+    let expected = run(&["rank", demo_path().to_str().unwrap(), "--format", "json"]);
+    assert!(expected.status.success(), "{}", text(&expected.stderr));
+    let got = Command::new(NBV)
+        .args(["rank", scene.to_str().unwrap(), "--format", "json"])
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("nbv runs");
+    assert!(got.status.success(), "{}", text(&got.stderr));
+    assert_eq!(text(&got.stdout), text(&expected.stdout));
+    // A missing set names the scene file and the resolved path.
+    std::fs::remove_file(dir.join("views/set.json")).unwrap();
+    let failed = run(&["rank", scene.to_str().unwrap()]);
+    assert_eq!(failed.status.code(), Some(1));
+    let stderr = text(&failed.stderr);
+    let resolved = dir.join("views/set.json");
+    assert!(
+        stderr.starts_with(&format!(
+            "nbv: error: {}: viewpoints: cannot read {}: ",
+            scene.display(),
+            resolved.display()
+        )),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -2,17 +2,21 @@
 //! validated [`Scene`], reporting the first problem with its path.
 
 use std::collections::HashMap;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{Point3, Vector3};
 use pose_belief::serde_types::matrix6_from_json;
 use pose_belief::{PoseError, PoseGaussian, Se3};
 
-use super::file::{CameraFile, CandidateFile, CostFile, ObjectFile, PoseFile, SceneFile};
+use super::file::{
+    CameraFile, CandidateFile, CostFile, ObjectFile, PoseFile, SceneFile, ViewpointSetFile,
+};
 use super::{
-    DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, SCENE_FORMAT_VERSION, Scene, SceneCamera,
-    SceneCandidate, SceneCost, SceneObject,
+    DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, NEWEST_SCENE_FORMAT_VERSION, Scene,
+    SceneCamera, SceneCandidate, SceneCost, SceneObject,
 };
 use crate::SceneError;
+use crate::viewpoint_set::{VIEWPOINT_SET_FORMAT_VERSION, ViewpointSet};
 
 /// A normal whose norm is within this of 1 is stored as given (a few ulps:
 /// renormalising would only move its last bits).
@@ -25,28 +29,31 @@ pub(crate) fn field(path: impl Into<String>, reason: impl Into<String>) -> Scene
     }
 }
 
-/// Checks the `version` value found by the probe.
-pub(crate) fn check_version(version: Option<&serde_json::Value>) -> Result<(), SceneError> {
+/// Checks the `version` value found by the probe and returns it.
+pub(crate) fn check_version(version: Option<&serde_json::Value>) -> Result<u32, SceneError> {
     let Some(value) = version else {
         return Err(field(
             "version",
-            format!("missing (this build reads scene format version {SCENE_FORMAT_VERSION})"),
+            format!("missing (this build reads scene format versions {READS})"),
         ));
     };
     match value.as_u64() {
-        Some(v) if v == u64::from(SCENE_FORMAT_VERSION) => Ok(()),
+        Some(v) if (1..=u64::from(NEWEST_SCENE_FORMAT_VERSION)).contains(&v) => {
+            Ok(u32::try_from(v).unwrap_or(NEWEST_SCENE_FORMAT_VERSION))
+        }
         Some(v) => Err(field(
             "version",
-            format!(
-                "unsupported version {v} (this build reads scene format version {SCENE_FORMAT_VERSION})"
-            ),
+            format!("unsupported version {v} (this build reads scene format versions {READS})"),
         )),
         None => Err(field(
             "version",
-            format!("expected the integer {SCENE_FORMAT_VERSION}, got {value}"),
+            format!("expected the integer 1 or 2, got {value}"),
         )),
     }
 }
+
+/// The versions this build reads, as error messages say it.
+const READS: &str = "1 and 2";
 
 /// The JSON kind of a value, in serde's words.
 pub(crate) fn kind(value: &serde_json::Value) -> &'static str {
@@ -60,42 +67,64 @@ pub(crate) fn kind(value: &serde_json::Value) -> &'static str {
     }
 }
 
-/// serde's derived structs also accept a JSON array (fields by position);
-/// the format does not, so every place that holds an object must hold one.
-pub(crate) fn object_shapes(doc: &serde_json::Value) -> Result<(), SceneError> {
-    fn object_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
-        match value {
-            Some(serde_json::Value::Array(_)) => Err(field(
-                path,
-                "invalid type: sequence, expected an object with named fields",
-            )),
-            _ => Ok(()),
-        }
+fn object_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
+    match value {
+        Some(serde_json::Value::Array(_)) => Err(field(
+            path,
+            "invalid type: sequence, expected an object with named fields",
+        )),
+        _ => Ok(()),
     }
-    fn pose_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
-        object_at(value, path)?;
-        let quaternion = value.and_then(|v| v.get("quaternion"));
-        object_at(quaternion, &format!("{path}.quaternion"))
-    }
-    let camera = doc.get("camera");
-    object_at(camera, "camera")?;
+}
+
+fn pose_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
+    object_at(value, path)?;
+    let quaternion = value.and_then(|v| v.get("quaternion"));
+    object_at(quaternion, &format!("{path}.quaternion"))
+}
+
+fn camera_shapes(camera: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
+    object_at(camera, path)?;
     object_at(
         camera.and_then(|c| c.get("intrinsics")),
-        "camera.intrinsics",
+        &format!("{path}.intrinsics"),
     )?;
     object_at(
         camera.and_then(|c| c.get("distortion")),
-        "camera.distortion",
-    )?;
+        &format!("{path}.distortion"),
+    )
+}
+
+fn candidate_shapes(candidates: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
+    if let Some(candidates) = candidates.and_then(|c| c.as_array()) {
+        for (i, c) in candidates.iter().enumerate() {
+            object_at(Some(c), &format!("{path}[{i}]"))?;
+            pose_at(c.get("pose"), &format!("{path}[{i}].pose"))?;
+        }
+    }
+    Ok(())
+}
+
+/// [`object_shapes`] for a viewpoint-set document, its paths prefixed with `prefix`.
+pub(crate) fn viewpoint_set_shapes(
+    doc: &serde_json::Value,
+    prefix: &str,
+) -> Result<(), SceneError> {
+    camera_shapes(doc.get("camera"), &format!("{prefix}camera"))?;
+    candidate_shapes(doc.get("candidates"), &format!("{prefix}candidates"))
+}
+
+/// serde's derived structs also accept a JSON array (fields by position);
+/// the format does not, so every place that holds an object must hold one.
+pub(crate) fn object_shapes(doc: &serde_json::Value) -> Result<(), SceneError> {
+    camera_shapes(doc.get("camera"), "camera")?;
     let object = doc.get("object");
     object_at(object, "object")?;
     pose_at(object.and_then(|o| o.get("pose")), "object.pose")?;
     pose_at(doc.get("current_view"), "current_view")?;
-    if let Some(candidates) = doc.get("candidates").and_then(|c| c.as_array()) {
-        for (i, c) in candidates.iter().enumerate() {
-            object_at(Some(c), &format!("candidates[{i}]"))?;
-            pose_at(c.get("pose"), &format!("candidates[{i}].pose"))?;
-        }
+    candidate_shapes(doc.get("candidates"), "candidates")?;
+    if let Some(inline) = doc.get("viewpoints").filter(|v| v.is_object()) {
+        viewpoint_set_shapes(inline, "viewpoints.")?;
     }
     object_at(doc.get("cost"), "cost")
 }
@@ -124,16 +153,70 @@ fn finite3(path: &str, v: &[f64; 3]) -> Result<Vector3<f64>, SceneError> {
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
 
-pub(crate) fn scene(file: &SceneFile) -> Result<Scene, SceneError> {
-    check_version(Some(&serde_json::Value::from(file.version)))?;
-    let camera = camera(&file.camera)?;
+/// Where a version-2 scene's `viewpoints` file reference resolves: the scene
+/// file's folder, or nowhere (a scene given as text).
+pub(crate) type BaseDir<'a> = Option<&'a Path>;
+
+pub(crate) fn scene(file: &SceneFile, base_dir: BaseDir<'_>) -> Result<Scene, SceneError> {
+    let version = check_version(Some(&serde_json::Value::from(file.version)))?;
+    let (camera, candidates) = match (version, &file.viewpoints) {
+        (1, Some(_)) => {
+            return Err(field(
+                "viewpoints",
+                "needs scene format version 2 (this file says version 1)",
+            ));
+        }
+        (_, None) => {
+            // Version 1 reports these in field order, as serde did; version 2 first
+            // says that the candidate half is missing.
+            let missing_candidates = || {
+                field(
+                    ".",
+                    if version == 1 {
+                        "missing field `candidates`"
+                    } else {
+                        "missing field `candidates` (or `viewpoints`)"
+                    },
+                )
+            };
+            if version > 1 && file.candidates.is_none() {
+                return Err(missing_candidates());
+            }
+            let camera = file
+                .camera
+                .as_ref()
+                .ok_or_else(|| field(".", "missing field `camera`"))?;
+            let candidates = file.candidates.as_deref().ok_or_else(missing_candidates)?;
+            (
+                self::camera(camera)?,
+                self::candidates(candidates, "candidates")?,
+            )
+        }
+        (_, Some(viewpoints)) => {
+            if file.candidates.is_some() {
+                return Err(field(
+                    "viewpoints",
+                    "give either `candidates` or `viewpoints`, not both",
+                ));
+            }
+            let set = viewpoints_of(viewpoints, base_dir)?;
+            if let Some(own) = &file.camera
+                && self::camera(own)? != set.camera
+            {
+                return Err(field(
+                    "camera",
+                    "differs from the viewpoint set's camera; give the camera once",
+                ));
+            }
+            (set.camera, set.candidates)
+        }
+    };
     let object = object(&file.object)?;
     let current_view = file
         .current_view
         .as_ref()
         .map(|p| pose(p, "current_view"))
         .transpose()?;
-    let candidates = candidates(&file.candidates)?;
     let lambda = match file.lambda {
         Some(l) => non_negative("lambda", l)?,
         None => 0.0,
@@ -147,6 +230,78 @@ pub(crate) fn scene(file: &SceneFile) -> Result<Scene, SceneError> {
         lambda,
         cost,
     })
+}
+
+/// A version-2 scene's `viewpoints`: a file name (resolved against `base_dir`)
+/// or an inline viewpoint set. Errors inside an inline set have paths under
+/// `viewpoints.`; errors in a referenced file name the file.
+fn viewpoints_of(
+    value: &serde_json::Value,
+    base_dir: BaseDir<'_>,
+) -> Result<ViewpointSet, SceneError> {
+    match value {
+        serde_json::Value::String(name) => {
+            let reference = Path::new(name);
+            let path: PathBuf = match base_dir {
+                _ if reference.is_absolute() => reference.to_path_buf(),
+                Some(dir) => dir.join(reference),
+                None => {
+                    return Err(field(
+                        "viewpoints",
+                        format!(
+                            "{name:?} is a file reference, which resolves against the scene file's \
+                             folder; read the scene from its file (Scene::from_path)"
+                        ),
+                    ));
+                }
+            };
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| field("viewpoints", format!("cannot read {}: {e}", path.display())))?;
+            ViewpointSet::from_json_str(&text)
+                .map_err(|e| field("viewpoints", format!("in {}: {e}", path.display())))
+        }
+        serde_json::Value::Object(_) => {
+            let file: ViewpointSetFile = serde_path_to_error::deserialize(value).map_err(|e| {
+                let path = e.path().to_string();
+                field(format!("viewpoints.{path}"), e.into_inner().to_string())
+            })?;
+            viewpoint_set(&file, "viewpoints.")
+        }
+        other => Err(field(
+            "viewpoints",
+            format!(
+                "invalid type: {}, expected a viewpoint-set file name or object",
+                kind(other)
+            ),
+        )),
+    }
+}
+
+/// Validates a viewpoint-set document; paths are prefixed with `prefix`.
+pub(crate) fn viewpoint_set(
+    file: &ViewpointSetFile,
+    prefix: &str,
+) -> Result<ViewpointSet, SceneError> {
+    if file.version != VIEWPOINT_SET_FORMAT_VERSION {
+        return Err(field(
+            format!("{prefix}version"),
+            format!(
+                "unsupported version {} (this build reads viewpoint-set format version {VIEWPOINT_SET_FORMAT_VERSION})",
+                file.version
+            ),
+        ));
+    }
+    let camera = self::camera(&file.camera).map_err(|e| prefixed(e, prefix))?;
+    let candidates = candidates(&file.candidates, &format!("{prefix}candidates"))?;
+    Ok(ViewpointSet { camera, candidates })
+}
+
+/// The same error with `prefix` before its path.
+fn prefixed(err: SceneError, prefix: &str) -> SceneError {
+    match err {
+        SceneError::Field { path, reason } => field(format!("{prefix}{path}"), reason),
+        other => other,
+    }
 }
 
 fn camera(file: &CameraFile) -> Result<SceneCamera, SceneError> {
@@ -235,33 +390,27 @@ pub(crate) fn belief(
     })
 }
 
-fn candidates(files: &[CandidateFile]) -> Result<Vec<SceneCandidate>, SceneError> {
+fn candidates(files: &[CandidateFile], path: &str) -> Result<Vec<SceneCandidate>, SceneError> {
     if files.is_empty() {
-        return Err(field(
-            "candidates",
-            "empty: at least one candidate view is needed",
-        ));
+        return Err(field(path, "empty: at least one candidate view is needed"));
     }
     let mut first_use: HashMap<&str, usize> = HashMap::with_capacity(files.len());
     let mut out = Vec::with_capacity(files.len());
     for (i, c) in files.iter().enumerate() {
-        let id_path = format!("candidates[{i}].id");
+        let id_path = format!("{path}[{i}].id");
         if c.id.trim().is_empty() {
             return Err(field(id_path, "empty id"));
         }
         if let Some(&first) = first_use.get(c.id.as_str()) {
             return Err(field(
                 id_path,
-                format!(
-                    "duplicate id {:?} (first used by candidates[{first}])",
-                    c.id
-                ),
+                format!("duplicate id {:?} (first used by {path}[{first}])", c.id),
             ));
         }
         first_use.insert(&c.id, i);
         out.push(SceneCandidate {
             id: c.id.clone(),
-            t_world_camera: pose(&c.pose, &format!("candidates[{i}].pose"))?,
+            t_world_camera: pose(&c.pose, &format!("{path}[{i}].pose"))?,
         });
     }
     Ok(out)

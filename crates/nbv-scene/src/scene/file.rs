@@ -1,4 +1,4 @@
-//! The scene document exactly as it appears on disk (format version 1).
+//! The scene and viewpoint-set documents exactly as they appear on disk.
 //!
 //! These types mirror the JSON one to one: every struct rejects unknown
 //! fields, matrices are row-major nested arrays and quaternions have named
@@ -7,20 +7,39 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The whole document.
+/// The whole document, any format version. Fields that a version does not
+/// have are `Option`s here; [`super::check`] enforces which version needs or
+/// forbids which field, so the shape is declared once.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct SceneFile {
     pub(crate) version: u32,
-    pub(crate) camera: CameraFile,
+    /// Required in version 1; in version 2, optional when `viewpoints` carries one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) camera: Option<CameraFile>,
     pub(crate) object: ObjectFile,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) current_view: Option<PoseFile>,
-    pub(crate) candidates: Vec<CandidateFile>,
+    /// Required in version 1; in version 2, exactly one of this and `viewpoints`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) candidates: Option<Vec<CandidateFile>>,
+    /// Version 2: a viewpoint-set file name, or an inline viewpoint set. Kept as a
+    /// JSON value so that its errors carry their own paths.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) viewpoints: Option<serde_json::Value>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) lambda: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) cost: Option<CostFile>,
+}
+
+/// A viewpoint-set document (format version 1): the candidate half of a scene.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ViewpointSetFile {
+    pub(crate) version: u32,
+    pub(crate) camera: CameraFile,
+    pub(crate) candidates: Vec<CandidateFile>,
 }
 
 /// `camera`: the camera crate's one file shape of a camera.

@@ -7,7 +7,7 @@ use std::io;
 use serde::Serialize;
 use serde_json::ser::{Formatter, Serializer};
 
-use super::file::SceneFile;
+use super::file::{CameraFile, SceneFile, ViewpointSetFile};
 
 /// Compact JSON with a space after `,` and `:` (`{"w": 1.0, "x": 0.0}`).
 struct SpacedCompact;
@@ -90,17 +90,22 @@ fn list<T: Serialize>(items: &[T], indent: usize) -> Result<String, serde_json::
     ))
 }
 
+/// `camera` as one object with one member per line.
+fn camera(camera: &CameraFile) -> Result<String, serde_json::Error> {
+    let mut out = Members::new(4);
+    out.value("intrinsics", &camera.intrinsics)?;
+    out.value("pixel_sigma", &camera.pixel_sigma)?;
+    if let Some(near) = camera.near {
+        out.value("near", &near)?;
+    }
+    if let Some(d) = &camera.distortion {
+        out.value("distortion", d)?;
+    }
+    Ok(out.finish())
+}
+
 /// The whole document, newline-terminated.
 pub(crate) fn scene_to_string(file: &SceneFile) -> Result<String, serde_json::Error> {
-    let mut camera = Members::new(4);
-    camera.value("intrinsics", &file.camera.intrinsics)?;
-    camera.value("pixel_sigma", &file.camera.pixel_sigma)?;
-    if let Some(near) = file.camera.near {
-        camera.value("near", &near)?;
-    }
-    if let Some(d) = &file.camera.distortion {
-        camera.value("distortion", d)?;
-    }
     let mut object = Members::new(4);
     object.value("pose", &file.object.pose)?;
     object.raw("covariance", list(&file.object.covariance, 6)?)?;
@@ -110,18 +115,35 @@ pub(crate) fn scene_to_string(file: &SceneFile) -> Result<String, serde_json::Er
     }
     let mut doc = Members::new(2);
     doc.value("version", &file.version)?;
-    doc.raw("camera", camera.finish())?;
+    if let Some(c) = &file.camera {
+        doc.raw("camera", camera(c)?)?;
+    }
     doc.raw("object", object.finish())?;
     if let Some(current) = &file.current_view {
         doc.value("current_view", current)?;
     }
-    doc.raw("candidates", list(&file.candidates, 4)?)?;
+    if let Some(candidates) = &file.candidates {
+        doc.raw("candidates", list(candidates, 4)?)?;
+    }
     if let Some(lambda) = file.lambda {
         doc.value("lambda", &lambda)?;
     }
     if let Some(cost) = &file.cost {
         doc.value("cost", cost)?;
     }
+    let mut text = doc.finish();
+    text.push('\n');
+    Ok(text)
+}
+
+/// A viewpoint-set document, newline-terminated, one candidate per line.
+pub(crate) fn viewpoint_set_to_string(
+    file: &ViewpointSetFile,
+) -> Result<String, serde_json::Error> {
+    let mut doc = Members::new(2);
+    doc.value("version", &file.version)?;
+    doc.raw("camera", camera(&file.camera)?)?;
+    doc.raw("candidates", list(&file.candidates, 4)?)?;
     let mut text = doc.finish();
     text.push('\n');
     Ok(text)

@@ -9,3 +9,4 @@ mod one_scorer;
 mod scene_errors;
 mod scene_roundtrip;
 mod scene_schema;
+mod scene_v2;

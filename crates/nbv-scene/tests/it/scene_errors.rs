@@ -134,17 +134,17 @@ fn version_missing() {
 #[test]
 fn version_unsupported() {
     assert_error(
-        &with("/version", json!(2)),
+        &with("/version", json!(3)),
         "version",
-        "unsupported version 2",
+        "unsupported version 3 (this build reads scene format versions 1 and 2)",
     );
 }
 
 #[test]
 fn version_unsupported_is_reported_before_unknown_fields() {
-    let mut doc = with("/version", json!(2));
+    let mut doc = with("/version", json!(3));
     doc["future_field"] = json!(true);
-    assert_error(&doc, "version", "unsupported version 2");
+    assert_error(&doc, "version", "unsupported version 3");
 }
 
 #[test]

@@ -498,7 +498,7 @@ fn malformed_scenes_are_rejected_by_the_parser_and_by_the_schema() {
             demo_with("/lambda", Some(json!("0.5"))),
         ),
         // Other shape rules both enforce.
-        ("version 2", demo_with("/version", Some(json!(2)))),
+        ("version 3", demo_with("/version", Some(json!(3)))),
         ("no candidates", demo_with("/candidates", Some(json!([])))),
         (
             "quaternion and rotation both given",
@@ -643,4 +643,99 @@ fn null_means_absent_in_the_doc_the_schema_and_the_parser() {
             "{what}: the schema accepted it"
         );
     }
+}
+
+/// The demo scene in version 2 with its candidate half inline under `viewpoints`.
+pub(crate) fn demo_v2_inline() -> Value {
+    let mut doc = demo();
+    let map = doc.as_object_mut().unwrap();
+    let camera = map.remove("camera").unwrap();
+    let candidates = map.remove("candidates").unwrap();
+    map.insert("version".into(), json!(2));
+    map.insert(
+        "viewpoints".into(),
+        json!({"version": 1, "camera": camera, "candidates": candidates}),
+    );
+    doc
+}
+
+#[test]
+fn version_2_and_viewpoint_sets_agree_with_the_parser() {
+    let schema = schema();
+    let validator = Validator::new(&schema);
+    let set_schema = schema["$defs"]["viewpoint_set"].clone();
+    let v2 = demo_v2_inline();
+    let mut v2_with_camera = v2.clone();
+    v2_with_camera["camera"] = demo()["camera"].clone();
+    let mut v2_candidates = demo();
+    v2_candidates["version"] = json!(2);
+    let accepted = [
+        ("v2 inline viewpoints", v2.clone()),
+        ("v2 inline viewpoints and the same camera", v2_with_camera),
+        ("v2 with candidates", v2_candidates.clone()),
+    ];
+    for (what, doc) in &accepted {
+        let parsed = Scene::from_json_str(&doc.to_string());
+        assert!(
+            parsed.is_ok(),
+            "{what}: parser said {}",
+            parsed.unwrap_err()
+        );
+        assert!(
+            validator.errors(doc).is_empty(),
+            "{what}: {:?}",
+            validator.errors(doc)
+        );
+    }
+    let mut v1_viewpoints = v2.clone();
+    v1_viewpoints["version"] = json!(1);
+    let mut both = v2.clone();
+    both["candidates"] = demo()["candidates"].clone();
+    let mut neither = v2.clone();
+    neither.as_object_mut().unwrap().remove("viewpoints");
+    let mut no_camera = v2_candidates.clone();
+    no_camera.as_object_mut().unwrap().remove("camera");
+    let mut bad_set_version = v2.clone();
+    bad_set_version["viewpoints"]["version"] = json!(2);
+    let mut set_without_camera = v2.clone();
+    set_without_camera["viewpoints"]
+        .as_object_mut()
+        .unwrap()
+        .remove("camera");
+    let mut number = v2.clone();
+    number["viewpoints"] = json!(7);
+    let rejected = [
+        ("v1 with viewpoints", v1_viewpoints),
+        ("candidates and viewpoints", both),
+        ("neither candidates nor viewpoints", neither),
+        ("v2 candidates without a camera", no_camera),
+        ("inline set of version 2", bad_set_version),
+        ("inline set without a camera", set_without_camera),
+        ("viewpoints is a number", number),
+    ];
+    for (what, doc) in &rejected {
+        assert!(
+            Scene::from_json_str(&doc.to_string()).is_err(),
+            "{what}: parser accepted"
+        );
+        assert!(
+            !validator.errors(doc).is_empty(),
+            "{what}: the schema accepted it"
+        );
+    }
+    // A viewpoint-set file against #/$defs/viewpoint_set.
+    let set = v2["viewpoints"].clone();
+    let mut set_doc = set_schema.clone();
+    set_doc["$defs"] = schema["$defs"].clone();
+    let set_validator = Validator::new(&set_doc);
+    assert!(
+        set_validator.errors(&set).is_empty(),
+        "{:?}",
+        set_validator.errors(&set)
+    );
+    assert!(nbv_scene::viewpoint_set::ViewpointSet::from_json_str(&set.to_string()).is_ok());
+    let mut extra = set.clone();
+    extra["lambda"] = json!(1.0);
+    assert!(!set_validator.errors(&extra).is_empty());
+    assert!(nbv_scene::viewpoint_set::ViewpointSet::from_json_str(&extra.to_string()).is_err());
 }
