@@ -7,6 +7,7 @@
 //!   from one camera builder;
 //! - [`viewpoint_set`]: viewpoint-set documents, the candidate half of a scene
 //!   (camera and candidate poses), which version-2 scenes reference or inline;
+//! - [`formats`]: belief files and other tools' files (ROS);
 //! - [`generate`]: seeded benchmark scenes (box, cylinder, sphere);
 //! - [`rules`]: stopping rules and policies as text (`--stop`, `--policy`) and
 //!   JSON files, and gripper poses.
@@ -24,6 +25,7 @@
 //! ```
 
 pub mod error;
+pub mod formats;
 pub mod generate;
 pub mod rules;
 pub mod scene;

@@ -77,7 +77,7 @@ fn object_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneE
     }
 }
 
-fn pose_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
+pub(crate) fn pose_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
     object_at(value, path)?;
     let quaternion = value.and_then(|v| v.get("quaternion"));
     object_at(quaternion, &format!("{path}.quaternion"))

@@ -148,3 +148,18 @@ pub(crate) fn viewpoint_set_to_string(
     text.push('\n');
     Ok(text)
 }
+
+/// A belief document, newline-terminated, one covariance row per line.
+pub(crate) fn belief_to_string(
+    version: &u32,
+    pose: &pose_belief::serde_types::PoseJson,
+    covariance: &[[f64; 6]; 6],
+) -> Result<String, serde_json::Error> {
+    let mut doc = Members::new(2);
+    doc.value("version", version)?;
+    doc.value("pose", pose)?;
+    doc.raw("covariance", list(covariance, 4)?)?;
+    let mut text = doc.finish();
+    text.push('\n');
+    Ok(text)
+}

@@ -1,0 +1,13 @@
+//! Files that carry one part of a scene, and other tools' files.
+//!
+//! - [`belief`]: belief files, `{"version": 1, "pose": ..., "covariance": ...}`, the
+//!   scene's `object.pose` and `object.covariance` on their own;
+//! - [`ros`]: `geometry_msgs/PoseWithCovariance(Stamped)` as JSON (rosbridge's
+//!   shape), read into and written from a belief.
+//!
+//! Every reader converts into the scene format's conventions (right perturbation
+//! over ξ = [ρ; φ], `T_world_object`, metres, radians) and says in its docs which
+//! conversion it applies; `docs/formats.md` lists each format's fields.
+
+pub mod belief;
+pub mod ros;

@@ -1,0 +1,234 @@
+//! Belief files and ROS PoseWithCovariance(Stamped): hand-worked conversions, exact round
+//! trips, and errors that name the field.
+//!
+//! No ROS tool installs here (rospy and rosbridge are not on PyPI), so the ROS cases are
+//! written by hand in rosbridge's JSON shape, with the numbers worked out in comments.
+
+use approx::assert_relative_eq;
+use nbv_scene::formats::{belief, ros};
+use pose_belief::{Matrix6, PoseGaussian, Se3, So3, Vector3, Vector6};
+
+fn yawed_90(x: f64) -> Se3 {
+    Se3::from_parts(
+        So3::exp(&Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2)),
+        Vector3::new(x, 0.0, 0.0),
+    )
+}
+
+#[test]
+fn belief_files_round_trip_bit_for_bit() {
+    let mut cov = Matrix6::from_diagonal(&Vector6::new(1e-4, 2e-4, 3e-4, 1e-3, 2e-3, 3e-3));
+    cov[(0, 4)] = 1e-5;
+    cov[(4, 0)] = 1e-5;
+    let b = PoseGaussian::try_new(Se3::exp(&Vector6::new(0.1, -0.2, 0.6, 0.3, 0.2, -0.1)), cov)
+        .unwrap();
+    let text = belief::to_json_string(&b).unwrap();
+    let back = belief::from_json_str(&text).unwrap();
+    assert_eq!(back.covariance(), b.covariance());
+    assert_eq!(back.mean().translation(), b.mean().translation());
+    // The quaternion may move in its last bit when it is renormalised on reading; after
+    // that the text is a fixed point.
+    let again = belief::to_json_string(&back).unwrap();
+    assert_eq!(
+        belief::to_json_string(&belief::from_json_str(&again).unwrap()).unwrap(),
+        again
+    );
+    assert_relative_eq!(
+        back.mean().rotation_matrix().as_slice(),
+        b.mean().rotation_matrix().as_slice(),
+        epsilon = 1e-15
+    );
+    assert_eq!(text.lines().count(), 12, "{text}"); // one covariance row per line
+}
+
+#[test]
+fn belief_file_errors_name_the_field() {
+    let ok = r#"{"version": 1, "pose": {"translation": [0, 0, 1], "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}},
+                 "covariance": [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]}"#;
+    let b = belief::from_json_str(ok).unwrap();
+    assert_eq!(b.mean().translation().z, 1.0);
+    let cases = [
+        (
+            ok.replace("\"version\": 1", "\"version\": 2"),
+            "version: expected 1 (this build reads belief format version 1), got 2",
+        ),
+        (
+            ok.replace("[0,0,0,0,0,1]]", "[0,0,0,0,0,-1]]"),
+            "covariance: ",
+        ),
+        (
+            ok.replace("[0,1,0,0,0,0]", "[0.5,1,0,0,0,0]"),
+            "covariance[0][1]: covariance is not symmetric",
+        ),
+        (
+            ok.replace(
+                "\"quaternion\": {\"w\": 1, \"x\": 0, \"y\": 0, \"z\": 0}",
+                "\"quaternion\": [1, 0, 0, 0]",
+            ),
+            "pose.quaternion: invalid type: sequence",
+        ),
+        (
+            ok.replace("\"version\": 1,", "\"version\": 1, \"weight\": 1,"),
+            "weight: unknown field `weight`",
+        ),
+        (
+            "[]".to_owned(),
+            ".: invalid type: sequence, expected a belief object",
+        ),
+    ];
+    for (text, expected) in cases {
+        let e = belief::from_json_str(&text).unwrap_err().to_string();
+        assert!(
+            e.starts_with(expected),
+            "{e:?} does not start with {expected:?}"
+        );
+    }
+}
+
+/// The object 1 m along +x, yawed 90° about z. In the parent frame the position is
+/// uncertain by σ = 2 along x and 1 along y (variances 4 and 1) and the yaw by 0.1 rad.
+/// The object's own x axis is the parent's y axis, so in our right-perturbation tangent
+/// var(ρx) = var(parent y) = 1 and var(ρy) = var(parent x) = 4; a parent x–y covariance
+/// c becomes −c between ρx and ρy (ρ = R̄ᵀδp with R̄ᵀ = [[0, 1, 0], [−1, 0, 0], [0, 0, 1]]:
+/// ρx = δy, ρy = −δx, so cov(ρx, ρy) = −cov(δy, δx)).
+const ROS_YAWED: &str = r#"{"header": {"seq": 7, "stamp": {"secs": 1, "nsecs": 2}, "frame_id": "table"},
+  "pose": {"pose": {"position": {"x": 1.0, "y": 0.0, "z": 0.0},
+                    "orientation": {"w": 0.7071067811865476, "x": 0.0, "y": 0.0, "z": 0.7071067811865476}},
+           "covariance": [4.0, 0.5, 0, 0, 0, 0,
+                          0.5, 1.0, 0, 0, 0, 0,
+                          0, 0, 0.25, 0, 0, 0,
+                          0, 0, 0, 0.04, 0, 0,
+                          0, 0, 0, 0, 0.09, 0,
+                          0, 0, 0, 0, 0, 0.01]}}"#;
+
+#[test]
+fn ros_parent_frame_covariance_converts_by_hand() {
+    let read = ros::from_json_str(ROS_YAWED, None).unwrap();
+    assert_eq!(read.frame_id.as_deref(), Some("table"));
+    assert!(!read.covariance_from_prior);
+    let t = read.belief.mean();
+    assert_relative_eq!(
+        t.translation().as_slice(),
+        [1.0, 0.0, 0.0].as_slice(),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(
+        t.rotation_matrix().as_slice(),
+        yawed_90(1.0).rotation_matrix().as_slice(),
+        epsilon = 1e-15
+    );
+    let c = read.belief.covariance();
+    let expected = [
+        [1.0, -0.5, 0.0, 0.0, 0.0, 0.0],
+        [-0.5, 4.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.25, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.09, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.04, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.01],
+    ];
+    for (i, row) in expected.iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
+            assert_relative_eq!(c[(i, j)], v, epsilon = 1e-15, max_relative = 1e-14);
+        }
+    }
+}
+
+#[test]
+fn ros_export_then_import_is_exact_to_rounding() {
+    let mut cov = Matrix6::from_diagonal(&Vector6::new(1e-4, 2e-4, 3e-4, 1e-3, 2e-3, 3e-3));
+    cov[(1, 5)] = 2e-4;
+    cov[(5, 1)] = 2e-4;
+    let b = PoseGaussian::try_new(Se3::exp(&Vector6::new(0.4, -0.1, 0.7, 1.1, -0.4, 2.0)), cov)
+        .unwrap();
+    for frame in [None, Some("world")] {
+        let text = ros::to_json_string(&b, frame).unwrap();
+        assert_eq!(text.contains("\"header\""), frame.is_some());
+        let back = ros::from_json_str(&text, None).unwrap();
+        assert_eq!(back.frame_id.as_deref(), frame);
+        assert_relative_eq!(
+            back.belief.covariance().as_slice(),
+            b.covariance().as_slice(),
+            max_relative = 1e-12,
+            epsilon = 1e-17
+        );
+        let err = b.mean().inverse().compose(back.belief.mean()).log();
+        assert!(err.norm() < 1e-15, "{err}");
+    }
+    // The hand-worked message survives export too: import, export, import.
+    let read = ros::from_json_str(ROS_YAWED, None).unwrap();
+    let again = ros::from_json_str(
+        &ros::to_json_string(&read.belief, Some("table")).unwrap(),
+        None,
+    )
+    .unwrap();
+    assert_relative_eq!(
+        again.belief.covariance().as_slice(),
+        read.belief.covariance().as_slice(),
+        epsilon = 1e-15,
+        max_relative = 1e-14
+    );
+}
+
+#[test]
+fn ros_errors_name_the_message_field() {
+    let unstamped = r#"{"pose": {"position": {"x": 0, "y": 0, "z": 1}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}},
+                        "covariance": [1,0,0,0,0,0, 0,1,0,0,0,0, 0,0,1,0,0,0, 0,0,0,1,0,0, 0,0,0,0,1,0, 0,0,0,0,0,1]}"#;
+    assert!(ros::from_json_str(unstamped, None).is_ok());
+    let cases = [
+        (
+            unstamped.replace("0,0,0,0,0,1]", "0,0,0,0,1]"),
+            "covariance: 35 numbers, expected 36",
+        ),
+        (
+            unstamped.replace("\"w\": 1", "\"w\": 2"),
+            "pose.orientation: ",
+        ),
+        (
+            unstamped.replace("\"w\": 1", "\"W\": 1"),
+            "pose.orientation.W: unknown field `W`",
+        ),
+        (
+            unstamped.replace("\"x\": 0, \"y\": 0, \"z\": 1", "\"x\": 0, \"y\": 0"),
+            "pose.position: missing field `z`",
+        ),
+        (
+            unstamped.replace("1,0,0,0,0,0, 0,1", "1,0,0,0,0,0, 0,-1"),
+            "covariance: ",
+        ),
+        (
+            unstamped.replace(
+                "1,0,0,0,0,0, 0,1,0,0,0,0, 0,0,1,0,0,0, 0,0,0,1,0,0, 0,0,0,0,1,0, 0,0,0,0,0,1",
+                &["0"; 36].join(","),
+            ),
+            "covariance: all zero, which ROS uses for \"unknown\"",
+        ),
+    ];
+    for (text, expected) in cases {
+        let e = ros::from_json_str(&text, None).unwrap_err().to_string();
+        assert!(
+            e.starts_with(expected),
+            "{e:?} does not start with {expected:?}"
+        );
+    }
+    // Inside a stamped message the paths start at the outer pose.
+    let stamped = ROS_YAWED.replace("0.25, 0, 0, 0,", "0.25, 0, 0,");
+    let e = ros::from_json_str(&stamped, None).unwrap_err().to_string();
+    assert!(e.starts_with("pose.covariance: 35 numbers"), "{e}");
+    // A prior stands in for "unknown", isotropic in our tangent.
+    let zero = unstamped.replace(
+        "1,0,0,0,0,0, 0,1,0,0,0,0, 0,0,1,0,0,0, 0,0,0,1,0,0, 0,0,0,0,1,0, 0,0,0,0,0,1",
+        &["0"; 36].join(","),
+    );
+    let read =
+        ros::from_json_str(&zero, Some(ros::PriorStd::parse_mm_deg("10, 5").unwrap())).unwrap();
+    assert!(read.covariance_from_prior);
+    assert_relative_eq!(read.belief.covariance()[(0, 0)], 1e-4, max_relative = 1e-15);
+    assert_relative_eq!(
+        read.belief.covariance()[(5, 5)],
+        5f64.to_radians().powi(2),
+        max_relative = 1e-15
+    );
+    for bad in ["", "5", "5,x", "-1,2", "0,2", "5,inf"] {
+        assert!(ros::PriorStd::parse_mm_deg(bad).is_err(), "{bad:?}");
+    }
+}
