@@ -2,6 +2,7 @@
 //!
 //! - [`belief`]: belief files, `{"version": 1, "pose": ..., "covariance": ...}`, the
 //!   scene's `object.pose` and `object.covariance` on their own;
+//! - [`colmap`]: COLMAP sparse models (text and binary) to and from a viewpoint set;
 //! - [`ros`]: `geometry_msgs/PoseWithCovariance(Stamped)` as JSON (rosbridge's
 //!   shape), read into and written from a belief.
 //!
@@ -10,4 +11,5 @@
 //! conversion it applies; `docs/formats.md` lists each format's fields.
 
 pub mod belief;
+pub mod colmap;
 pub mod ros;

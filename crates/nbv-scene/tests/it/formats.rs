@@ -232,3 +232,250 @@ fn ros_errors_name_the_message_field() {
         assert!(ros::PriorStd::parse_mm_deg(bad).is_err(), "{bad:?}");
     }
 }
+
+// --- COLMAP ---
+
+use nbv_scene::formats::colmap;
+use nbv_scene::viewpoint_set::ViewpointSet;
+
+fn fixture(kind: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/colmap")
+        .join(kind)
+}
+
+/// `tests/fixtures/colmap/{text,bin}` were written by pycolmap 4.2.1
+/// (`scripts/reference/colmap_fixture.py`), with the numbers in that script's docstring.
+#[test]
+fn colmap_fixture_by_pycolmap_reads_the_same_in_text_and_binary() {
+    let text = colmap::Model::read_dir(&fixture("text")).unwrap();
+    let bin = colmap::Model::read_dir(&fixture("bin")).unwrap();
+    assert_eq!(text.cameras, bin.cameras);
+    assert_eq!(text.images.len(), 3);
+    for (a, b) in text.images.iter().zip(&bin.images) {
+        assert_eq!(
+            (a.image_id, &a.name, a.camera_id),
+            (b.image_id, &b.name, b.camera_id)
+        );
+        assert_relative_eq!(
+            a.q_camera_world.as_slice(),
+            b.q_camera_world.as_slice(),
+            epsilon = 1e-16
+        );
+        assert_eq!(a.t_camera_world, b.t_camera_world);
+    }
+    let set = bin.to_viewpoint_set(1.0).unwrap();
+    // The principal point moves half a pixel into OpenCV's convention; the rest is as written.
+    let k = set.camera.model.intrinsics();
+    assert_eq!(
+        (k.fx(), k.fy(), k.cx(), k.cy(), k.width(), k.height()),
+        (600.0, 610.0, 320.0, 240.0, 640, 480)
+    );
+    let camera::Distortion::BrownConrady(d) = set.camera.model.distortion() else {
+        panic!("OPENCV should give Brown–Conrady");
+    };
+    assert_eq!(
+        (d.k1(), d.k2(), d.p1(), d.p2(), d.k3()),
+        (-0.1, 0.01, 0.001, -0.002, 0.0)
+    );
+    let ids: Vec<&str> = set.candidates.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, ["a.png", "b.png", "c.png"]);
+    let pose = |i: usize| set.candidates[i].t_world_camera;
+    assert_relative_eq!(
+        pose(0).translation().as_slice(),
+        [0.0; 3].as_slice(),
+        epsilon = 1e-15
+    );
+    // b.png: 1 m along +x, looking at the origin (optical axis −x), image down = world −z.
+    assert_relative_eq!(
+        pose(1).translation().as_slice(),
+        [1.0, 0.0, 0.0].as_slice(),
+        epsilon = 1e-15
+    );
+    let r = pose(1).rotation_matrix();
+    assert_relative_eq!(
+        r.column(2).iter().copied().collect::<Vec<_>>().as_slice(),
+        [-1.0, 0.0, 0.0].as_slice(),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(
+        r.column(1).iter().copied().collect::<Vec<_>>().as_slice(),
+        [0.0, 0.0, -1.0].as_slice(),
+        epsilon = 1e-15
+    );
+    // c.png: at (0, 0, −2), turned 90° about the optical axis: its x axis is world −y.
+    assert_relative_eq!(
+        pose(2).translation().as_slice(),
+        [0.0, 0.0, -2.0].as_slice(),
+        epsilon = 1e-15
+    );
+    let r = pose(2).rotation_matrix();
+    assert_relative_eq!(
+        r.column(0).iter().copied().collect::<Vec<_>>().as_slice(),
+        [0.0, -1.0, 0.0].as_slice(),
+        epsilon = 1e-15
+    );
+}
+
+#[test]
+fn colmap_prefers_binary_when_both_forms_are_there() {
+    let dir = std::env::temp_dir().join(format!("nbv-colmap-both-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["cameras.bin", "images.bin"] {
+        std::fs::copy(fixture("bin").join(name), dir.join(name)).unwrap();
+    }
+    std::fs::write(dir.join("cameras.txt"), "1 PINHOLE 10 10 1 1 5 5\n").unwrap();
+    std::fs::write(dir.join("images.txt"), "1 1 0 0 0 0 0 0 1 other.png\n\n").unwrap();
+    let model = colmap::Model::read_dir(&dir).unwrap();
+    assert_eq!(model.cameras[&1].model, "OPENCV");
+    assert_eq!(model.images[0].name, "a.png");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn colmap_export_then_import_round_trips() {
+    let scene = nbv_scene::scene::Scene::from_json_str(include_str!(
+        "../../../../examples/scenes/demo.json"
+    ))
+    .unwrap();
+    let set = ViewpointSet {
+        camera: scene.camera,
+        candidates: scene.candidates.clone(),
+    };
+    let (cameras, images) = colmap::to_text(&set).unwrap();
+    assert!(cameras.contains("\n1 PINHOLE 640 480 "), "{cameras}");
+    let back = colmap::Model {
+        cameras: colmap::parse_cameras_txt(&cameras, "cameras.txt").unwrap(),
+        images: colmap::parse_images_txt(&images, "images.txt").unwrap(),
+    }
+    .to_viewpoint_set(scene.camera.noise.sigma_px())
+    .unwrap();
+    // COLMAP has no near plane: it reads back as the default.
+    assert_eq!(
+        back.camera.model.intrinsics(),
+        set.camera.model.intrinsics()
+    );
+    assert_eq!(
+        back.camera.model.distortion(),
+        set.camera.model.distortion()
+    );
+    assert_eq!(back.camera.model.near_m(), nbv_scene::scene::DEFAULT_NEAR_M);
+    assert_eq!(back.candidates.len(), set.candidates.len());
+    for (a, b) in back.candidates.iter().zip(&set.candidates) {
+        assert_eq!(a.id, b.id);
+        let err = b.t_world_camera.inverse().compose(&a.t_world_camera).log();
+        assert!(err.norm() < 1e-14, "{}: {err}", a.id);
+    }
+    // Distortion with k3 needs FULL_OPENCV.
+    let k = camera::PinholeIntrinsics::try_new(500.0, 505.0, 319.75, 239.25, 640, 480).unwrap();
+    let d = camera::Distortion::BrownConrady(
+        camera::BrownConrady::try_new(-0.2, 0.05, 1e-3, -1e-3, 0.01).unwrap(),
+    );
+    let cam = nbv_scene::scene::SceneCamera {
+        model: camera::Camera::try_new(k, d, 0.01).unwrap(),
+        noise: scene.camera.noise,
+    };
+    let one = ViewpointSet {
+        camera: cam,
+        candidates: vec![set.candidates[3].clone()],
+    };
+    let (cameras, images) = colmap::to_text(&one).unwrap();
+    assert!(cameras.contains("1 FULL_OPENCV 640 480 500.0 505.0 320.25 239.75 -0.2 0.05 0.001 -0.001 0.01 0.0 0.0 0.0"), "{cameras}");
+    let back = colmap::Model {
+        cameras: colmap::parse_cameras_txt(&cameras, "c").unwrap(),
+        images: colmap::parse_images_txt(&images, "i").unwrap(),
+    }
+    .to_viewpoint_set(1.0)
+    .unwrap();
+    assert_eq!(back.camera.model, one.camera.model);
+    // An id COLMAP's lines cannot hold.
+    let mut bad = one.clone();
+    bad.candidates[0].id = "two\nlines".into();
+    assert!(
+        colmap::to_text(&bad)
+            .unwrap_err()
+            .to_string()
+            .starts_with("candidates[0].id: ")
+    );
+}
+
+#[test]
+fn colmap_errors_name_the_file_and_line_or_offset() {
+    let e = |r: Result<colmap::Model, nbv_scene::SceneError>| r.unwrap_err().to_string();
+    let txt = |cams: &str, imgs: &str| -> Result<colmap::Model, nbv_scene::SceneError> {
+        Ok(colmap::Model {
+            cameras: colmap::parse_cameras_txt(cams, "cameras.txt")?,
+            images: colmap::parse_images_txt(imgs, "images.txt")?,
+        })
+    };
+    assert_eq!(
+        e(txt("# c\n1 PINHOLE 640 480 500 500 320\n", "")),
+        "cameras.txt:2: PINHOLE has 4 parameters, found 3"
+    );
+    assert_eq!(
+        e(txt("1 PINHOLE 640 480 500 x 320 240\n", "")),
+        "cameras.txt:1: a parameter is not a number: \"x\""
+    );
+    assert_eq!(
+        e(txt("", "1 1 0 0 0 0 0 0\n")),
+        "images.txt:1: missing CAMERA_ID"
+    );
+    let fisheye = txt(
+        "1 OPENCV_FISHEYE 640 480 500 500 320 240 0 0 0 0\n",
+        "1 1 0 0 0 0 0 0 1 a.png\n\n",
+    )
+    .unwrap();
+    let err = fisheye.to_viewpoint_set(1.0).unwrap_err().to_string();
+    assert!(
+        err.starts_with("camera 1: camera model OPENCV_FISHEYE does not map onto Brown–Conrady"),
+        "{err}"
+    );
+    let rational = txt(
+        "1 FULL_OPENCV 640 480 500 500 320 240 0 0 0 0 0 0.1 0 0\n",
+        "1 1 0 0 0 0 0 0 1 a.png\n\n",
+    )
+    .unwrap();
+    assert!(
+        rational
+            .to_viewpoint_set(1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("rational terms")
+    );
+    let orphan = txt(
+        "1 PINHOLE 640 480 500 500 320 240\n",
+        "4 1 0 0 0 0 0 0 9 a.png\n\n",
+    )
+    .unwrap();
+    assert_eq!(
+        orphan.to_viewpoint_set(1.0).unwrap_err().to_string(),
+        "image 4 (a.png): camera 9 is not in cameras"
+    );
+    let not_unit = txt(
+        "1 PINHOLE 640 480 500 500 320 240\n",
+        "4 2 0 0 0 0 0 0 1 a.png\n\n",
+    )
+    .unwrap();
+    assert!(
+        not_unit
+            .to_viewpoint_set(1.0)
+            .unwrap_err()
+            .to_string()
+            .starts_with("image 4 (a.png): ")
+    );
+    // Binary: truncation names the byte offset.
+    let bytes = std::fs::read(fixture("bin").join("images.bin")).unwrap();
+    let err = colmap::parse_images_bin(&bytes[..100], "images.bin")
+        .unwrap_err()
+        .to_string();
+    assert!(err.starts_with("images.bin@"), "{err}");
+    let mut huge = bytes.clone();
+    huge[..8].copy_from_slice(&u64::MAX.to_le_bytes());
+    let err = colmap::parse_images_bin(&huge, "images.bin")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("images.bin@0: image count 18446744073709551615 does not fit"),
+        "{err}"
+    );
+}
