@@ -3,6 +3,7 @@
 //! - [`belief`]: belief files, `{"version": 1, "pose": ..., "covariance": ...}`, the
 //!   scene's `object.pose` and `object.covariance` on their own;
 //! - [`colmap`]: COLMAP sparse models (text and binary) to and from a viewpoint set;
+//! - [`nerfstudio`]: nerfstudio / instant-ngp `transforms.json` to and from a viewpoint set;
 //! - [`ros`]: `geometry_msgs/PoseWithCovariance(Stamped)` as JSON (rosbridge's
 //!   shape), read into and written from a belief.
 //!
@@ -12,4 +13,5 @@
 
 pub mod belief;
 pub mod colmap;
+pub mod nerfstudio;
 pub mod ros;

@@ -479,3 +479,150 @@ fn colmap_errors_name_the_file_and_line_or_offset() {
         "{err}"
     );
 }
+
+// --- nerfstudio ---
+
+use nbv_scene::formats::nerfstudio;
+
+/// Written by hand (nerfstudio needs PyTorch, which this machine does not install): a
+/// camera 1 m along +x looking at the origin with world +z up. Facing −x with +z up, the
+/// right-hand side is forward × up = (−1, 0, 0) × (0, 0, 1) = (0, 1, 0). In OpenGL axes
+/// x_gl = (0, 1, 0), y_gl (up) = (0, 0, 1), z_gl (backwards, away from the origin) =
+/// (1, 0, 0): the columns of R_gl, so its rows are (0, 0, 1), (1, 0, 0), (0, 1, 0).
+const NERF_ONE_VIEW: &str = r#"{
+  "camera_model": "OPENCV", "fl_x": 600, "fl_y": 610, "cx": 320.5, "cy": 240.5, "w": 640, "h": 480,
+  "k1": -0.1, "k2": 0.01, "p1": 0.001, "p2": -0.002, "aabb_scale": 16,
+  "frames": [
+    {"file_path": "images/frame_00001.png",
+     "transform_matrix": [[0, 0, 1, 1], [1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 1]]}
+  ]
+}"#;
+
+#[test]
+fn nerfstudio_opengl_camera_to_world_converts_by_hand() {
+    let set = nerfstudio::from_json_str(NERF_ONE_VIEW, 1.0).unwrap();
+    let k = set.camera.model.intrinsics();
+    assert_eq!(
+        (k.fx(), k.fy(), k.cx(), k.cy()),
+        (600.0, 610.0, 320.0, 240.0)
+    );
+    let t = set.candidates[0].t_world_camera;
+    assert_eq!(set.candidates[0].id, "images/frame_00001.png");
+    assert_eq!(t.translation().as_slice(), [1.0, 0.0, 0.0]);
+    let r = t.rotation_matrix();
+    let col = |j: usize| r.column(j).iter().copied().collect::<Vec<_>>();
+    // OpenCV: x right = world +y, y down = world −z, z forward (towards the origin) = world −x.
+    assert_relative_eq!(
+        col(0).as_slice(),
+        [0.0, 1.0, 0.0].as_slice(),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(
+        col(1).as_slice(),
+        [0.0, 0.0, -1.0].as_slice(),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(
+        col(2).as_slice(),
+        [-1.0, 0.0, 0.0].as_slice(),
+        epsilon = 1e-15
+    );
+    // The same view in COLMAP's fixture (b.png, written by pycolmap) is the same pose.
+    let colmap_b = colmap::Model::read_dir(&fixture("text"))
+        .unwrap()
+        .to_viewpoint_set(1.0)
+        .unwrap()
+        .candidates[1]
+        .t_world_camera;
+    assert_relative_eq!(
+        colmap_b.rotation_matrix().as_slice(),
+        r.as_slice(),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(
+        colmap_b.translation().as_slice(),
+        t.translation().as_slice(),
+        epsilon = 1e-15
+    );
+}
+
+#[test]
+fn nerfstudio_round_trips_and_reads_camera_angle_x() {
+    let set = nerfstudio::from_json_str(NERF_ONE_VIEW, 1.0).unwrap();
+    let back = nerfstudio::from_json_str(&nerfstudio::to_json_string(&set).unwrap(), 1.0).unwrap();
+    assert_eq!(back.camera, set.camera);
+    let err = set.candidates[0]
+        .t_world_camera
+        .inverse()
+        .compose(&back.candidates[0].t_world_camera)
+        .log();
+    assert!(err.norm() < 1e-15, "{err}");
+    // NeRF-synthetic style: a field of view instead of focal lengths, 3x4 matrices.
+    let synthetic = r#"{"camera_angle_x": 1.5707963267948966, "w": 800, "h": 800,
+        "frames": [{"file_path": "./r_0", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,4]]}]}"#;
+    let s = nerfstudio::from_json_str(synthetic, 1.0).unwrap();
+    // 90° across 800 px: f = 400 / tan 45° = 400; the centre is (400, 400) − 0.5.
+    let k = s.camera.model.intrinsics();
+    assert_relative_eq!(k.fx(), 400.0, max_relative = 1e-15);
+    assert_eq!((k.fy(), k.cx(), k.cy()), (k.fx(), 399.5, 399.5));
+}
+
+#[test]
+fn nerfstudio_errors_name_the_key() {
+    let e = |json: &str| {
+        nerfstudio::from_json_str(json, 1.0)
+            .unwrap_err()
+            .to_string()
+    };
+    let one = |frame: &str, top: &str| {
+        format!(r#"{{"fl_x": 500, "w": 640, "h": 480{top}, "frames": [{frame}]}}"#)
+    };
+    let ok = r#"{"file_path": "a", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}"#;
+    assert!(nerfstudio::from_json_str(&one(ok, ""), 1.0).is_ok());
+    assert_eq!(
+        e(&one(ok, r#", "camera_model": "OPENCV_FISHEYE""#)),
+        "camera_model: OPENCV_FISHEYE does not map onto Brown–Conrady (supported: OPENCV, PINHOLE, SIMPLE_PINHOLE)"
+    );
+    assert_eq!(
+        e(&one(ok, r#", "k4": 0.1"#)),
+        "k4: k4 is a fisheye term; Brown–Conrady has none"
+    );
+    let reflection = e(&one(
+        r#"{"file_path": "a", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,-1,0],[0,0,0,1]]}"#,
+        "",
+    ));
+    assert!(
+        reflection.starts_with("frames[0].transform_matrix: matrix is not a rotation"),
+        "{reflection}"
+    );
+    assert!(
+        e(&one(
+            r#"{"file_path": "a", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,1,1]]}"#,
+            ""
+        ))
+        .starts_with("frames[0].transform_matrix[3]: last row must be [0, 0, 0, 1]")
+    );
+    assert!(
+        e(&one(
+            r#"{"transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]}"#,
+            ""
+        ))
+        .starts_with("frames[0].file_path: missing")
+    );
+    assert!(e(&one(r#"{"file_path": "a", "fl_x": -5, "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]}"#, "")).starts_with("frames[0].intrinsics.fx: must be positive"));
+    let two = r#"{"fl_x": 500, "w": 640, "h": 480, "frames": [
+        {"file_path": "a", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]},
+        {"file_path": "b", "fl_x": 400, "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]}]}"#;
+    assert!(
+        e(two).starts_with("frames[1]: intrinsics differ from frames[0]'s"),
+        "{}",
+        e(two)
+    );
+    assert_eq!(
+        e(
+            r#"{"w": 640, "h": 480, "frames": [{"file_path": "a", "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0]]}]}"#
+        ),
+        "frames[0].fl_x: missing (and no camera_angle_x)"
+    );
+    assert_eq!(e("[]"), ".: expected a transforms.json object");
+}
