@@ -61,6 +61,24 @@ impl Parallelism {
         }
     }
 
+    /// How many threads a run with this parallelism uses: 1 serially, `n` for a pool of
+    /// `n`, and the size of rayon's global pool (every core, or `RAYON_NUM_THREADS`) for
+    /// [`Parallelism::Available`].
+    ///
+    /// ```
+    /// use nbv::parallel::Parallelism;
+    /// assert_eq!(Parallelism::Serial.thread_count(), 1);
+    /// assert_eq!(Parallelism::threads(3).thread_count(), 3);
+    /// assert_eq!(Parallelism::Available.thread_count(), rayon::current_num_threads());
+    /// ```
+    pub fn thread_count(&self) -> usize {
+        match self {
+            Self::Serial => 1,
+            Self::Threads(n) => n.get(),
+            Self::Available => rayon::current_num_threads(),
+        }
+    }
+
     /// The thread count of a local pool, if this asks for one (two or more threads).
     ///
     /// ```

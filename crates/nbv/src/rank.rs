@@ -17,6 +17,7 @@
 //! then sorted, so a parallel run is bit-identical to a serial one.
 //! Derivation: `docs/derivations/view-selection.md`.
 
+use pose_belief::Se3;
 use serde::Serialize;
 
 use crate::NbvError;
@@ -66,7 +67,7 @@ impl RankOptions {
 /// One ranked candidate.
 ///
 /// Serialised (serde) in the `nbv rank --format json` shape: `id`, `rank`, `gain`, `cost`,
-/// `score`, `seen`, `posterior_std`, in SI units and nats.
+/// `score`, `seen`, `posterior_std`, `pose`, in SI units and nats.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RankedView {
     /// Candidate id.
@@ -85,6 +86,10 @@ pub struct RankedView {
     /// Posterior standard deviation per tangent axis after this view,
     /// $[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$ (metres, radians).
     pub posterior_std: [f64; DIM],
+    /// The candidate's camera pose, where to drive to take this view (serialised as
+    /// `pose`, in the scene format's shape: translation and quaternion).
+    #[serde(rename = "pose")]
+    pub t_world_camera: Se3,
     /// Position of the candidate in the input order.
     #[serde(skip)]
     pub index: usize,
@@ -95,7 +100,8 @@ pub struct RankedView {
 
 /// The full ranking of a problem's candidates.
 ///
-/// Serialised (serde) in the `nbv rank --format json` shape: `prior_entropy` and `views`.
+/// Serialised (serde) in the `nbv rank --format json` shape: `prior_entropy`, `prior_std`,
+/// `lambda` and `views`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Ranking {
     /// Differential entropy of the prior belief,
@@ -103,8 +109,9 @@ pub struct Ranking {
     #[serde(rename = "prior_entropy")]
     pub prior_entropy_nats: f64,
     /// Prior standard deviation per tangent axis (metres, radians).
-    #[serde(skip)]
     pub prior_std: [f64; DIM],
+    /// The trade-off the scores use, `score = gain − lambda · cost` (nats per unit cost).
+    pub lambda: f64,
     /// Every candidate, best score first (ties: smaller id first).
     pub views: Vec<RankedView>,
 }
@@ -114,11 +121,14 @@ impl Ranking {
     ///
     /// ```
     /// use nbv::rank::{Ranking, RankedView};
+    /// use pose_belief::Se3;
     /// let view = |id: &str, score: f64| RankedView {
     ///     id: id.into(), rank: 1, index: 0, gain_nats: score, cost: 0.0, score, seen: 1,
-    ///     posterior_std: [0.0; 6], not_seen: None,
+    ///     posterior_std: [0.0; 6], t_world_camera: Se3::identity(), not_seen: None,
     /// };
-    /// let ranking = Ranking { prior_entropy_nats: 0.0, prior_std: [1.0; 6], views: vec![view("a", 2.0), view("b", 1.0)] };
+    /// let ranking = Ranking {
+    ///     prior_entropy_nats: 0.0, prior_std: [1.0; 6], lambda: 0.0, views: vec![view("a", 2.0), view("b", 1.0)],
+    /// };
     /// let best = ranking.best().unwrap();
     /// assert_eq!(best.id, "a");
     /// approx::assert_relative_eq!(best.score, 2.0);
@@ -131,11 +141,14 @@ impl Ranking {
     ///
     /// ```
     /// use nbv::rank::{Ranking, RankedView};
+    /// use pose_belief::Se3;
     /// let view = |id: &str, rank: usize| RankedView {
     ///     id: id.into(), rank, index: rank - 1, gain_nats: 1.0, cost: 0.0, score: 1.0, seen: 1,
-    ///     posterior_std: [0.0; 6], not_seen: None,
+    ///     posterior_std: [0.0; 6], t_world_camera: Se3::identity(), not_seen: None,
     /// };
-    /// let ranking = Ranking { prior_entropy_nats: 0.0, prior_std: [1.0; 6], views: vec![view("a", 1), view("b", 2)] };
+    /// let ranking = Ranking {
+    ///     prior_entropy_nats: 0.0, prior_std: [1.0; 6], lambda: 0.0, views: vec![view("a", 1), view("b", 2)],
+    /// };
     /// assert_eq!(ranking.top(1).views.len(), 1);
     /// assert_eq!(ranking.top(5), ranking);
     /// ```
@@ -143,6 +156,7 @@ impl Ranking {
         Self {
             prior_entropy_nats: self.prior_entropy_nats,
             prior_std: self.prior_std,
+            lambda: self.lambda,
             views: self.views.iter().take(n).cloned().collect(),
         }
     }
@@ -223,21 +237,24 @@ impl ViewProblem {
         let scorer = self.scorer();
         let belief = self.prepared_belief();
         let current = self.current_view();
+        let poses: Vec<Se3> = self.candidates().iter().map(|c| c.t_world_camera).collect();
         let views = with_threads(options.parallelism, || {
-            rank_evaluations(&ids, self.lambda(), parallel, progress, |index| {
+            rank_evaluations(&ids, &poses, self.lambda(), parallel, progress, |index| {
                 scorer.evaluate(belief, index, current)
             })
         })??;
         Ok(Ranking {
             prior_entropy_nats: self.belief().entropy_nats(),
             prior_std,
+            lambda: self.lambda(),
             views,
         })
     }
 }
 
 /// Evaluates views `0..ids.len()` with `eval` (serially or on the current
-/// rayon pool), collects them in input order, then sorts them. With
+/// rayon pool), collects them in input order, then sorts them; `poses[i]` is view `i`'s
+/// camera pose. With
 /// `progress`, each worker counts its views and reports once per chunk;
 /// without it the loops are exactly the plain ones.
 ///
@@ -246,6 +263,7 @@ impl ViewProblem {
 /// are sorted, and with `parallel` the results are assembled on the pool.
 pub(crate) fn rank_evaluations<S, F>(
     ids: &[S],
+    poses: &[Se3],
     lambda: f64,
     parallel: bool,
     progress: Option<&ProgressCounter<'_>>,
@@ -277,6 +295,7 @@ where
             score,
             seen: e.seen,
             posterior_std: e.posterior_std,
+            t_world_camera: poses[index],
             not_seen: e.not_seen,
         }
     };
@@ -314,7 +333,10 @@ mod tests {
             eval(2.0, 0.0),
             eval(5.0, 0.0),
         ];
-        let views = rank_evaluations(&ids, 0.5, false, None, |i| Ok(values[i])).unwrap();
+        let views = rank_evaluations(&ids, &[Se3::identity(); 4], 0.5, false, None, |i| {
+            Ok(values[i])
+        })
+        .unwrap();
         let order: Vec<&str> = views.iter().map(|v| v.id.as_str()).collect();
         // scores: d 1, b 2, a 2, c 5 → c, then the tie a < b, then d.
         assert_eq!(order, ["c", "a", "b", "d"]);
@@ -326,15 +348,16 @@ mod tests {
     fn parallel_equals_serial() {
         let ids: Vec<String> = (0..500).map(|i| format!("v{i:03}")).collect();
         let f = |i: usize| Ok(eval(((i * 7919) % 101) as f64 / 7.0, (i % 13) as f64 / 3.0));
-        let serial = rank_evaluations(&ids, 0.3, false, None, f).unwrap();
-        let parallel = rank_evaluations(&ids, 0.3, true, None, f).unwrap();
+        let poses = [Se3::identity(); 500];
+        let serial = rank_evaluations(&ids, &poses, 0.3, false, None, f).unwrap();
+        let parallel = rank_evaluations(&ids, &poses, 0.3, true, None, f).unwrap();
         assert_eq!(serial, parallel);
     }
 
     #[test]
     fn errors_propagate() {
         let ids: Vec<String> = vec!["a".into(), "b".into()];
-        let r = rank_evaluations(&ids, 0.0, true, None, |i| {
+        let r = rank_evaluations(&ids, &[Se3::identity(); 2], 0.0, true, None, |i| {
             if i == 1 {
                 Err(NbvError::EmptyObjectPoints)
             } else {
