@@ -60,6 +60,10 @@ pub enum NbvError {
         /// The cost.
         value: f64,
     },
+    /// Selection along a path ([`crate::select::SelectOptions::path`]) was asked of distorted
+    /// greedy, whose guarantee needs each view's own cost.
+    #[error("selection along a path needs greedy: distorted greedy charges each view's own cost")]
+    PathNeedsGreedy,
     /// A candidate pose or the current view contains NaN or an infinite value.
     #[error("non-finite value in {what}")]
     NonFinitePose {

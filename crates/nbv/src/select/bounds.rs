@@ -1,7 +1,8 @@
 //! The data-dependent certificates every selection reports: upper bounds on
 //! the best gain and the best score of any admissible set, from submodularity.
 
-use super::{InformationProblem, Run, Selection};
+use super::path::VisitingOrder;
+use super::{InformationProblem, Run, Selection, Visit};
 use crate::NbvError;
 
 /// The sets a method chooses among, and so the sets its score bound covers.
@@ -33,6 +34,17 @@ impl InformationProblem {
         let (gain_bound_final, score_bound_final) =
             self.top_k_bounds(total_gain_nats, &final_gains, k, sets);
         let posterior_std = run.belief.std();
+        // Each view is charged from the current pose: the visiting order is the pick order.
+        let visits = run
+            .picks
+            .iter()
+            .map(|p| Visit {
+                id: p.id.clone(),
+                index: p.index,
+                t_world_camera: None,
+                cost: p.cost,
+            })
+            .collect();
         Ok(Selection {
             picks: run.picks,
             total_gain_nats,
@@ -42,7 +54,39 @@ impl InformationProblem {
             score_upper_bound: score_bound_empty.min(score_bound_final),
             posterior_std,
             gain_evaluations: run.evaluations,
+            visits,
+            path: false,
         })
+    }
+
+    /// Totals and bounds of a selection along `path`: the cost is the path's, the gain
+    /// bound is [`Self::finish`]'s, the score bound `+∞` (a path's cost is not modular).
+    pub(super) fn finish_path(
+        &self,
+        run: Run,
+        path: VisitingOrder,
+        k: usize,
+        singleton_gains: &[f64],
+        parallel: bool,
+    ) -> Result<Selection, NbvError> {
+        let mut selection =
+            self.finish(run, k, singleton_gains, parallel, AdmissibleSets::ExactlyK)?;
+        selection.total_cost = path.total_cost();
+        selection.total_score = selection.total_gain_nats - self.lambda * selection.total_cost;
+        selection.score_upper_bound = f64::INFINITY;
+        selection.visits = path
+            .order
+            .iter()
+            .zip(&path.leg_costs)
+            .map(|(&v, &cost)| Visit {
+                id: self.ids[v].clone(),
+                index: v,
+                t_world_camera: None,
+                cost,
+            })
+            .collect();
+        selection.path = true;
+        Ok(selection)
     }
 
     /// `f(A) + Σ top-k Δ(v|A)` and the score bound: `f(A) + Σ top-k (Δ(v|A) − λ c(v))`

@@ -37,7 +37,9 @@ impl InformationProblem {
                 }
             }
             match best {
-                Some((v, distorted)) if distorted > 0.0 => run.pick(self, v, gains[v])?,
+                Some((v, distorted)) if distorted > 0.0 => {
+                    run.pick(self, v, gains[v], self.costs[v])?
+                }
                 Some(_) => {}
                 None => break,
             }

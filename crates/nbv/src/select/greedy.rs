@@ -21,7 +21,7 @@ impl InformationProblem {
                 }
             }
             let Some((v, _)) = best else { break };
-            run.pick(self, v, gains[v])?;
+            run.pick(self, v, gains[v], self.costs[v])?;
         }
         Ok(run)
     }

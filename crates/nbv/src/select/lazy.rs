@@ -30,7 +30,7 @@ impl InformationProblem {
                 // Fresh: its exact score beats every other entry's upper
                 // bound (ties resolved by the same id rule), so plain greedy
                 // would pick it too.
-                run.pick(self, top.index, top.gain)?;
+                run.pick(self, top.index, top.gain, self.costs[top.index])?;
                 round += 1;
             } else {
                 top.gain = self.gain_of(&run.belief, top.index)?;

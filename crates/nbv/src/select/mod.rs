@@ -39,11 +39,13 @@ mod bounds;
 mod distorted;
 mod greedy;
 mod lazy;
+pub mod path;
 
 use std::cmp::Ordering;
 
 use fisher::Information6;
 use nalgebra::Matrix6;
+use pose_belief::Se3;
 use rayon::prelude::*;
 
 use crate::NbvError;
@@ -295,6 +297,20 @@ impl InformationProblem {
     /// assert!(selection.gain_upper_bound_nats >= selection.total_gain_nats);
     /// ```
     pub fn select(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
+        if options.path {
+            // An information-level problem knows each view's own cost only: every leg
+            // into a view costs that, wherever it starts.
+            let leg = |_: Option<usize>, to: usize| {
+                self.costs
+                    .get(to)
+                    .copied()
+                    .ok_or(NbvError::IndexOutOfRange {
+                        index: to,
+                        len: self.len(),
+                    })
+            };
+            return self.select_along_path(options, &leg);
+        }
         with_threads(options.parallelism, || self.select_in_pool(options))?
     }
 
@@ -441,8 +457,67 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn select(&self, options: &SelectOptions) -> Result<Selection, NbvError> {
-        self.information_problem(options.parallelism)?
-            .select(options)
+        let information = self.information_problem(options.parallelism)?;
+        self.select_on(&information, options)
+    }
+
+    /// Selects on `information` (this problem's), along the path when `options.path`, and
+    /// sets each visit's pose.
+    fn select_on(
+        &self,
+        information: &InformationProblem,
+        options: &SelectOptions,
+    ) -> Result<Selection, NbvError> {
+        let mut selection = if options.path {
+            information.select_along_path(options, &|from, to| self.leg_cost(from, to))?
+        } else {
+            information.select(options)?
+        };
+        for visit in &mut selection.visits {
+            visit.t_world_camera = self.candidates().get(visit.index).map(|c| c.t_world_camera);
+        }
+        Ok(selection)
+    }
+
+    /// The cost of driving to candidate `to` from candidate `from` (`None`: from the
+    /// current view), the leg cost of a path ([`path`]): the scorer's cost
+    /// ([`ViewScorer::cost`](crate::scorer::ViewScorer::cost)) of `to` with the camera at
+    /// `from`'s pose.
+    ///
+    /// Errors: an index out of range; a cost that is NaN or infinite.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let at = |x: f64| Se3::from_translation(Vector3::new(x, 0.0, 0.0));
+    /// let candidates = vec![Candidate::new("a", at(0.5)), Candidate::new("b", at(0.2))];
+    /// let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?
+    ///     .with_current_view(Some(at(0.0)))?;
+    /// // Default weights, 1 per metre: 0.3 m from a to b, 0.5 m from the current view to a.
+    /// approx::assert_relative_eq!(problem.leg_cost(Some(0), 1)?, 0.3, max_relative = 1e-15);
+    /// approx::assert_relative_eq!(problem.leg_cost(None, 0)?, 0.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn leg_cost(&self, from: Option<usize>, to: usize) -> Result<f64, NbvError> {
+        let start = match from {
+            Some(index) => Some(
+                &self
+                    .candidates()
+                    .get(index)
+                    .ok_or(NbvError::IndexOutOfRange {
+                        index,
+                        len: self.candidates().len(),
+                    })?
+                    .t_world_camera,
+            ),
+            None => self.current_view(),
+        };
+        self.scorer().cost(to, start)
     }
 
     /// [`ViewProblem::select`], calling `progress` as the candidates' Fisher
@@ -472,8 +547,9 @@ impl ViewProblem {
         progress: &(dyn Fn(Progress) + Sync),
     ) -> Result<Selection, NbvError> {
         let counter = ProgressCounter::new(progress, self.candidates().len());
-        self.information_problem_reporting(options.parallelism, Some(&counter))?
-            .select(options)
+        let information =
+            self.information_problem_reporting(options.parallelism, Some(&counter))?;
+        self.select_on(&information, options)
     }
 }
 
@@ -495,10 +571,17 @@ impl Run {
         }
     }
 
-    fn pick(&mut self, problem: &InformationProblem, v: usize, gain: f64) -> Result<(), NbvError> {
+    /// Takes view `v` with marginal gain `gain`, charged `cost` (the view's own cost, or
+    /// along a path the cost of inserting it).
+    fn pick(
+        &mut self,
+        problem: &InformationProblem,
+        v: usize,
+        gain: f64,
+        cost: f64,
+    ) -> Result<(), NbvError> {
         self.belief = self.belief.posterior(&problem.information[v])?;
         self.selected[v] = true;
-        let cost = problem.costs[v];
         let cumulative = self.picks.last().map_or(0.0, |p| p.cumulative_gain_nats) + gain;
         self.picks.push(SelectedView {
             id: problem.ids[v].clone(),
@@ -535,6 +618,9 @@ pub struct SelectOptions {
     pub algorithm: SelectionAlgorithm,
     /// How many threads to use; results do not depend on this.
     pub parallelism: Parallelism,
+    /// Charge the path visiting the picks (cheapest insertion, [`path`]) instead of each
+    /// view's cost from the current pose.
+    pub path: bool,
 }
 
 impl SelectOptions {
@@ -551,7 +637,21 @@ impl SelectOptions {
             k,
             algorithm: SelectionAlgorithm::default(),
             parallelism: Parallelism::Available,
+            path: false,
         }
+    }
+
+    /// The same options, charging the path visiting the picks when `path` is `true`
+    /// ([`ViewProblem::select`], [`InformationProblem::select_along_path`]).
+    ///
+    /// ```
+    /// use nbv::select::SelectOptions;
+    /// assert!(SelectOptions::new(3).with_path(true).path);
+    /// assert!(!SelectOptions::new(3).path);
+    /// ```
+    pub fn with_path(mut self, path: bool) -> Self {
+        self.path = path;
+        self
     }
 
     /// The same options with another algorithm.
@@ -650,6 +750,32 @@ pub struct Selection {
     /// bound computation); shows what lazy evaluation saves.
     #[serde(skip)]
     pub gain_evaluations: usize,
+    /// Whether the costs are charged along the path visiting the picks
+    /// ([`InformationProblem::select_along_path`]) rather than each from the current pose.
+    pub path: bool,
+    /// The picks in visiting order, each with the cost charged for it: along a path, the
+    /// leg from the previous visit (the first from the current pose); otherwise the pick
+    /// order, each view's cost from the current pose. The costs sum to `total_cost`.
+    pub visits: Vec<Visit>,
+}
+
+/// One view of a selection in visiting order.
+///
+/// Serialised (serde) in the `nbv select --format json` shape: `id`, `pose`
+/// (`T_world_camera`, when known), `cost`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Visit {
+    /// Candidate id.
+    pub id: String,
+    /// Position of the candidate in the input order.
+    #[serde(skip)]
+    pub index: usize,
+    /// The camera pose to drive to; set by [`ViewProblem::select`], `None` from an
+    /// [`InformationProblem`], which has no poses.
+    #[serde(rename = "pose", skip_serializing_if = "Option::is_none")]
+    pub t_world_camera: Option<Se3>,
+    /// The cost charged for this visit (before multiplication by lambda).
+    pub cost: f64,
 }
 
 impl Selection {
