@@ -32,9 +32,11 @@ use crate::stopping::{LoopProgress, StopReason, StoppingRule};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PoseErrorLog {
     /// $\Vert \rho \Vert$ of $\mathrm{Log}(\bar T^{-1} T^\ast)$ — the translation error in the
-    /// object frame, metres (to first order).
+    /// object frame, metres (to first order). Serialised as `translation_error`.
+    #[serde(rename = "translation_error")]
     pub translation_m: f64,
-    /// Rotation angle of $\bar T^{-1} T^\ast$, radians.
+    /// Rotation angle of $\bar T^{-1} T^\ast$, radians. Serialised as `rotation_error`.
+    #[serde(rename = "rotation_error")]
     pub rotation_rad: f64,
     /// Normalised estimation error squared $e^\top \Sigma^{-1} e$ (χ²₆ when consistent).
     pub nees: f64,
@@ -63,22 +65,31 @@ impl PoseErrorLog {
 }
 
 /// One step of the loop.
+///
+/// Serialised (serde) in the vocabulary of every `nbv` command's JSON (SI units, nats, no
+/// unit suffixes): `step`, `id`, `gain`, `entropy_before`, `entropy_after`, `cost`, `seen`,
+/// `points_dropped`, `iterations`, `converged`, `posterior_std`, `error_after`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepLog {
     /// Step number, from 1.
     pub step: usize,
-    /// The chosen view's id.
+    /// The chosen view's id (`id`).
+    #[serde(rename = "id")]
     pub view_id: String,
-    /// Predicted information gain of the view at the belief before the step, nats.
+    /// Predicted information gain of the view at the belief before the step, nats (`gain`).
+    #[serde(rename = "gain")]
     pub predicted_gain_nats: f64,
-    /// Entropy before the update, nats.
+    /// Entropy before the update, nats (`entropy_before`).
+    #[serde(rename = "entropy_before")]
     pub entropy_before_nats: f64,
-    /// Entropy after the update, nats.
+    /// Entropy after the update, nats (`entropy_after`).
+    #[serde(rename = "entropy_after")]
     pub entropy_after_nats: f64,
     /// The view's cost as charged: its fixed cost plus the motion cost from the previous
     /// camera pose.
     pub cost: f64,
-    /// Pixels measured.
+    /// Points seen and measured (one pixel each; `seen`).
+    #[serde(rename = "seen")]
     pub measurements: usize,
     /// Measurements the update left out because their point could not be projected at the
     /// solution (see [`crate::estimate::UpdateReport::points_dropped`]).
@@ -87,18 +98,25 @@ pub struct StepLog {
     pub iterations: usize,
     /// Whether Gauss–Newton converged.
     pub converged: bool,
+    /// Standard deviation per tangent axis of the updated belief,
+    /// $[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$ (metres, radians).
+    pub posterior_std: [f64; 6],
     /// Error of the updated belief against the truth, when simulated.
     pub error_after: Option<PoseErrorLog>,
 }
 
 /// Everything a run of the loop did.
+///
+/// Serialised (serde) as `policy`, `initial_error`, `prior_entropy`, `steps`, `stop_reason`,
+/// `total_cost`, `final_belief`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LoopLog {
     /// The policy's name.
     pub policy: String,
     /// Error of the prior against the truth, when simulated.
     pub initial_error: Option<PoseErrorLog>,
-    /// Entropy of the prior, nats.
+    /// Entropy of the prior, nats (`prior_entropy`, as `nbv rank` calls it).
+    #[serde(rename = "prior_entropy")]
     pub initial_entropy_nats: f64,
     /// The steps, in order.
     pub steps: Vec<StepLog>,
@@ -309,6 +327,7 @@ impl<'a> ActiveLoop<'a> {
                 points_dropped,
                 iterations,
                 converged,
+                posterior_std: belief.std_per_axis().into(),
                 error_after: truth.map(|t| PoseErrorLog::of(&belief, &t)),
             });
         };

@@ -296,15 +296,22 @@ impl SampleSummary {
 }
 
 /// Summary statistics over the trials of a simulation.
+///
+/// Serialised (serde) as `trials`, `views_taken`, `final_translation_error`,
+/// `final_rotation_error`, `final_nees`, `mean_nees_bounds_95`, `stop_reasons`, `total_cost`
+/// (SI units, no unit suffixes).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimulationSummary {
     /// Trials run.
     pub trials: usize,
-    /// Views taken per trial.
+    /// Views taken per trial (`views_taken`).
+    #[serde(rename = "views_taken")]
     pub views: SampleSummary,
-    /// Final translation error, metres.
+    /// Final translation error, metres (`final_translation_error`).
+    #[serde(rename = "final_translation_error")]
     pub final_translation_error_m: SampleSummary,
-    /// Final rotation error, radians.
+    /// Final rotation error, radians (`final_rotation_error`).
+    #[serde(rename = "final_rotation_error")]
     pub final_rotation_error_rad: SampleSummary,
     /// Final NEES.
     pub final_nees: SampleSummary,
