@@ -9,8 +9,10 @@
 //! Exit codes: 0 success, 1 an input or runtime error (message on stderr,
 //! naming the file and the field), 2 a usage error (from clap).
 
+mod flags;
 mod generate;
 mod input;
+mod output;
 mod rank;
 mod simulate;
 
@@ -46,7 +48,7 @@ enum Command {
     Simulate(simulate::SimulateArgs),
 }
 
-/// Output format of `rank`.
+/// Output format of `rank`, `select`, `bench` and `simulate` (default: table).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Format {
     /// Machine-readable JSON on stdout.
@@ -65,6 +67,9 @@ struct RankArgs {
     /// Print only the best N views.
     #[arg(long, value_name = "N")]
     top: Option<usize>,
+    /// Trade-off instead of the scene's (score = gain − lambda · cost, nats per unit cost).
+    #[arg(long, value_name = "LAMBDA", allow_negative_numbers = true)]
+    lambda: Option<f64>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
@@ -84,11 +89,22 @@ struct SelectArgs {
     /// Scene file (JSON, format version 1); `-` reads stdin.
     scene: PathBuf,
     /// Number of views to select.
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(short, long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     k: u32,
     /// Selection algorithm.
     #[arg(long, value_enum, default_value_t = Method::Greedy)]
     method: Method,
+    /// Charge the path visiting the picks in order from the current view (ordered by
+    /// cheapest insertion, reported) instead of each view's cost from the current view.
+    /// Greedy only.
+    #[arg(long)]
+    path: bool,
+    /// Trade-off instead of the scene's (score = gain − lambda · cost, nats per unit cost).
+    #[arg(long, value_name = "LAMBDA", allow_negative_numbers = true)]
+    lambda: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
@@ -104,6 +120,9 @@ struct BenchArgs {
     /// Timed repetitions; the median is reported.
     #[arg(long, value_name = "R", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
     repeat: u32,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
 }
 
 #[derive(Debug, clap::Args)]

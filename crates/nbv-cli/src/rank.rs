@@ -6,14 +6,13 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nbv::problem::ViewProblem;
 use nbv::rank::{Progress, RankOptions, Ranking};
-use nbv::select::{SelectOptions, SelectionAlgorithm};
+use nbv::select::{SelectOptions, Selection, SelectionAlgorithm};
 use serde::Serialize;
 
+use super::flags::lambda_override;
 use super::input::{read_scene, write_stdout};
+use super::output::{MM_PER_M, OUTPUT_VERSION, json_text, max_std_mm_mrad};
 use super::{BenchArgs, CliError, Format, Method, RankArgs, SelectArgs};
-
-/// Version of the JSON documents the CLI prints.
-const OUTPUT_VERSION: u32 = 1;
 
 /// Work (views × points) above which a progress bar is worth showing.
 const PROGRESS_MIN_WORK: usize = 200_000;
@@ -70,6 +69,24 @@ fn load_problem(path: &std::path::Path) -> Result<(String, ViewProblem), CliErro
     Ok((name, problem))
 }
 
+/// [`load_problem`] with `--lambda` (checked first) in place of the scene's.
+fn load_problem_with_lambda(
+    path: &std::path::Path,
+    lambda: Option<f64>,
+) -> Result<(String, ViewProblem), CliError> {
+    let lambda = lambda_override(lambda)?;
+    let (name, problem) = load_problem(path)?;
+    match lambda {
+        Some(value) => {
+            let problem = problem
+                .with_lambda(value)
+                .map_err(|e| CliError::new("--lambda", e))?;
+            Ok((name, problem))
+        }
+        None => Ok((name, problem)),
+    }
+}
+
 fn threads(t: Option<u16>) -> Option<usize> {
     t.map(usize::from)
 }
@@ -102,23 +119,12 @@ fn to_json(ranking: &Ranking, top: usize) -> Result<String, CliError> {
     })
 }
 
-fn json_text<T: Serialize>(doc: &T) -> Result<String, CliError> {
-    let mut text = serde_json::to_string_pretty(doc)
-        .map_err(|e| CliError::new("<stdout>", format!("cannot serialise: {e}")))?;
-    text.push('\n');
-    Ok(text)
-}
-
-/// Millimetres per metre and degrees per radian, for the table.
-const MM_PER_M: f64 = 1000.0;
-
-fn to_table(name: &str, ranking: &Ranking, top: usize, lambda: f64) -> String {
-    let max3 = |s: &[f64]| s.iter().copied().fold(0.0_f64, f64::max);
-    let prior_t = max3(&ranking.prior_std[..3]) * MM_PER_M;
-    let prior_r = max3(&ranking.prior_std[3..]).to_degrees();
+fn to_table(name: &str, ranking: &Ranking, top: usize) -> String {
+    let (prior_t, prior_r) = max_std_mm_mrad(&ranking.prior_std);
     let mut out = format!(
-        "{name}: {} views, lambda {lambda}, prior entropy {:.3} nats, prior max std {prior_t:.2} mm / {prior_r:.3} deg\n",
+        "{name}: {} views, lambda {}, prior entropy {:.3} nats, prior max std {prior_t:.2} mm / {prior_r:.2} mrad\n",
         ranking.views.len(),
+        ranking.lambda,
         ranking.prior_entropy_nats,
     );
     let id_width = ranking
@@ -130,30 +136,31 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, lambda: f64) -> String {
         .max(2);
     out.push_str(&format!(
         "{:>4}  {:<id_width$}  {:>10}  {:>8}  {:>10}  {:>6}  {:>11}  {:>12}\n",
-        "rank", "id", "gain/nats", "cost", "score", "seen", "max σt/mm", "max σr/deg"
+        "rank", "id", "gain/nats", "cost", "score", "seen", "max σt/mm", "max σr/mrad"
     ));
     for (i, v) in ranking.views.iter().take(top).enumerate() {
         let note = v
             .not_seen
             .map(|r| format!("  ({})", r.describe()))
             .unwrap_or_default();
+        let (std_t, std_r) = max_std_mm_mrad(&v.posterior_std);
         out.push_str(&format!(
-            "{:>4}  {:<id_width$}  {:>10.4}  {:>8.4}  {:>10.4}  {:>6}  {:>11.3}  {:>12.4}{note}\n",
+            "{:>4}  {:<id_width$}  {:>10.4}  {:>8.4}  {:>10.4}  {:>6}  {:>11.3}  {:>12.3}{note}\n",
             i + 1,
             v.id,
             v.gain_nats,
             v.cost,
             v.score,
             v.seen,
-            max3(&v.posterior_std[..3]) * MM_PER_M,
-            max3(&v.posterior_std[3..]).to_degrees(),
+            std_t,
+            std_r,
         ));
     }
     out
 }
 
 pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
-    let (name, problem) = load_problem(&args.scene)?;
+    let (name, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
     let options = RankOptions::with_threads(threads(args.threads));
     let ranking = with_progress(
         "ranking",
@@ -165,23 +172,27 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
     let top = args.top.unwrap_or(usize::MAX);
     let text = match args.format {
         Format::Json => to_json(&ranking, top)?,
-        Format::Table => to_table(&name, &ranking, top, problem.lambda()),
+        Format::Table => to_table(&name, &ranking, top),
     };
     write_stdout(&text)
 }
 
-/// `nbv select --format json`: the output version and method, then the library's
-/// [`nbv::select::Selection`] as it serialises itself.
+/// `nbv select --format json`: the output version, method and lambda, then the library's
+/// [`Selection`] as it serialises itself.
 #[derive(Serialize)]
 struct SelectionJson<'a> {
     version: u32,
     method: &'static str,
+    lambda: f64,
     #[serde(flatten)]
-    selection: &'a nbv::select::Selection,
+    selection: &'a Selection,
 }
 
 pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
-    let (name, problem) = load_problem(&args.scene)?;
+    if args.path && args.method == Method::Distorted {
+        return Err(CliError::new("--path", nbv::NbvError::PathNeedsGreedy));
+    }
+    let (name, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
     let (algorithm, method) = match args.method {
         // Lazy greedy makes exactly the picks of plain greedy, with fewer evaluations.
         Method::Greedy => (SelectionAlgorithm::LazyGreedy, "greedy"),
@@ -189,7 +200,8 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
     };
     let options = SelectOptions::new(args.k as usize)
         .with_algorithm(algorithm)
-        .with_threads(threads(args.threads));
+        .with_threads(threads(args.threads))
+        .with_path(args.path);
     let selection = with_progress(
         "selecting",
         &problem,
@@ -197,25 +209,110 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
         |progress| problem.select_with_progress(&options, progress),
     )
     .map_err(|e| CliError::new(name.clone(), e))?;
-    let doc = SelectionJson {
-        version: OUTPUT_VERSION,
-        method,
-        selection: &selection,
+    let text = match args.format {
+        Format::Json => json_text(&SelectionJson {
+            version: OUTPUT_VERSION,
+            method,
+            lambda: problem.lambda(),
+            selection: &selection,
+        })?,
+        Format::Table => selection_table(&name, method, args.k, &problem, &selection),
     };
-    write_stdout(&json_text(&doc)?)
+    write_stdout(&text)
 }
 
+/// `nbv select`'s table: the picks in pick order, the totals and the bound, then the
+/// visiting order with each visit's cost and camera position.
+fn selection_table(
+    name: &str,
+    method: &str,
+    k: u32,
+    problem: &ViewProblem,
+    s: &Selection,
+) -> String {
+    let charged = if s.path {
+        "costs along the path from the current view"
+    } else {
+        "each cost from the current view"
+    };
+    let mut out = format!(
+        "{name}: {method}, {} of {} views, lambda {}, {charged}\n",
+        s.picks.len(),
+        views(problem),
+        problem.lambda(),
+    );
+    let id_width = s
+        .picks
+        .iter()
+        .map(|p| p.id.chars().count())
+        .max()
+        .unwrap_or(2)
+        .max(5);
+    out.push_str(&format!(
+        "{:>4}  {:<id_width$}  {:>10}  {:>8}  {:>10}\n",
+        "pick", "id", "gain/nats", "cost", "score"
+    ));
+    for (i, p) in s.picks.iter().enumerate() {
+        out.push_str(&format!(
+            "{:>4}  {:<id_width$}  {:>10.4}  {:>8.4}  {:>10.4}\n",
+            i + 1,
+            p.id,
+            p.marginal_gain_nats,
+            p.cost,
+            p.marginal_score
+        ));
+    }
+    out.push_str(&format!(
+        "{:>4}  {:<id_width$}  {:>10.4}  {:>8.4}  {:>10.4}\n",
+        "", "total", s.total_gain_nats, s.total_cost, s.total_score
+    ));
+    let (std_t, std_r) = max_std_mm_mrad(&s.posterior_std);
+    out.push_str(&format!(
+        "gain of any {k} views at most {:.4} nats; posterior max std {std_t:.3} mm / {std_r:.3} mrad\n",
+        s.gain_upper_bound_nats,
+    ));
+    out.push_str(&format!(
+        "{:>5}  {:<id_width$}  {:>8}  {:>9}  {:>9}  {:>9}\n",
+        "visit", "id", "cost", "x/mm", "y/mm", "z/mm"
+    ));
+    for (i, v) in s.visits.iter().enumerate() {
+        let (x, y, z) = v
+            .t_world_camera
+            .map_or((f64::NAN, f64::NAN, f64::NAN), |t| {
+                let p = t.translation() * MM_PER_M;
+                (p.x, p.y, p.z)
+            });
+        out.push_str(&format!(
+            "{:>5}  {:<id_width$}  {:>8.4}  {x:>9.1}  {y:>9.1}  {z:>9.1}\n",
+            i + 1,
+            v.id,
+            v.cost
+        ));
+    }
+    out
+}
+
+/// `nbv bench --format json`.
 #[derive(Serialize)]
 struct BenchJson {
     version: u32,
-    views: usize,
-    points: usize,
-    threads: Option<usize>,
+    /// Candidate views ranked per repetition.
+    view_count: usize,
+    /// Object points.
+    point_count: usize,
+    /// Threads the ranking ran on.
+    threads: usize,
     repeat: u32,
-    median_seconds: f64,
-    min_seconds: f64,
-    ns_per_view_point: f64,
+    /// Median wall time of one ranking, seconds.
+    median_time: f64,
+    /// Fastest ranking, seconds.
+    min_time: f64,
+    /// Median time per view and point, seconds.
+    time_per_view_point: f64,
 }
+
+/// Nanoseconds per second, for the bench table.
+const NS_PER_S: f64 = 1e9;
 
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
     let (name, problem) = load_problem(&args.scene)?;
@@ -237,19 +334,32 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
     }
     bar.finish_and_clear();
     seconds.sort_by(f64::total_cmp);
-    let median_seconds = median(&seconds);
+    let median_time = median(&seconds);
     let per = (problem.candidates().len() * problem.points().len()).max(1) as f64;
     let doc = BenchJson {
         version: OUTPUT_VERSION,
-        views: problem.candidates().len(),
-        points: problem.points().len(),
-        threads: threads(args.threads),
+        view_count: problem.candidates().len(),
+        point_count: problem.points().len(),
+        threads: options.parallelism.thread_count(),
         repeat: args.repeat,
-        median_seconds,
-        min_seconds: seconds.first().copied().unwrap_or(0.0),
-        ns_per_view_point: median_seconds * 1e9 / per,
+        median_time,
+        min_time: seconds.first().copied().unwrap_or(0.0),
+        time_per_view_point: median_time / per,
     };
-    write_stdout(&json_text(&doc)?)
+    let text = match args.format {
+        Format::Json => json_text(&doc)?,
+        Format::Table => format!(
+            "{name}: {} views × {} points, {} threads, {} repeats\nmedian {:.6} s, min {:.6} s, {:.2} ns per view·point\n",
+            doc.view_count,
+            doc.point_count,
+            doc.threads,
+            doc.repeat,
+            doc.median_time,
+            doc.min_time,
+            doc.time_per_view_point * NS_PER_S,
+        ),
+    };
+    write_stdout(&text)
 }
 
 /// Median of sorted, non-empty samples (mean of the middle two for even counts).

@@ -6,11 +6,16 @@ use std::fmt::Write as _;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use nbv_active::active_loop::DEFAULT_LOOP_MAX_STEPS;
+use nbv_active::policy::PolicySpec;
 use nbv_active::simulate::{SimulationReport, SimulationSpec, TruthSpec};
 use nbv_scene::rules::{parse_gripper_pose, parse_policy, parse_stop_in_gripper, parse_stop_json};
 use pose_belief::Se3;
 
+use serde::Serialize;
+
+use super::flags::lambda_override;
 use super::input::{read_scene, write_stdout};
+use super::output::{MM_PER_M, MRAD_PER_RAD, OUTPUT_VERSION, json_text};
 use super::{CliError, Format};
 
 /// Arguments of `nbv simulate`.
@@ -25,9 +30,13 @@ pub(crate) struct SimulateArgs {
     /// Master seed (trial i derives its own streams from it).
     #[arg(long, value_name = "S", default_value_t = 0)]
     seed: u64,
-    /// View policy: greedy, gain-cost:LAMBDA, random, fixed:ID,ID,...
-    #[arg(long, default_value = "greedy")]
+    /// View policy: score (the scene's gain − lambda · cost, the view `nbv rank` puts
+    /// first), greedy (gain alone), gain-cost:LAMBDA, random, fixed:ID,ID,...
+    #[arg(long, default_value = SCORE_POLICY)]
     policy: String,
+    /// Trade-off of the `score` policy instead of the scene's (nats per unit cost).
+    #[arg(long, value_name = "LAMBDA", allow_negative_numbers = true)]
+    lambda: Option<f64>,
     /// Stopping rule(s), joined by '+': views:N, cost:C, std:T_M,R_RAD, psucc:RHO:H1,..,H6
     /// [default: std:0.001,0.01+views:10].
     #[arg(long, conflicts_with = "stop_file")]
@@ -60,6 +69,18 @@ pub(crate) struct SimulateArgs {
 /// The default of `--stop`.
 const DEFAULT_STOP: &str = "std:0.001,0.01+views:10";
 
+/// The default `--policy`: the scene's score, gain − lambda · cost, as `nbv rank` ranks.
+const SCORE_POLICY: &str = "score";
+
+/// `nbv simulate --format json`: the output version, then the library's
+/// [`SimulationReport`] as it serialises itself.
+#[derive(Serialize)]
+struct SimulationJson<'a> {
+    version: u32,
+    #[serde(flatten)]
+    report: &'a SimulationReport,
+}
+
 fn read_text(path: &std::path::Path) -> Result<String, CliError> {
     std::fs::read_to_string(path)
         .map_err(|e| CliError::new(path.display().to_string(), format!("cannot read: {e}")))
@@ -72,6 +93,7 @@ fn read_pose(path: &std::path::Path) -> Result<Se3, CliError> {
 
 /// Runs the subcommand.
 pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
+    let lambda = lambda_override(args.lambda)?;
     let (_, scene) = read_scene(&args.scene)?;
     let truth = args.true_pose.as_deref().map(read_pose).transpose()?;
     let t_object_gripper = match (&args.gripper, &args.gripper_file) {
@@ -89,7 +111,14 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::new("--stop", e))?,
     };
     let spec = SimulationSpec {
-        policy: parse_policy(&args.policy).map_err(|e| CliError::new("--policy", e))?,
+        // The one scorer's gain − lambda · cost, with the scene's lambda unless overridden.
+        policy: if args.policy == SCORE_POLICY {
+            PolicySpec::GainMinusCost {
+                lambda: lambda.unwrap_or(scene.lambda),
+            }
+        } else {
+            parse_policy(&args.policy).map_err(|e| CliError::new("--policy", e))?
+        },
         stop,
         truth: match truth {
             Some(t_world_object) => TruthSpec::Fixed { t_world_object },
@@ -120,12 +149,10 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
     }
     let text = match args.format {
         Format::Table => format_table(&report),
-        Format::Json => {
-            let mut s =
-                serde_json::to_string_pretty(&report).map_err(|e| CliError::new("<stdout>", e))?;
-            s.push('\n');
-            s
-        }
+        Format::Json => json_text(&SimulationJson {
+            version: OUTPUT_VERSION,
+            report: &report,
+        })?,
     };
     write_stdout(&text)
 }
@@ -137,25 +164,29 @@ fn format_table(report: &SimulationReport) -> String {
         let _ = writeln!(out, "trial 1 ({}):", first.policy);
         let _ = writeln!(
             out,
-            "{:>4}  {:<16} {:>10} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8}",
+            "{:>4}  {:<16} {:>10} {:>10} {:>13} {:>13} {:>8} {:>10} {:>11} {:>8}",
             "step",
-            "view",
+            "id",
             "cost",
-            "gain_nats",
-            "H_before",
-            "H_after",
-            "pixels",
-            "err_mm",
-            "err_mrad",
+            "gain/nats",
+            "H before/nats",
+            "H after/nats",
+            "seen",
+            "err t/mm",
+            "err r/mrad",
             "nees"
         );
         for s in &first.steps {
             let (t, r, n) = s.error_after.map_or((f64::NAN, f64::NAN, f64::NAN), |e| {
-                (e.translation_m * 1e3, e.rotation_rad * 1e3, e.nees)
+                (
+                    e.translation_m * MM_PER_M,
+                    e.rotation_rad * MRAD_PER_RAD,
+                    e.nees,
+                )
             });
             let _ = writeln!(
                 out,
-                "  {:>2}  {:<16} {:>10.4} {:>10.3} {:>10.3} {:>10.3} {:>8} {:>10.3} {:>10.3} {:>8.2}",
+                "  {:>2}  {:<16} {:>10.4} {:>10.3} {:>13.3} {:>13.3} {:>8} {:>10.3} {:>11.3} {:>8.2}",
                 s.step,
                 s.view_id,
                 s.cost,
@@ -184,10 +215,10 @@ fn format_table(report: &SimulationReport) -> String {
     let _ = writeln!(
         out,
         "final error      mean {:.3} mm / {:.3} mrad  median {:.3} mm / {:.3} mrad",
-        s.final_translation_error_m.mean * 1e3,
-        s.final_rotation_error_rad.mean * 1e3,
-        s.final_translation_error_m.median * 1e3,
-        s.final_rotation_error_rad.median * 1e3
+        s.final_translation_error_m.mean * MM_PER_M,
+        s.final_rotation_error_rad.mean * MRAD_PER_RAD,
+        s.final_translation_error_m.median * MM_PER_M,
+        s.final_rotation_error_rad.median * MRAD_PER_RAD
     );
     let _ = writeln!(
         out,
