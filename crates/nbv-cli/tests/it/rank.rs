@@ -132,7 +132,16 @@ fn rank_table_is_for_people() {
 fn select_greedy_and_distorted() {
     let ranking = ok_json(&["rank", &demo(), "--format", "json", "--top", "1"]);
     for method in ["greedy", "distorted"] {
-        let doc = ok_json(&["select", &demo(), "--k", "3", "--method", method]);
+        let doc = ok_json(&[
+            "select",
+            &demo(),
+            "--k",
+            "3",
+            "--method",
+            method,
+            "--format",
+            "json",
+        ]);
         assert_eq!(doc["version"], 1);
         let picks = doc["selected"].as_array().expect("selected");
         assert!(!picks.is_empty() && picks.len() <= 3);
@@ -153,15 +162,46 @@ fn select_greedy_and_distorted() {
 }
 
 #[test]
-fn bench_reports_timings() {
-    let doc = ok_json(&["bench", &demo(), "--repeat", "2", "--threads", "1"]);
-    assert_eq!(doc["views"], 32);
-    assert_eq!(doc["points"], 200);
+fn bench_reports_timings_and_the_threads_it_used() {
+    let doc = ok_json(&[
+        "bench",
+        &demo(),
+        "--repeat",
+        "2",
+        "--threads",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(doc["view_count"], 32);
+    assert_eq!(doc["point_count"], 200);
     assert_eq!(doc["repeat"], 2);
-    let median = f(&doc["median_seconds"]);
-    assert!(median > 0.0 && median >= f(&doc["min_seconds"]));
-    let per = f(&doc["ns_per_view_point"]);
-    assert!((per - median * 1e9 / (32.0 * 200.0)).abs() <= 1e-9 * per);
+    assert_eq!(doc["threads"], 1);
+    let median = f(&doc["median_time"]);
+    assert!(median > 0.0 && median >= f(&doc["min_time"]));
+    let per = f(&doc["time_per_view_point"]);
+    assert!((per - median / (32.0 * 200.0)).abs() <= 1e-9 * per);
+    let two = ok_json(&[
+        "bench",
+        &demo(),
+        "--repeat",
+        "1",
+        "--threads",
+        "2",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(two["threads"], 2);
+    // Without --threads: every core, a real count, not null.
+    let all = ok_json(&["bench", &demo(), "--repeat", "1", "--format", "json"]);
+    assert!(all["threads"].as_u64().expect("a count") >= 1);
+    let out = run(&["bench", &demo(), "--repeat", "1", "--threads", "1"]);
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(
+        text.contains("32 views × 200 points, 1 threads, 1 repeats"),
+        "{text}"
+    );
+    assert!(text.contains("ns per view·point"), "{text}");
 }
 
 #[test]
@@ -170,7 +210,11 @@ fn usage_errors_exit_2() {
         vec!["rank", demo().as_str(), "--format", "xml"],
         vec!["rank", demo().as_str(), "--threads", "0"],
         vec!["select", demo().as_str(), "--k", "0"],
+        vec!["select", demo().as_str(), "-k", "0"],
         vec!["select", demo().as_str()],
+        vec!["select", demo().as_str(), "-k", "2", "--format", "xml"],
+        vec!["bench", demo().as_str(), "--format", "xml"],
+        vec!["rank", demo().as_str(), "--lambda", "x"],
         vec!["bench", demo().as_str(), "--repeat", "0"],
         vec!["rank"],
     ] {
@@ -218,7 +262,16 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
     );
     for args in [
         vec!["rank", scene_arg, "--format", "json", "--threads", "2"],
-        vec!["select", scene_arg, "--k", "3", "--threads", "2"],
+        vec![
+            "select",
+            scene_arg,
+            "--k",
+            "3",
+            "--threads",
+            "2",
+            "--format",
+            "json",
+        ],
     ] {
         let out = run(&args);
         assert!(out.status.success(), "{args:?}");
@@ -235,4 +288,248 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
             .expect("stdout is JSON");
     assert_eq!(ranked["views"].as_array().map(Vec::len), Some(500));
     std::fs::remove_file(&scene).expect("scratch file removed");
+}
+
+/// The demo scene as parsed by the library, to compare poses and costs with.
+fn demo_scene() -> nbv_scene::scene::Scene {
+    nbv_scene::scene::Scene::from_json_str(&std::fs::read_to_string(demo()).expect("demo"))
+        .expect("valid")
+}
+
+/// `[tx, ty, tz, qw, qx, qy, qz]` of a JSON pose, the quaternion's sign fixed by `w ≥ 0`.
+fn pose_numbers(pose: &Value) -> [f64; 7] {
+    let t = &pose["translation"];
+    let q = &pose["quaternion"];
+    let s = if f(&q["w"]) < 0.0 { -1.0 } else { 1.0 };
+    [
+        f(&t[0]),
+        f(&t[1]),
+        f(&t[2]),
+        s * f(&q["w"]),
+        s * f(&q["x"]),
+        s * f(&q["y"]),
+        s * f(&q["z"]),
+    ]
+}
+
+fn scene_pose_numbers(t: &pose_belief::Se3) -> [f64; 7] {
+    let p = t.translation();
+    let [w, x, y, z] = t.rotation().quaternion_wxyz();
+    let s = if w < 0.0 { -1.0 } else { 1.0 };
+    [p.x, p.y, p.z, s * w, s * x, s * y, s * z]
+}
+
+#[test]
+fn rank_json_gives_lambda_prior_std_and_each_view_s_pose() {
+    let scene = demo_scene();
+    let doc = ok_json(&["rank", &demo(), "--format", "json"]);
+    assert_eq!(f(&doc["lambda"]), 2.0);
+    let prior_std = doc["prior_std"].as_array().expect("prior_std");
+    // demo.json: 1 cm per translation axis, 2° per rotation axis.
+    for (axis, s) in prior_std.iter().enumerate() {
+        let want = if axis < 3 { 0.01 } else { 2f64.to_radians() };
+        assert!((f(s) - want).abs() <= 1e-15, "axis {axis}: {s}");
+    }
+    for v in doc["views"].as_array().expect("views") {
+        let id = v["id"].as_str().expect("id");
+        let candidate = scene
+            .candidates
+            .iter()
+            .find(|c| c.id == id)
+            .expect("a candidate");
+        assert_eq!(
+            pose_numbers(&v["pose"]),
+            scene_pose_numbers(&candidate.t_world_camera)
+        );
+    }
+}
+
+#[test]
+fn lambda_overrides_the_scene_s_on_rank_and_select() {
+    let doc = ok_json(&["rank", &demo(), "--format", "json", "--lambda", "0"]);
+    assert_eq!(f(&doc["lambda"]), 0.0);
+    let views = doc["views"].as_array().expect("views");
+    for v in views {
+        assert_eq!(f(&v["score"]), f(&v["gain"]), "lambda 0: score is the gain");
+    }
+    // Without the cost the most informative view comes first, and it is not the demo's
+    // top view at lambda 2 (v013).
+    assert_ne!(views[0]["id"], "v013");
+    let sel = ok_json(&[
+        "select",
+        &demo(),
+        "-k",
+        "1",
+        "--lambda",
+        "0",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(f(&sel["lambda"]), 0.0);
+    assert_eq!(sel["selected"][0]["id"], views[0]["id"]);
+    for args in [
+        vec!["rank", demo().as_str(), "--lambda", "-1"],
+        vec!["select", demo().as_str(), "-k", "2", "--lambda", "nan"],
+        vec!["rank", demo().as_str(), "--lambda", "inf"],
+    ] {
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("nbv: error: --lambda: "), "{args:?}: {err}");
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn short_k_is_long_k() {
+    let long = run(&["select", &demo(), "--k", "3", "--format", "json"]);
+    let short = run(&["select", &demo(), "-k", "3", "--format", "json"]);
+    assert!(long.status.success());
+    assert_eq!(long.stdout, short.stdout);
+}
+
+#[test]
+fn select_reports_the_poses_of_its_picks_in_visiting_order() {
+    let scene = demo_scene();
+    let doc = ok_json(&["select", &demo(), "-k", "3", "--format", "json"]);
+    assert_eq!(doc["path"], false);
+    let picks = doc["selected"].as_array().expect("selected");
+    let visits = doc["visits"].as_array().expect("visits");
+    // Each view charged from the current view: the visiting order is the pick order.
+    assert_eq!(visits.len(), picks.len());
+    for (p, v) in picks.iter().zip(visits) {
+        assert_eq!(p["id"], v["id"]);
+        assert_eq!(f(&p["cost"]), f(&v["cost"]));
+        let candidate = scene
+            .candidates
+            .iter()
+            .find(|c| c.id == v["id"].as_str().expect("id"))
+            .expect("a candidate");
+        assert_eq!(
+            pose_numbers(&v["pose"]),
+            scene_pose_numbers(&candidate.t_world_camera)
+        );
+    }
+}
+
+#[test]
+fn select_path_charges_the_legs_from_the_current_view() {
+    let scene = demo_scene();
+    let doc = ok_json(&["select", &demo(), "-k", "4", "--path", "--format", "json"]);
+    assert_eq!(doc["path"], true);
+    let visits = doc["visits"].as_array().expect("visits");
+    assert_eq!(visits.len(), 4);
+    // demo.json: 1 per metre, 0 per radian, no fixed costs: each leg is the distance from
+    // the previous camera centre (the current view's before the first).
+    let mut at = *scene
+        .current_view
+        .as_ref()
+        .expect("a current view")
+        .translation();
+    let mut total = 0.0;
+    for v in visits {
+        let p = &v["pose"]["translation"];
+        let next = pose_belief::Vector3::new(f(&p[0]), f(&p[1]), f(&p[2]));
+        let leg = (next - at).norm();
+        assert!((f(&v["cost"]) - leg).abs() <= 1e-12, "{v}");
+        total += leg;
+        at = next;
+    }
+    assert!((f(&doc["total_cost"]) - total).abs() <= 1e-12);
+    let score = f(&doc["total_gain"]) - 2.0 * f(&doc["total_cost"]);
+    assert!((f(&doc["total_score"]) - score).abs() <= 1e-12);
+    // The picks' insertion costs add up to the path's cost.
+    let inserted: f64 = doc["selected"]
+        .as_array()
+        .expect("selected")
+        .iter()
+        .map(|p| f(&p["cost"]))
+        .sum();
+    assert!((inserted - total).abs() <= 1e-12, "{inserted} vs {total}");
+    // The same set, visited in order, never costs more than charging each pick from the
+    // current view would (the triangle inequality), and here strictly less.
+    let mut from_current = 0.0;
+    let start = *scene.current_view.as_ref().expect("current").translation();
+    for v in visits {
+        let p = &v["pose"]["translation"];
+        from_current += (pose_belief::Vector3::new(f(&p[0]), f(&p[1]), f(&p[2])) - start).norm();
+    }
+    assert!(total < from_current, "{total} vs {from_current}");
+    // Bit-identical on one and two threads.
+    let one = run(&[
+        "select",
+        &demo(),
+        "-k",
+        "4",
+        "--path",
+        "--format",
+        "json",
+        "--threads",
+        "1",
+    ]);
+    let two = run(&[
+        "select",
+        &demo(),
+        "-k",
+        "4",
+        "--path",
+        "--format",
+        "json",
+        "--threads",
+        "2",
+    ]);
+    assert!(one.status.success());
+    assert_eq!(one.stdout, two.stdout);
+    // Distorted greedy charges each view's own cost: no path.
+    let out = run(&[
+        "select",
+        &demo(),
+        "-k",
+        "2",
+        "--path",
+        "--method",
+        "distorted",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("nbv: error: --path: "));
+}
+
+#[test]
+fn every_command_defaults_to_a_table_and_tables_show_mm_and_mrad() {
+    for args in [
+        vec!["rank", demo().as_str()],
+        vec!["select", demo().as_str(), "-k", "2"],
+        vec!["select", demo().as_str(), "-k", "2", "--path"],
+        vec!["simulate", demo().as_str(), "--stop", "views:1"],
+        vec!["bench", demo().as_str(), "--repeat", "1"],
+    ] {
+        let out = run(&args);
+        assert!(out.status.success(), "{args:?}");
+        let text = String::from_utf8(out.stdout).expect("utf-8");
+        assert!(
+            serde_json::from_str::<Value>(&text).is_err(),
+            "{args:?}: a table, not JSON"
+        );
+        assert!(!text.contains("deg"), "{args:?}: {text}");
+        if args[0] != "bench" {
+            assert!(
+                text.contains("mm") && text.contains("mrad"),
+                "{args:?}: {text}"
+            );
+        }
+        let mut json = args.clone();
+        json.extend(["--format", "json"]);
+        let doc = ok_json(&json);
+        assert_eq!(doc["version"], 1, "{json:?}");
+    }
+    let out = run(&["select", &demo(), "-k", "3"]);
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    let lines: Vec<&str> = text.lines().collect();
+    // Title, header, 3 picks, total, bound, visit header, 3 visits.
+    assert_eq!(lines.len(), 11, "{text}");
+    assert!(
+        lines[0].contains("greedy, 3 of 32 views, lambda 2"),
+        "{text}"
+    );
+    assert!(lines[7].contains("x/mm"), "{text}");
 }

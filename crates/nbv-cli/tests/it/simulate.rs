@@ -60,7 +60,7 @@ fn step_costs_are_the_travel_from_the_previous_camera_pose() {
     let mut at = *scene.current_view.as_ref().unwrap().translation();
     let mut total = 0.0;
     for s in steps {
-        let id = s["view_id"].as_str().unwrap();
+        let id = s["id"].as_str().unwrap();
         let view = scene.candidates.iter().find(|c| c.id == id).unwrap();
         let travel_m = (view.t_world_camera.translation() - at).norm();
         assert_relative_eq!(s["cost"].as_f64().unwrap(), travel_m, max_relative = 1e-12);
@@ -173,4 +173,72 @@ fn malformed_rule_files_fail_and_name_the_field() {
         "0,0,0.1,1,0,0,0",
     ]);
     assert!(!out.status.success());
+}
+
+fn bundled_scenes() -> Vec<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "{} scenes", files.len());
+    files
+}
+
+#[test]
+fn the_default_policy_takes_rank_s_top_view_first_on_every_bundled_scene() {
+    for scene in bundled_scenes() {
+        let path = scene.to_str().unwrap();
+        for lambda in [None, Some("0"), Some("5")] {
+            let mut rank = vec!["rank", path, "--format", "json", "--top", "1"];
+            let mut sim = vec!["simulate", path, "--stop", "views:1", "--format", "json"];
+            if let Some(l) = lambda {
+                rank.extend(["--lambda", l]);
+                sim.extend(["--lambda", l]);
+            }
+            let ranked = report(&run(&rank));
+            let simulated = report(&run(&sim));
+            let top = &ranked["views"][0];
+            let first = &simulated["trials"][0]["steps"][0];
+            assert_eq!(first["id"], top["id"], "{path} {lambda:?}");
+            // The same scorer: the same gain and cost, to the bit.
+            assert_eq!(first["gain"], top["gain"], "{path} {lambda:?}");
+            assert_eq!(first["cost"], top["cost"], "{path} {lambda:?}");
+            let want = format!(
+                "gain_minus_cost(lambda={})",
+                ranked["lambda"].as_f64().unwrap()
+            );
+            assert_eq!(simulated["trials"][0]["policy"], want.as_str());
+        }
+    }
+    // demo.json (lambda 2): the score takes v013, as rank does; gain alone takes v009.
+    let greedy = report(&run(&[
+        "simulate",
+        demo_path().to_str().unwrap(),
+        "--policy",
+        "greedy",
+        "--stop",
+        "views:1",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(greedy["trials"][0]["steps"][0]["id"], "v009");
+}
+
+#[test]
+fn simulate_lambda_is_validated() {
+    let out = run(&[
+        "simulate",
+        demo_path().to_str().unwrap(),
+        "--lambda",
+        "-0.5",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).starts_with("nbv: error: --lambda: "),
+        "{}",
+        text(&out.stderr)
+    );
 }

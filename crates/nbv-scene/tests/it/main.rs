@@ -5,6 +5,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
 
+mod json_schema;
 mod one_scorer;
 mod scene_errors;
 mod scene_roundtrip;

@@ -1,0 +1,202 @@
+//! Every command's JSON against `docs/output.schema.json`, on every bundled scene: the schema
+//! holds the output to one vocabulary (SI units, no unit suffixes, the same name for the same
+//! quantity), and its `additionalProperties: false` catches a field renamed in one command.
+
+// Helpers outside #[test] functions may panic too: this is test code.
+#![allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::{Value, json};
+
+use super::json_schema::Validator;
+
+const NBV: &str = env!("CARGO_BIN_EXE_nbv");
+
+/// Unit suffixes a JSON name must not carry: numbers are SI or nats by convention.
+const UNIT_SUFFIXES: &[&str] = &[
+    "_nats", "_m", "_mm", "_rad", "_mrad", "_deg", "_s", "_seconds", "_ns", "_px",
+];
+
+fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn schema() -> Value {
+    let path = repo_root().join("docs/output.schema.json");
+    serde_json::from_str(&std::fs::read_to_string(&path).unwrap())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The schema of one command's document: `#/$defs/<name>` with the same `$defs`.
+fn command_schema(schema: &Value, name: &str) -> Value {
+    json!({"$ref": format!("#/$defs/{name}"), "$defs": schema["$defs"].clone()})
+}
+
+fn bundled_scenes() -> Vec<String> {
+    let mut files: Vec<String> = std::fs::read_dir(repo_root().join("examples/scenes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .map(|p| p.to_str().unwrap().to_owned())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "{files:?}");
+    files
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let out = Command::new(NBV).args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{args:?}: {e}"))
+}
+
+/// Every object key in `doc`, with its JSON pointer.
+fn keys(doc: &Value, path: &str, out: &mut Vec<(String, String)>) {
+    match doc {
+        Value::Object(map) => {
+            for (k, v) in map {
+                out.push((format!("{path}/{k}"), k.clone()));
+                keys(v, &format!("{path}/{k}"), out);
+            }
+        }
+        Value::Array(items) => {
+            for (i, v) in items.iter().enumerate() {
+                keys(v, &format!("{path}/{i}"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Each command's documents on `scene`, with the name of their schema.
+fn documents(scene: &str) -> Vec<(&'static str, Vec<&str>)> {
+    vec![
+        ("rank", vec!["rank", scene]),
+        ("rank", vec!["rank", scene, "--top", "2", "--lambda", "0.5"]),
+        ("select", vec!["select", scene, "-k", "3"]),
+        (
+            "select",
+            vec!["select", scene, "-k", "3", "--method", "distorted"],
+        ),
+        ("select", vec!["select", scene, "-k", "3", "--path"]),
+        (
+            "bench",
+            vec!["bench", scene, "--repeat", "1", "--threads", "1"],
+        ),
+        ("simulate", vec!["simulate", scene, "--seed", "2"]),
+        (
+            "simulate",
+            vec![
+                "simulate",
+                scene,
+                "--trials",
+                "2",
+                "--stop",
+                "psucc:0.9:0.002,0.002,0.002,0.02,0.02,0.02+views:3+cost:0.5",
+            ],
+        ),
+        (
+            "simulate",
+            vec!["simulate", scene, "--stop", "views:2", "--policy", "random"],
+        ),
+    ]
+}
+
+#[test]
+fn every_command_s_json_is_valid_against_the_output_schema() {
+    let schema = schema();
+    let any = Validator::new(&schema);
+    let mut checked = 0;
+    for scene in bundled_scenes() {
+        for (name, mut args) in documents(&scene) {
+            args.extend(["--format", "json"]);
+            let doc = json_of(&args);
+            let one = command_schema(&schema, name);
+            let errors = Validator::new(&one).errors(&doc);
+            assert!(errors.is_empty(), "{args:?}: {errors:#?}");
+            // The top-level schema tells the documents apart: exactly one branch matches.
+            let errors = any.errors(&doc);
+            assert!(errors.is_empty(), "{args:?}: {errors:#?}");
+            let mut names = Vec::new();
+            keys(&doc, "", &mut names);
+            for (pointer, key) in names {
+                if pointer.contains("/stop_reasons/") {
+                    continue; // keys are stop-reason kinds, not field names
+                }
+                assert!(
+                    !UNIT_SUFFIXES.iter().any(|s| key.ends_with(s)),
+                    "{args:?}: {pointer} carries a unit suffix"
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 27);
+}
+
+#[test]
+fn the_schema_rejects_the_old_dialects() {
+    let schema = schema();
+    let demo = repo_root().join("examples/scenes/demo.json");
+    let demo = demo.to_str().unwrap();
+    let rank = json_of(&["rank", demo, "--format", "json", "--top", "1"]);
+    let simulate = json_of(&["simulate", demo, "--format", "json", "--stop", "views:1"]);
+    let bench = json_of(&["bench", demo, "--format", "json", "--repeat", "1"]);
+    let renamed = |doc: &Value, pointer: &str, old: &str, new: &str| -> Value {
+        let mut doc = doc.clone();
+        let object = doc.pointer_mut(pointer).unwrap().as_object_mut().unwrap();
+        let value = object.remove(new).unwrap();
+        object.insert(old.to_owned(), value);
+        doc
+    };
+    for (name, doc) in [
+        ("rank", renamed(&rank, "/views/0", "gain_nats", "gain")),
+        ("rank", renamed(&rank, "/views/0", "view_id", "id")),
+        (
+            "simulate",
+            renamed(&simulate, "/trials/0/steps/0", "view_id", "id"),
+        ),
+        (
+            "simulate",
+            renamed(
+                &simulate,
+                "/trials/0/steps/0",
+                "predicted_gain_nats",
+                "gain",
+            ),
+        ),
+        (
+            "simulate",
+            renamed(&simulate, "/trials/0/steps/0", "measurements", "seen"),
+        ),
+        (
+            "simulate",
+            renamed(
+                &simulate,
+                "/trials/0",
+                "initial_entropy_nats",
+                "prior_entropy",
+            ),
+        ),
+        (
+            "bench",
+            renamed(&bench, "", "ns_per_view_point", "time_per_view_point"),
+        ),
+    ] {
+        let one = command_schema(&schema, name);
+        assert!(
+            !Validator::new(&one).errors(&doc).is_empty(),
+            "{name}: {doc}"
+        );
+    }
+    let mut null_threads = bench.clone();
+    null_threads["threads"] = Value::Null;
+    let one = command_schema(&schema, "bench");
+    assert!(!Validator::new(&one).errors(&null_threads).is_empty());
+}
