@@ -9,4 +9,5 @@ mod common;
 mod rank_golden;
 mod rank_properties;
 mod select_greedy;
+mod select_path;
 mod viewpoints;
