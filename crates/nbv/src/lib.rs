@@ -27,7 +27,8 @@
 //! - [`rank`]: every candidate scored and sorted, with the posterior standard
 //!   deviation per axis and the reason when a view sees nothing;
 //! - [`select`]: greedy, lazy greedy and distorted greedy selection of `k`
-//!   views, each with data-dependent upper bounds (certificates);
+//!   views, each with data-dependent upper bounds (certificates), and greedy
+//!   selection along the path that visits them ([`select::path`]: cheapest insertion);
 //! - [`parallel`]: [`parallel::Parallelism`], how many threads a run uses;
 //! - [`progress`]: progress callbacks for long runs;
 //! - [`viewpoints`]: candidate generators (look-at, view spheres).

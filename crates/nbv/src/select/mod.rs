@@ -31,6 +31,10 @@
 //! `k` for distorted greedy), so the user can see how far from optimal the
 //! answer can be.
 //!
+//! With [`SelectOptions::path`] the set is charged the path that visits it from the
+//! current view instead of each view's cost from there; the order is chosen by cheapest
+//! insertion and reported ([`Selection::visits`], module [`path`]).
+//!
 //! The module works at the level of per-view Fisher information matrices
 //! ([`InformationProblem`]); [`ViewProblem::information_problem`] builds one from a
 //! camera, a belief and object points.

@@ -65,7 +65,7 @@ impl VisitingOrder {
     /// ```
     /// use nbv::select::path::VisitingOrder;
     /// // Views on a line at x = 0, 1, 2 (indices 0, 1, 2), the camera at x = 0.
-    /// let x = [0.0, 1.0, 2.0];
+    /// let x = [0.0_f64, 1.0, 2.0];
     /// let leg = |from: Option<usize>, to: usize| Ok((x[to] - from.map_or(0.0, |f| x[f])).abs());
     /// let path = VisitingOrder { order: vec![0, 2], leg_costs: vec![0.0, 2.0] };
     /// // View 1 between views 0 and 2 adds nothing; after view 2 it would add 1.
@@ -109,7 +109,7 @@ impl VisitingOrder {
     ///
     /// ```
     /// use nbv::select::path::VisitingOrder;
-    /// let x = [0.0, 1.0, 2.0];
+    /// let x = [0.0_f64, 1.0, 2.0];
     /// let leg = |from: Option<usize>, to: usize| Ok((x[to] - from.map_or(0.0, |f| x[f])).abs());
     /// let mut path = VisitingOrder::default();
     /// path.insert(2, 0, leg)?;
@@ -145,7 +145,7 @@ impl VisitingOrder {
 ///
 /// ```
 /// use nbv::select::path::path_cost;
-/// let x = [0.0, 1.0, 2.0];
+/// let x = [0.0_f64, 1.0, 2.0];
 /// let leg = |from: Option<usize>, to: usize| Ok((x[to] - from.map_or(0.0, |f| x[f])).abs());
 /// approx::assert_relative_eq!(path_cost(&[2, 1, 0], leg)?, 4.0);
 /// approx::assert_relative_eq!(path_cost(&[0, 1, 2], leg)?, 2.0);
@@ -176,7 +176,7 @@ where
 /// ```
 /// use nbv::select::path::cheapest_insertion_order;
 /// // Views at x = 3, 1, 2 (indices 0, 1, 2), the camera at x = 0: visit 1, 2, 3.
-/// let x = [3.0, 1.0, 2.0];
+/// let x = [3.0_f64, 1.0, 2.0];
 /// let leg = |from: Option<usize>, to: usize| Ok((x[to] - from.map_or(0.0, |f| x[f])).abs());
 /// let path = cheapest_insertion_order(&[0, 1, 2], leg)?;
 /// assert_eq!(path.order, [1, 2, 0]);
