@@ -2,6 +2,30 @@
 
 use thiserror::Error;
 
+/// Magnitudes from which [`short_number`] writes an exponent.
+const EXPONENT_ABOVE: f64 = 1e15;
+const EXPONENT_BELOW: f64 = 1e-5;
+
+/// A number as messages write it: plainly (`2`, `0.25`) in the everyday range, with an
+/// exponent (`1e308`, `1e-300`) outside it, where `{}` would print 309 digits.
+///
+/// ```
+/// use nbv::error::short_number;
+/// assert_eq!(short_number(2.0), "2");
+/// assert_eq!(short_number(-0.25), "-0.25");
+/// assert_eq!(short_number(1e308), "1e308");
+/// assert_eq!(short_number(-1.5e-300), "-1.5e-300");
+/// assert_eq!(short_number(f64::INFINITY), "inf");
+/// ```
+pub fn short_number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (EXPONENT_BELOW..EXPONENT_ABOVE).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// Errors from building, ranking or selecting viewpoint problems.
 ///
 /// Errors of the crates below (`fisher`, `camera`) are kept as the
@@ -51,6 +75,33 @@ pub enum NbvError {
         id: String,
         /// The value returned.
         value: f64,
+    },
+    /// `lambda · cost` of a candidate overflows, so its score `gain − lambda · cost` is not
+    /// a finite number (e.g. `lambda` 1e308 and a cost of 2).
+    #[error(
+        "the score of candidate {id:?} is not finite: lambda {} times its cost {} overflows",
+        short_number(*lambda),
+        short_number(*cost)
+    )]
+    ScoreOverflow {
+        /// The candidate's id.
+        id: String,
+        /// The trade-off.
+        lambda: f64,
+        /// The candidate's cost.
+        cost: f64,
+    },
+    /// A total of a selection (its score or its score bound) overflows: `lambda` times the
+    /// sum of several costs is beyond an `f64`, although each view's own score is finite.
+    #[error(
+        "the selection's {quantity} is not finite: lambda {} times the sum of the costs overflows",
+        short_number(*lambda)
+    )]
+    SelectionOverflow {
+        /// Which total (`total score`, `score upper bound`).
+        quantity: &'static str,
+        /// The trade-off.
+        lambda: f64,
     },
     /// Distorted greedy needs non-negative costs; this candidate's is negative.
     #[error("distorted greedy needs non-negative costs, candidate {id:?} has cost {value}")]

@@ -260,11 +260,18 @@ where
     // Sort (score, index) keys, not the ~150-byte results: moving those dominated
     // the sort. One serial sort for both paths (10 000 keys take well under a
     // millisecond), so the order cannot depend on the thread count.
-    let mut order: Vec<(f64, usize)> = evaluations
-        .iter()
-        .enumerate()
-        .map(|(index, e)| (e.score(lambda), index))
-        .collect();
+    let mut order: Vec<(f64, usize)> = Vec::with_capacity(evaluations.len());
+    for (index, e) in evaluations.iter().enumerate() {
+        let score = e.score(lambda);
+        if !score.is_finite() {
+            return Err(NbvError::ScoreOverflow {
+                id: ids[index].as_ref().to_string(),
+                lambda,
+                cost: e.cost,
+            });
+        }
+        order.push((score, index));
+    }
     order.sort_by(|&(sa, a), &(sb, b)| ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref())));
     let view = |(position, &(score, index)): (usize, &(f64, usize))| {
         let e = &evaluations[index];
@@ -329,6 +336,20 @@ mod tests {
         let serial = rank_evaluations(&ids, 0.3, false, None, f).unwrap();
         let parallel = rank_evaluations(&ids, 0.3, true, None, f).unwrap();
         assert_eq!(serial, parallel);
+    }
+
+    #[test]
+    fn a_score_that_overflows_is_an_error_naming_the_view() {
+        let ids: Vec<String> = vec!["a".into(), "b".into()];
+        let values = [eval(1.0, 0.5), eval(1.0, 2.0)];
+        let err = rank_evaluations(&ids, 1e308, false, None, |i| Ok(values[i])).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "the score of candidate \"b\" is not finite: lambda 1e308 times its cost 2 overflows"
+        );
+        // Half of it still fits in an f64.
+        let views = rank_evaluations(&ids, 0.5e308, false, None, |i| Ok(values[i])).unwrap();
+        assert_eq!(views[1].score, -1e308 + 1.0);
     }
 
     #[test]

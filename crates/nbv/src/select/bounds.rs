@@ -33,13 +33,26 @@ impl InformationProblem {
         let (gain_bound_final, score_bound_final) =
             self.top_k_bounds(total_gain_nats, &final_gains, k, sets);
         let posterior_std = run.belief.std();
+        let total_score = total_gain_nats - self.lambda * total_cost;
+        let score_upper_bound = score_bound_empty.min(score_bound_final);
+        for (quantity, value) in [
+            ("total score", total_score),
+            ("score upper bound", score_upper_bound),
+        ] {
+            if !value.is_finite() {
+                return Err(NbvError::SelectionOverflow {
+                    quantity,
+                    lambda: self.lambda,
+                });
+            }
+        }
         Ok(Selection {
             picks: run.picks,
             total_gain_nats,
             total_cost,
-            total_score: total_gain_nats - self.lambda * total_cost,
+            total_score,
             gain_upper_bound_nats: gain_bound_empty.min(gain_bound_final),
-            score_upper_bound: score_bound_empty.min(score_bound_final),
+            score_upper_bound,
             posterior_std,
             gain_evaluations: run.evaluations,
         })

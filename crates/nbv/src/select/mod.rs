@@ -89,7 +89,8 @@ impl InformationProblem {
     ///
     /// Errors: empty `terms`, duplicate ids, a prior covariance that is not
     /// finite, symmetric positive definite, an information matrix that is not
-    /// finite, a non-finite cost, or a `lambda` that is negative or not finite.
+    /// finite, a non-finite cost, a `lambda` that is negative or not finite, or a
+    /// `lambda · cost` that overflows ([`NbvError::ScoreOverflow`]).
     ///
     /// ```
     /// use nbv::select::{InformationProblem, InformationTerm};
@@ -123,6 +124,13 @@ impl InformationProblem {
                 return Err(NbvError::NonFiniteCost {
                     id: term.id,
                     value: term.cost,
+                });
+            }
+            if !(lambda * term.cost).is_finite() {
+                return Err(NbvError::ScoreOverflow {
+                    id: term.id,
+                    lambda,
+                    cost: term.cost,
                 });
             }
             ids.push(term.id);

@@ -465,3 +465,38 @@ proptest::proptest! {
         proptest::prop_assert!(delta_b <= delta_a + ROUNDING_SLACK, "Δ(v|B) = {} > Δ(v|A) = {}", delta_b, delta_a);
     }
 }
+
+#[test]
+fn scores_that_overflow_are_errors_not_infinities() {
+    let term = |id: &str, cost: f64| InformationTerm {
+        id: id.into(),
+        information: Matrix6::identity(),
+        cost,
+    };
+    // One view: lambda · cost = 2e308 overflows, so the problem is refused.
+    let err = InformationProblem::new(Matrix6::identity(), vec![term("a", 2.0)], 1e308)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        err,
+        "the score of candidate \"a\" is not finite: lambda 1e308 times its cost 2 overflows"
+    );
+    // Each view's score is finite (−1e308 + gain), but two of them add up past f64::MAX.
+    let problem = InformationProblem::new(
+        Matrix6::identity(),
+        vec![term("a", 1.0), term("b", 1.0)],
+        1e308,
+    )
+    .unwrap();
+    let err = problem
+        .select(&SelectOptions::new(2))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        err,
+        "the selection's total score is not finite: lambda 1e308 times the sum of the costs overflows"
+    );
+    // One pick is fine: its score is −1e308 plus its gain ½ ln 2⁶.
+    let one = problem.select(&SelectOptions::new(1)).unwrap();
+    approx::assert_relative_eq!(one.total_score, -1e308 + 3.0 * 2f64.ln());
+}
