@@ -406,7 +406,14 @@ impl ViewProblem {
     ) -> Result<InformationProblem, NbvError> {
         let n = self.candidates().len();
         let term = |index: usize| -> Result<InformationTerm, NbvError> {
-            let (information, _, _) = self.accumulate(index)?;
+            let (information, seen, _) = self.accumulate(index)?;
+            // A view that sees nothing carries no information, as ranking scores it (the
+            // accumulator of a pose too extreme to project anything may hold NaN).
+            let information = if seen == 0 {
+                Matrix6::zeros()
+            } else {
+                information
+            };
             Ok(InformationTerm {
                 id: self.candidates()[index].id.clone(),
                 information,
