@@ -274,7 +274,16 @@ impl<'a> ActiveLoop<'a> {
                 current.as_ref(),
             )?;
             let Some(pick) = policy.choose(self.scorer, &scores) else {
-                break StopReason::NoViewsLeft;
+                // Views are left out of `scores` only when taken or beyond the budget: with
+                // untaken views left and none offered, the cost budget is what stopped us.
+                let untaken = self.allow_repeats || taken.iter().any(|t| !t);
+                break if scores.is_empty() && untaken {
+                    StopReason::CostBudget {
+                        total_cost: progress.total_cost,
+                    }
+                } else {
+                    StopReason::NoViewsLeft
+                };
             };
             let score = scores[pick];
             let view = &candidates[score.candidate];

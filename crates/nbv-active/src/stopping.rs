@@ -930,7 +930,8 @@ pub enum StopReason {
         /// Views taken.
         views_taken: usize,
     },
-    /// The cost budget is used up.
+    /// The cost budget is used up: the total cost reached it, or no view that is left fits
+    /// in what remains of it.
     CostBudget {
         /// Total cost spent.
         total_cost: f64,

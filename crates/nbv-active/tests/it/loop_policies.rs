@@ -551,7 +551,13 @@ fn the_cost_budget_is_charged_from_the_camera() {
         .unwrap_or_else(|e| panic!("{e}"));
     let taken: Vec<_> = log.steps.iter().map(|s| s.view_id.as_str()).collect();
     assert_eq!(taken, ["a", "c"]);
-    assert_eq!(log.stop_reason, StopReason::NoViewsLeft);
+    // b is left but does not fit: the budget stopped the loop, not a lack of views.
+    assert_eq!(
+        log.stop_reason,
+        StopReason::CostBudget {
+            total_cost: log.total_cost
+        }
+    );
     assert_relative_eq!(
         log.total_cost,
         ring_cost(0.0, 60.0) + ring_cost(60.0, 150.0),
