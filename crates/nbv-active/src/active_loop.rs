@@ -213,7 +213,11 @@ impl<'a> ActiveLoop<'a> {
     }
 
     /// Runs the loop from `prior` until `stop` says so, the policy declines, no view is left,
-    /// or `max_steps` is reached.
+    /// no view left fits in what remains of the cost budget (reported as
+    /// [`StopReason::CostBudget`]), or `max_steps` is reached.
+    ///
+    /// Errors: those of [`ActiveLoop::score_views`], the sensor and the update, and a total
+    /// cost that overflows ([`ActiveError::CostOverflow`]).
     ///
     /// A view in which nothing is measured keeps the belief unchanged (logged with zero
     /// measurements). Costs are charged from the camera's pose before each move: the start
@@ -307,6 +311,13 @@ impl<'a> ActiveLoop<'a> {
             current = Some(view.t_world_camera);
             progress.views_taken += 1;
             progress.total_cost += score.cost;
+            if !progress.total_cost.is_finite() {
+                return Err(ActiveError::CostOverflow {
+                    step: steps.len() + 1,
+                    view_id: view.id.clone(),
+                    cost: score.cost,
+                });
+            }
             steps.push(StepLog {
                 step: steps.len() + 1,
                 view_id: view.id.clone(),

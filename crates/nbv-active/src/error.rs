@@ -127,6 +127,26 @@ pub enum ActiveError {
         /// Why it was rejected.
         reason: String,
     },
+    /// The total cost of the views taken overflows (each view's cost is finite).
+    #[error(
+        "the total cost overflows at step {step}: view {view_id:?} costs {cost}, beyond what an f64 can add"
+    )]
+    CostOverflow {
+        /// The step (from 1) whose cost overflowed the total.
+        step: usize,
+        /// The view taken at that step.
+        view_id: String,
+        /// Its cost.
+        cost: f64,
+    },
+    /// A policy names a view id that is not among the candidates.
+    #[error("unknown view id {id:?} (the candidates are {known})")]
+    UnknownViewId {
+        /// The id.
+        id: String,
+        /// Some of the candidates' ids, for the message.
+        known: String,
+    },
     /// Scoring a view failed (from the ranking core).
     #[error(transparent)]
     Ranking(#[from] nbv::NbvError),

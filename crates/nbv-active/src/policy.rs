@@ -10,6 +10,8 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use crate::ActiveError;
+
 /// What a policy sees about one available view.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ViewScore {
@@ -198,7 +200,56 @@ pub enum PolicySpec {
     },
 }
 
+/// How many candidate ids an [`ActiveError::UnknownViewId`] message lists.
+const KNOWN_IDS_SHOWN: usize = 5;
+
 impl PolicySpec {
+    /// Checks the spec against the loop's candidates: every id of a fixed sequence must be
+    /// one of theirs, and the `lambda` of gain − cost finite and non-negative
+    /// ([`nbv::cost::validate_lambda`], as a scene's).
+    ///
+    /// ```
+    /// use nbv_active::policy::PolicySpec;
+    /// let scene = nbv_active::simulate::LoopScene::standard()?;
+    /// let fixed = |ids: &[&str]| PolicySpec::FixedSequence { ids: ids.iter().map(|s| s.to_string()).collect() };
+    /// assert!(fixed(&["ring-0", "ring-3"]).check(&scene.candidates).is_ok());
+    /// let err = fixed(&["ring-0", "nope"]).check(&scene.candidates).unwrap_err();
+    /// assert!(err.to_string().starts_with("unknown view id \"nope\" (the candidates are ring-0, ring-1,"), "{err}");
+    /// assert!(PolicySpec::GainMinusCost { lambda: -1.0 }.check(&scene.candidates).is_err());
+    /// # Ok::<(), nbv_active::ActiveError>(())
+    /// ```
+    pub fn check(&self, candidates: &[nbv::problem::Candidate]) -> Result<(), ActiveError> {
+        match self {
+            Self::GainMinusCost { lambda } => Ok(nbv::cost::validate_lambda(*lambda)?),
+            Self::FixedSequence { ids } => {
+                for id in ids {
+                    if !candidates.iter().any(|c| &c.id == id) {
+                        let mut known: Vec<&str> = candidates
+                            .iter()
+                            .take(KNOWN_IDS_SHOWN)
+                            .map(|c| c.id.as_str())
+                            .collect();
+                        if candidates.len() > KNOWN_IDS_SHOWN {
+                            known.push("...");
+                        }
+                        return Err(ActiveError::UnknownViewId {
+                            id: id.clone(),
+                            known: known.join(", "),
+                        });
+                    }
+                }
+                if ids.is_empty() {
+                    return Err(ActiveError::InvalidParameter {
+                        parameter: "fixed sequence",
+                        reason: "needs at least one view id".into(),
+                    });
+                }
+                Ok(())
+            }
+            Self::InformationGreedy | Self::Random => Ok(()),
+        }
+    }
+
     /// Builds the policy; `seed` seeds the random policy.
     ///
     /// ```

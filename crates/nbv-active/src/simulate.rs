@@ -263,12 +263,15 @@ pub struct SampleSummary {
 }
 
 impl SampleSummary {
-    /// Summarises `values` (NaN if empty).
+    /// Summarises `values` (NaN if empty). The mean of finite values is finite, even
+    /// when their sum is not.
     ///
     /// ```
     /// let s = nbv_active::simulate::SampleSummary::of(&[3.0, 1.0, 2.0]);
     /// approx::assert_relative_eq!(s.mean, 2.0);
     /// approx::assert_relative_eq!(s.median, 2.0);
+    /// let big = nbv_active::simulate::SampleSummary::of(&[1.5e308, 1.7e308]);
+    /// approx::assert_relative_eq!(big.mean, 1.6e308);
     /// ```
     pub fn of(values: &[f64]) -> Self {
         if values.is_empty() {
@@ -287,8 +290,15 @@ impl SampleSummary {
             0.5 * (v[n / 2 - 1] + v[n / 2])
         };
         let rank = ((0.9 * n as f64).ceil() as usize).clamp(1, n) - 1;
+        // The plain sum, unless it overflows: then the sum of the shares, which cannot.
+        let sum = v.iter().sum::<f64>();
+        let mean = if sum.is_finite() {
+            sum / n as f64
+        } else {
+            v.iter().map(|x| x / n as f64).sum()
+        };
         Self {
-            mean: v.iter().sum::<f64>() / n as f64,
+            mean,
             median,
             p90: v[rank],
         }
@@ -391,6 +401,7 @@ pub fn run_simulation(
             value: 0.0,
         });
     }
+    spec.policy.check(&scene.candidates)?;
     let mut update = UpdateSettings::new(scene.sigma_px);
     update.huber_px = spec.huber_px;
     let scorer = scene.scorer()?;

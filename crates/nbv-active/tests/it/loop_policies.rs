@@ -616,3 +616,88 @@ fn a_closure_motion_cost_and_fixed_costs_add_up() {
         2.0
     );
 }
+
+#[test]
+fn a_view_budget_and_a_cost_budget_stop_on_whichever_binds_and_say_so() {
+    // The standard scene's views cost 1 each (fixed). With views:3 + cost:2.5 the third
+    // view would bring the total to 3 > 2.5: the loop stops after two views, and the reason
+    // is the cost budget (29 views are left, so "no views left" would be wrong).
+    let s = scene();
+    let stop = StoppingRule::AnyOf {
+        rules: vec![
+            StoppingRule::MaxViews { views: 3 },
+            StoppingRule::try_max_cost(2.5).unwrap_or_else(|e| panic!("{e}")),
+        ],
+    };
+    let rep = run_simulation(
+        &s,
+        &spec(PolicySpec::InformationGreedy, stop, 1),
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let trial = &rep.trials[0];
+    assert_eq!(trial.steps.len(), 2);
+    assert_eq!(
+        trial.stop_reason,
+        StopReason::CostBudget { total_cost: 2.0 }
+    );
+    // With room for three, the view budget binds first.
+    let stop = StoppingRule::AnyOf {
+        rules: vec![
+            StoppingRule::MaxViews { views: 3 },
+            StoppingRule::try_max_cost(3.5).unwrap_or_else(|e| panic!("{e}")),
+        ],
+    };
+    let rep = run_simulation(
+        &s,
+        &spec(PolicySpec::InformationGreedy, stop, 1),
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        rep.trials[0].stop_reason,
+        StopReason::ViewBudget { views_taken: 3 }
+    );
+}
+
+#[test]
+fn a_total_cost_that_overflows_is_an_error() {
+    let mut s = scene();
+    for c in &mut s.candidates {
+        c.fixed_cost = 1e308;
+    }
+    let err = run_simulation(
+        &s,
+        &spec(
+            PolicySpec::InformationGreedy,
+            StoppingRule::MaxViews { views: 3 },
+            1,
+        ),
+        &mut |_| {},
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, nbv_active::ActiveError::CostOverflow { step: 2, cost, .. } if cost == 1e308),
+        "{err}"
+    );
+}
+
+#[test]
+fn policies_naming_unknown_views_or_a_negative_lambda_are_refused() {
+    let s = scene();
+    let stop = StoppingRule::MaxViews { views: 2 };
+    let fixed = PolicySpec::FixedSequence {
+        ids: vec!["ring-1".into(), "nope".into()],
+    };
+    let err = run_simulation(&s, &spec(fixed, stop.clone(), 1), &mut |_| {}).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "unknown view id \"nope\" (the candidates are ring-0, ring-1, ring-2, ring-3, ring-4, ...)"
+    );
+    let negative = PolicySpec::GainMinusCost { lambda: -1.0 };
+    let err = run_simulation(&s, &spec(negative, stop, 1), &mut |_| {}).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "lambda must be finite and non-negative, got -1"
+    );
+}
