@@ -128,12 +128,12 @@ impl DirectionGroup {
         }
         if directions.iter().any(|d| d.iter().any(|v| !v.is_finite())) {
             return Err(ActiveError::NonFinite {
-                field: "direction group directions",
+                field: "directions",
             });
         }
         if !(max_std.is_finite() && max_std > 0.0) {
             return Err(ActiveError::InvalidThreshold {
-                field: "direction group max_std",
+                field: "max_std",
                 value: max_std,
             });
         }

@@ -22,8 +22,20 @@ pub enum SceneError {
         /// What is wrong with it.
         reason: String,
     },
+    /// The ranking core rejected the scene's data, and `path` names the field to change
+    /// (e.g. `camera.pixel_sigma` when the views' information overflows).
+    #[error("{path}: {reason}")]
+    RankingField {
+        /// The field to change.
+        path: String,
+        /// What went wrong, in the scene's terms.
+        reason: String,
+        /// The ranking core's error.
+        #[source]
+        source: nbv::NbvError,
+    },
     /// A generator parameter, a rule written as text or a rule file is invalid.
-    #[error("invalid {parameter}: {reason}")]
+    #[error("{parameter}: {reason}")]
     InvalidParameter {
         /// The parameter's name as the user gave it (e.g. `--points`, `--stop`).
         parameter: &'static str,

@@ -113,7 +113,7 @@ impl Default for GenerateOptions {
 /// ```
 /// use nbv_scene::generate::{generate_scene, GenerateOptions};
 /// let err = generate_scene(&GenerateOptions { points: 0, ..Default::default() }).unwrap_err();
-/// assert_eq!(err.to_string(), "invalid --points: must be at least 1");
+/// assert_eq!(err.to_string(), "--points: must be at least 1");
 /// ```
 pub fn generate_scene(options: &GenerateOptions) -> Result<Scene, SceneError> {
     let invalid = |parameter, reason: &str| SceneError::InvalidParameter {

@@ -31,7 +31,23 @@ fn number(parameter: &'static str, s: &str) -> Result<f64, SceneError> {
         .ok_or_else(|| bad(parameter, format!("`{s}` is not a finite number")))
 }
 
+/// A finite number that must be positive, `what` in `part` of a rule.
+fn positive(parameter: &'static str, part: &str, what: &str, s: &str) -> Result<f64, SceneError> {
+    let v = number(parameter, s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(bad(
+            parameter,
+            format!("`{}`: {what} must be positive, got {v}", part.trim()),
+        ))
+    }
+}
+
 /// Parses `--policy`: `greedy`, `gain-cost:LAMBDA`, `random`, or `fixed:ID,ID,...`.
+///
+/// `LAMBDA` obeys a scene's rule (finite, non-negative). Whether the ids of `fixed:` name
+/// views is checked against the scene ([`PolicySpec::check`]).
 ///
 /// ```
 /// use nbv_active::policy::PolicySpec;
@@ -40,6 +56,10 @@ fn number(parameter: &'static str, s: &str) -> Result<f64, SceneError> {
 /// assert_eq!(parse_policy("gain-cost:0.5")?, PolicySpec::GainMinusCost { lambda: 0.5 });
 /// assert_eq!(parse_policy("fixed:a,b")?, PolicySpec::FixedSequence { ids: vec!["a".into(), "b".into()] });
 /// assert!(parse_policy("best").is_err());
+/// assert_eq!(
+///     parse_policy("gain-cost:-1").unwrap_err().to_string(),
+///     "--policy: `gain-cost:-1`: lambda must be non-negative (as a scene's), got -1"
+/// );
 /// # Ok::<(), nbv_scene::SceneError>(())
 /// ```
 pub fn parse_policy(s: &str) -> Result<PolicySpec, SceneError> {
@@ -48,9 +68,16 @@ pub fn parse_policy(s: &str) -> Result<PolicySpec, SceneError> {
     match head {
         "greedy" | "information-greedy" => Ok(PolicySpec::InformationGreedy),
         "random" => Ok(PolicySpec::Random),
-        "gain-cost" => Ok(PolicySpec::GainMinusCost {
-            lambda: number(P, tail)?,
-        }),
+        "gain-cost" => {
+            let lambda = number(P, tail)?;
+            nbv::cost::validate_lambda(lambda).map_err(|_| {
+                bad(
+                    P,
+                    format!("`{s}`: lambda must be non-negative (as a scene's), got {lambda}"),
+                )
+            })?;
+            Ok(PolicySpec::GainMinusCost { lambda })
+        }
         "fixed" => {
             let ids: Vec<String> = tail
                 .split(',')
@@ -128,27 +155,21 @@ pub fn parse_stop_in_gripper(
                     .parse()
                     .map_err(|_| bad(P, format!("`views:{tail}` needs a whole number")))?,
             },
-            "cost" => StoppingRule::try_max_cost(number(P, tail)?)?,
+            "cost" => StoppingRule::try_max_cost(positive(P, part, "the budget", tail)?)?,
             "std" => {
                 let (t, r) = tail
                     .split_once(',')
                     .ok_or_else(|| bad(P, "`std:` needs TRANSLATION_M,ROTATION_RAD"))?;
+                let (t, r) = (
+                    positive(P, part, "the translation threshold", t)?,
+                    positive(P, part, "the rotation threshold", r)?,
+                );
                 let unit = |i: usize| Vector6::from_fn(|r, _| if r == i { 1.0 } else { 0.0 });
                 let translation: Vec<_> = (0..3).map(unit).collect();
                 let rotation: Vec<_> = (3..6).map(unit).collect();
                 let groups = vec![
-                    DirectionGroup::gripper_axes(
-                        "translation",
-                        &d_task_d_xi,
-                        &translation,
-                        number(P, t)?,
-                    )?,
-                    DirectionGroup::gripper_axes(
-                        "rotation",
-                        &d_task_d_xi,
-                        &rotation,
-                        number(P, r)?,
-                    )?,
+                    DirectionGroup::gripper_axes("translation", &d_task_d_xi, &translation, t)?,
+                    DirectionGroup::gripper_axes("rotation", &d_task_d_xi, &rotation, r)?,
                 ];
                 StoppingRule::DirectionStd(DirectionStdRule::try_new(groups)?)
             }
@@ -166,9 +187,22 @@ pub fn parse_stop_in_gripper(
                         format!("`psucc:` needs 6 half-widths, got {}", h.len()),
                     ));
                 }
+                if let Some((i, w)) = h.iter().enumerate().find(|(_, w)| **w <= 0.0) {
+                    return Err(bad(
+                        P,
+                        format!("`{part}`: half-width H{} must be positive, got {w}", i + 1),
+                    ));
+                }
+                let rho = number(P, rho)?;
+                if !(rho > 0.0 && rho < 1.0) {
+                    return Err(bad(
+                        P,
+                        format!("`{part}`: RHO must lie strictly between 0 and 1, got {rho}"),
+                    ));
+                }
                 StoppingRule::SuccessProbability(Box::new(SuccessRule::try_new(
                     SuccessRegion::try_box(d_task_d_xi, Vector6::from_column_slice(&h))?,
-                    number(P, rho)?,
+                    rho,
                     SuccessEstimator::GaussianLowerBound,
                 )?))
             }
@@ -190,8 +224,8 @@ pub fn parse_stop_in_gripper(
 }
 
 /// Parses a stopping rule from JSON (the serialised [`StoppingRule`], e.g. a file given to
-/// `--stop-file`), through the same validated constructors as code; errors name the place in
-/// the document and the field.
+/// `--stop-file`), through the same validated constructors as code; errors are
+/// [`SceneError::Field`]s that name the place in the document (`.` for the document itself).
 ///
 /// ```
 /// use nbv_scene::rules::parse_stop_json;
@@ -206,8 +240,14 @@ pub fn parse_stop_in_gripper(
 pub fn parse_stop_json(text: &str) -> Result<StoppingRule, SceneError> {
     let de = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        bad("stop rule file", format!("at `{path}`: {}", e.inner()))
+        let path = match e.path().to_string() {
+            p if p == "?" || p.is_empty() => ".".to_owned(),
+            p => p,
+        };
+        SceneError::Field {
+            path,
+            reason: e.into_inner().to_string(),
+        }
     })
 }
 
@@ -242,4 +282,71 @@ pub fn parse_gripper_pose(s: &str) -> Result<Se3, SceneError> {
         rotation: None,
     };
     Se3::try_from(json).map_err(|e| bad(P, e.to_string()))
+}
+
+/// Why a quaternion or a pose is not read from an array (the format's rule, as for scenes).
+pub(crate) const ARRAY_QUATERNION_WHY: &str = "an array is ambiguous: ROS orders a quaternion \
+     x, y, z, w and this format w, x, y, z";
+
+/// Parses a pose file `T_a_b` (`--true-pose`, `--gripper-file`): an object with
+/// `translation` (metres) and exactly one of `quaternion` (named fields `w`, `x`, `y`, `z`)
+/// or `rotation` (row-major 3×3), as poses are written in scene files. Arrays are refused,
+/// for the pose and for the quaternion: `[x, y, z, w]` (ROS) and `[w, x, y, z]` cannot be
+/// told apart. Errors name the field.
+///
+/// ```
+/// use nbv_scene::rules::parse_pose_json;
+/// let t = parse_pose_json(r#"{"translation": [0, 0, 0.1], "quaternion": {"w": 0, "x": 1, "y": 0, "z": 0}}"#)?;
+/// approx::assert_relative_eq!(t.translation().z, 0.1);
+/// let err = parse_pose_json(r#"{"translation": [0, 0, 0.1], "quaternion": [0, 0, 0, 1]}"#).unwrap_err();
+/// assert!(err.to_string().starts_with("quaternion: invalid type: sequence"), "{err}");
+/// assert!(parse_pose_json("[[0, 0, 0.1], [1, 0, 0, 0]]").is_err());
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn parse_pose_json(text: &str) -> Result<Se3, SceneError> {
+    let field = |path: &str, reason: String| SceneError::Field {
+        path: path.to_owned(),
+        reason,
+    };
+    if let Ok(value) = serde_json::from_str::<serde_json::Value>(text) {
+        if value.is_array() {
+            return Err(field(
+                ".",
+                format!(
+                    "invalid type: sequence, expected a pose object {{\"translation\": [x, y, z], \
+                     \"quaternion\": {{\"w\": .., \"x\": .., \"y\": .., \"z\": ..}}}}; \
+                     {ARRAY_QUATERNION_WHY}"
+                ),
+            ));
+        }
+        if value
+            .get("quaternion")
+            .is_some_and(serde_json::Value::is_array)
+        {
+            return Err(field(
+                "quaternion",
+                format!(
+                    "invalid type: sequence, expected an object with named fields w, x, y, z; \
+                     {ARRAY_QUATERNION_WHY}"
+                ),
+            ));
+        }
+    }
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let file: pose_belief::serde_types::PoseJson =
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = match e.path().to_string() {
+                p if p == "?" || p.is_empty() => ".".to_owned(),
+                p => p,
+            };
+            field(&path, e.into_inner().to_string())
+        })?;
+    // The scene's pose check, which names the sub-field at fault (`quaternion`).
+    crate::scene::check_pose(&file, "").map_err(|e| match e {
+        SceneError::Field { path, reason } => {
+            let path = path.trim_start_matches('.');
+            field(if path.is_empty() { "." } else { path }, reason)
+        }
+        other => other,
+    })
 }

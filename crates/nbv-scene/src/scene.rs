@@ -44,6 +44,9 @@
 //! ```
 
 mod check;
+mod diagnose;
+
+pub(crate) use check::pose as check_pose;
 mod file;
 mod to_problem;
 mod write;

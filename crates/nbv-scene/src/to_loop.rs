@@ -2,6 +2,7 @@
 
 use nbv::cost::WeightedMotionCost;
 use nbv::problem::Candidate;
+use nbv_active::ActiveError;
 use nbv_active::simulate::{LoopScene, SimulationReport, SimulationSpec, run_simulation};
 
 use crate::SceneError;
@@ -13,6 +14,9 @@ impl Scene {
     /// `cost.rotation_weight`) from where the camera is — the scene's `current_view` before
     /// the first view, then the last view taken. The camera and points are built as for
     /// ranking ([`Scene::camera_model`], [`Scene::object_points`]).
+    ///
+    /// Errors: those of the camera and the points, and a motion cost between two views (or
+    /// from `current_view`) that is not finite, naming the field at fault.
     ///
     /// ```
     /// let scene = nbv_scene::scene::Scene::from_json_str(include_str!("../../../examples/scenes/demo.json"))?;
@@ -27,6 +31,7 @@ impl Scene {
     pub fn to_loop_scene(&self) -> Result<LoopScene, SceneError> {
         let motion_cost =
             WeightedMotionCost::new(self.cost.translation_weight, self.cost.rotation_weight)?;
+        self.check_motion_costs(&motion_cost)?;
         Ok(LoopScene {
             camera: self.camera_model()?,
             points: self.object_points()?,
@@ -66,6 +71,9 @@ impl Scene {
         spec: &SimulationSpec,
         on_trial: &mut dyn FnMut(usize),
     ) -> Result<SimulationReport, SceneError> {
-        Ok(run_simulation(&self.to_loop_scene()?, spec, on_trial)?)
+        run_simulation(&self.to_loop_scene()?, spec, on_trial).map_err(|e| match e {
+            ActiveError::Ranking(e) => self.explain(e),
+            other => other.into(),
+        })
     }
 }

@@ -439,9 +439,9 @@ fn rule_files_go_through_the_validated_constructors() {
     assert!(e.contains("max_cost cost") && e.contains("-3"), "{e}");
     // JSON has no NaN or infinity: such numbers are refused by the reader.
     let e = json_error(r#"{"kind": "max_cost", "cost": NaN}"#);
-    assert!(e.contains("stop rule file"), "{e}");
+    assert!(e.starts_with("cost: expected value at line 1"), "{e}");
     let e = json_error(r#"{"kind": "max_cost", "cost": 1e999}"#);
-    assert!(e.contains("stop rule file"), "{e}");
+    assert!(e.starts_with("cost: number out of range at line 1"), "{e}");
     // A valid rule survives a round trip through its own serialisation.
     let rule = nbv_active::stopping::StoppingRule::try_any_of(vec![
         nbv_active::stopping::StoppingRule::MaxViews { views: 4 },
@@ -492,10 +492,16 @@ fn nan_and_out_of_range_values_in_code_and_on_the_command_line_name_the_field() 
     assert!(e.contains("confidence"), "{e}");
     for (spec, needle) in [
         ("psucc:NaN:1,1,1,1,1,1", "not a finite number"),
-        ("psucc:1.5:1,1,1,1,1,1", "min_probability"),
-        ("psucc:0.9:1,1,-1,1,1,1", "half_widths[2]"),
-        ("std:-0.001,0.01", "max_std"),
-        ("cost:-4", "max_cost cost"),
+        (
+            "psucc:1.5:1,1,1,1,1,1",
+            "RHO must lie strictly between 0 and 1, got 1.5",
+        ),
+        ("psucc:0.9:1,1,-1,1,1,1", "half-width H3 must be positive"),
+        (
+            "std:-0.001,0.01",
+            "the translation threshold must be positive, got -0.001",
+        ),
+        ("cost:-4", "`cost:-4`: the budget must be positive, got -4"),
     ] {
         let e = nbv_scene::rules::parse_stop(spec)
             .map(|_| ())

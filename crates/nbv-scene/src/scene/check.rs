@@ -74,8 +74,16 @@ pub(crate) fn object_shapes(doc: &serde_json::Value) -> Result<(), SceneError> {
     }
     fn pose_at(value: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
         object_at(value, path)?;
-        let quaternion = value.and_then(|v| v.get("quaternion"));
-        object_at(quaternion, &format!("{path}.quaternion"))
+        match value.and_then(|v| v.get("quaternion")) {
+            Some(serde_json::Value::Array(_)) => Err(field(
+                format!("{path}.quaternion"),
+                format!(
+                    "invalid type: sequence, expected an object with named fields w, x, y, z; {}",
+                    crate::rules::ARRAY_QUATERNION_WHY
+                ),
+            )),
+            _ => Ok(()),
+        }
     }
     let camera = doc.get("camera");
     object_at(camera, "camera")?;
@@ -231,7 +239,7 @@ fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
             for (i, n) in normals.iter().enumerate() {
                 let path = format!("object.normals[{i}]");
                 let n = finite3(&path, n)?;
-                let norm = n.norm();
+                let norm = scaled_norm(&n);
                 if norm < super::MIN_NORMAL_NORM {
                     return Err(field(path, format!("zero-length normal (norm {norm:e})")));
                 }
@@ -239,7 +247,7 @@ fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
                 out.push(if (norm - 1.0).abs() <= UNIT_KEEP_TOL {
                     n
                 } else {
-                    n / norm
+                    unit(&n)
                 });
             }
             Some(out)
@@ -250,6 +258,23 @@ fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
         points_object,
         normals_object,
     })
+}
+
+/// The Euclidean norm of `v` without overflow or underflow: the squares are summed after
+/// scaling by the largest magnitude, so a normal written as `[1e308, 0, 0]` has norm 1e308
+/// (the plain sum of squares is infinite) and `[1e-200, 0, 0]` has norm 1e-200 (not 0).
+pub(crate) fn scaled_norm(v: &Vector3<f64>) -> f64 {
+    let scale = v.amax();
+    if scale == 0.0 {
+        return 0.0;
+    }
+    (v / scale).norm() * scale
+}
+
+/// `v` scaled to unit length, through [`scaled_norm`]'s scaling (`v` finite, not zero).
+fn unit(v: &Vector3<f64>) -> Vector3<f64> {
+    let scaled = v / v.amax();
+    scaled / scaled.norm()
 }
 
 /// The pose belief: pose-belief checks symmetry (naming the entry) and
@@ -335,4 +360,23 @@ pub(crate) fn pose(file: &PoseFile, path: &str) -> Result<Se3, SceneError> {
         };
         field(format!("{path}{sub}"), e.to_string())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn norms_neither_overflow_nor_underflow() {
+        approx::assert_relative_eq!(scaled_norm(&Vector3::new(1e308, 0.0, 0.0)), 1e308);
+        approx::assert_relative_eq!(
+            scaled_norm(&Vector3::new(3e-200, 4e-200, 0.0)),
+            5e-200,
+            max_relative = 1e-15
+        );
+        assert_eq!(scaled_norm(&Vector3::zeros()), 0.0);
+        let u = unit(&Vector3::new(1e308, 1e308, 0.0));
+        approx::assert_relative_eq!(u.x, std::f64::consts::FRAC_1_SQRT_2, max_relative = 1e-15);
+        approx::assert_relative_eq!(u.norm(), 1.0, max_relative = 1e-15);
+    }
 }

@@ -39,7 +39,7 @@ impl Scene {
 
     /// The object's model points with their normals, as the camera crate stores them.
     ///
-    /// Errors name `object.points` when the camera crate rejects them.
+    /// Errors name the point or normal the camera crate rejects (`object.normals[3]`).
     ///
     /// ```
     /// # let json = include_str!("../../../../examples/scenes/demo.json");
@@ -52,21 +52,27 @@ impl Scene {
             &self.object.points_object,
             self.object.normals_object.as_deref(),
         )
-        .map_err(|e| field("object.points", e.to_string()))
+        .map_err(super::diagnose::object_points_error)
     }
 
     /// The problem this scene describes: camera (intrinsics, distortion,
     /// near plane), pixel noise, belief, points with normals, candidates,
     /// current view, lambda and the weighted motion cost.
     ///
-    /// Errors name the scene field the camera or ranking crate rejected.
+    /// Errors name the scene field the camera or ranking crate rejected, including a
+    /// candidate's cost from `current_view` that is not finite and a `lambda` whose product
+    /// with a cost overflows (the score would not be a number).
     ///
     /// ```
     /// # let json = include_str!("../../../../examples/scenes/demo.json");
-    /// let scene = nbv_scene::scene::Scene::from_json_str(json)?;
+    /// let mut scene = nbv_scene::scene::Scene::from_json_str(json)?;
     /// let problem = scene.to_problem()?;
     /// assert_eq!(problem.candidates().len(), 32);
     /// approx::assert_relative_eq!(problem.lambda(), 2.0);
+    /// // A current view 1e308 m away: the distance to every candidate overflows.
+    /// scene.current_view = Some(pose_belief::Se3::from_translation([1e308, 0.0, 0.0].into()));
+    /// let err = scene.to_problem().unwrap_err().to_string();
+    /// assert!(err.starts_with("current_view.translation: too far from the other views: "), "{err}");
     /// # Ok::<(), nbv_scene::SceneError>(())
     /// ```
     pub fn to_problem(&self) -> Result<ViewProblem, SceneError> {
@@ -79,16 +85,19 @@ impl Scene {
             .collect();
         let cost =
             WeightedMotionCost::new(self.cost.translation_weight, self.cost.rotation_weight)?;
-        Ok(ViewProblem::try_new(
+        let problem = ViewProblem::try_new(
             candidates,
             camera,
             self.camera.pixel_sigma_px,
             self.object.belief,
             points,
-        )?
+        )
+        .map_err(|e| self.explain(e))?
         .with_current_view(self.current_view)?
         .with_lambda(self.lambda)?
-        .with_cost_model(cost))
+        .with_cost_model(cost);
+        self.check_costs(&problem)?;
+        Ok(problem)
     }
 }
 

@@ -783,3 +783,115 @@ fn validate_catches_non_finite_values_set_in_code() {
     let err = scene.validate().expect_err("infinite cx");
     assert_eq!(err.to_string(), "camera.intrinsics.cx: not finite (inf)");
 }
+
+/// The bundled demo scene (its views see the object) with `value` at `pointer`.
+fn demo_with(pointer: &str, value: Value) -> Value {
+    let mut doc: Value =
+        serde_json::from_str(include_str!("../../../../examples/scenes/demo.json")).unwrap();
+    *doc.pointer_mut(pointer).expect("pointer exists") = value;
+    doc
+}
+
+/// The scene parsed (it must be valid as a document), then `check_commands`' error.
+fn command_error(doc: &Value) -> String {
+    let scene = Scene::from_json_str(&doc.to_string()).expect("a valid document");
+    match scene.check_commands() {
+        Ok(()) => panic!("check_commands accepted {doc}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn a_normal_of_norm_1e308_is_normalised_not_reported_as_norm_0() {
+    let doc = with("/object/normals/1", json!([-1e308, 0.0, 0.0]));
+    let scene = Scene::from_json_str(&doc.to_string()).unwrap();
+    let n = scene.object.normals_object.as_ref().unwrap()[1];
+    assert_eq!([n.x, n.y, n.z], [-1.0, 0.0, 0.0]);
+    assert!(scene.check_commands().is_ok());
+    // Two huge components: the norm is taken after scaling, so √2·1e308 does not overflow.
+    let doc = with("/object/normals/1", json!([1e308, 1e308, 0.0]));
+    let scene = Scene::from_json_str(&doc.to_string()).unwrap();
+    let n = scene.object.normals_object.as_ref().unwrap()[1];
+    approx::assert_relative_eq!(n.x, std::f64::consts::FRAC_1_SQRT_2, max_relative = 1e-15);
+}
+
+#[test]
+fn ranking_errors_name_the_scene_field() {
+    assert_eq!(
+        command_error(&demo_with(
+            "/current_view/translation",
+            json!([1e308, 0.0, 0.0])
+        )),
+        "current_view.translation: too far from the other views: the motion cost from \
+         current_view to candidates[0].pose is inf (the distance overflows an f64; \
+         translations are in metres)"
+    );
+    assert_eq!(
+        command_error(&demo_with("/camera/pixel_sigma", json!(1e-300))),
+        "camera.pixel_sigma: too small: the information of candidates[0] (\"v000\") is not \
+         finite (it scales as 1/pixel_sigma² = inf per px²)"
+    );
+    let mut doc = demo_with("/lambda", json!(1e308));
+    doc["cost"]["translation_weight"] = json!(10.0);
+    assert_eq!(
+        command_error(&doc),
+        "lambda: too large: lambda 1e308 times the cost 4.214964908664391 of candidates[0] \
+         (\"v000\") overflows, so its score gain − lambda · cost would not be a number"
+    );
+    assert_eq!(
+        command_error(&demo_with("/cost/rotation_weight", json!(1e308))),
+        "cost.rotation_weight: too large: the motion cost from current_view to \
+         candidates[1].pose is inf (1e308 per radian)"
+    );
+}
+
+#[test]
+fn a_diagonal_covariance_with_1e308_is_a_sensible_error() {
+    // The scale-free SPD test accepts it (its correlation matrix is the identity); the
+    // gain then overflows, and the message says so and names the covariance.
+    let doc = demo_with(
+        "/object/covariance/0",
+        json!([1e308, 0.0, 0.0, 0.0, 0.0, 0.0]),
+    );
+    let scene = Scene::from_json_str(&doc.to_string()).unwrap();
+    assert_eq!(scene.object.belief.covariance()[(0, 0)], 1e308);
+    let err = command_error(&doc);
+    assert!(
+        err.starts_with("object.covariance: too extreme: the information gain of candidate \""),
+        "{err}"
+    );
+    assert!(
+        err.ends_with("overflows (the covariance times the view's information is beyond an f64)"),
+        "{err}"
+    );
+    assert!(!err.contains("needs to exceed"), "{err}");
+}
+
+#[test]
+fn pose_files_refuse_array_quaternions_and_say_why() {
+    use nbv_scene::rules::parse_pose_json;
+    for (text, path) in [
+        ("[[0, 0, 0.6], [1, 0, 0, 0]]", "."),
+        (
+            r#"{"translation": [0, 0, 0.6], "quaternion": [0, 0, 0, 1]}"#,
+            "quaternion",
+        ),
+    ] {
+        match parse_pose_json(text) {
+            Err(SceneError::Field { path: p, reason }) => {
+                assert_eq!(p, path);
+                assert!(
+                    reason.contains("ROS orders a quaternion x, y, z, w"),
+                    "{reason}"
+                );
+            }
+            other => panic!("{text}: {other:?}"),
+        }
+    }
+    // The same refusal in scene files.
+    assert_error(
+        &with("/current_view/quaternion", json!([1.0, 0.0, 0.0, 0.0])),
+        "current_view.quaternion",
+        "an array is ambiguous: ROS orders a quaternion x, y, z, w and this format w, x, y, z",
+    );
+}
