@@ -56,6 +56,20 @@ pub(crate) struct GenerateArgs {
 }
 
 pub(crate) fn run(args: &GenerateArgs) -> Result<(), CliError> {
+    for &r in &args.radii_m {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(CliError::flag(
+                "--radius",
+                format!("must be positive and finite, got {r}"),
+            ));
+        }
+    }
+    if nbv::cost::validate_lambda(args.lambda).is_err() {
+        return Err(CliError::flag(
+            "--lambda",
+            format!("must be finite and non-negative, got {}", args.lambda),
+        ));
+    }
     let options = GenerateOptions {
         shape: match args.shape {
             ShapeArg::Box => Shape::Box,
@@ -73,9 +87,8 @@ pub(crate) fn run(args: &GenerateArgs) -> Result<(), CliError> {
         lambda: args.lambda,
         ..GenerateOptions::default()
     };
-    let scene = generate_scene(&options).map_err(|e| CliError::new("generate", e))?;
-    let text = scene
-        .to_json_string()
-        .map_err(|e| CliError::new("generate", e))?;
+    // The flags are checked above; what is left would be a generator's own error.
+    let scene = generate_scene(&options).map_err(CliError::bare)?;
+    let text = scene.to_json_string().map_err(CliError::bare)?;
     write_output(args.output.as_deref(), &text)
 }

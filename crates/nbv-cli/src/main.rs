@@ -8,7 +8,12 @@
 //!
 //! Exit codes: 0 success, 1 an input or runtime error (message on stderr,
 //! naming the file and the field), 2 a usage error (from clap).
+//!
+//! Every error of exit code 1 reads `nbv: error: FILE: FIELD: what is wrong`, with FILE
+//! left out when the error is not about a file and FIELD a flag (`--policy`) when a flag
+//! is at fault.
 
+mod finite;
 mod generate;
 mod input;
 mod rank;
@@ -21,6 +26,32 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 /// Exit code for input and runtime errors (clap uses 2 for usage errors).
 const EXIT_FAILURE: u8 = 1;
+
+/// Exit code for usage errors (clap's).
+const EXIT_USAGE: u8 = 2;
+
+/// The most worker threads `--threads` accepts. Views are scored in chunks, so a pool
+/// larger than the machine only adds threads to start and schedule: 65 535 of them took
+/// minutes to build for a ranking of milliseconds. 256 is more cores than any machine this
+/// runs on has.
+const MAX_THREADS: u16 = 256;
+
+/// Parses `--threads`: 1 to [`MAX_THREADS`].
+fn parse_threads(s: &str) -> Result<u16, String> {
+    let n: u16 = s
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number from 1 to {MAX_THREADS}"))?;
+    if n == 0 {
+        return Err("needs at least 1 thread".to_owned());
+    }
+    if n > MAX_THREADS {
+        return Err(format!(
+            "at most {MAX_THREADS}: more threads than cores only add start-up and scheduling \
+             overhead, and a pool of thousands takes minutes to build"
+        ));
+    }
+    Ok(n)
+}
 
 /// Next-best-view ranking for object pose estimation.
 #[derive(Debug, Parser)]
@@ -65,8 +96,9 @@ struct RankArgs {
     /// Print only the best N views.
     #[arg(long, value_name = "N")]
     top: Option<usize>,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    /// Worker threads, 1 to 256 (default: all cores; more threads than cores only add
+    /// overhead).
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
     threads: Option<u16>,
 }
 
@@ -89,8 +121,9 @@ struct SelectArgs {
     /// Selection algorithm.
     #[arg(long, value_enum, default_value_t = Method::Greedy)]
     method: Method,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    /// Worker threads, 1 to 256 (default: all cores; more threads than cores only add
+    /// overhead).
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
     threads: Option<u16>,
 }
 
@@ -98,8 +131,9 @@ struct SelectArgs {
 struct BenchArgs {
     /// Scene file (JSON, format version 1); `-` reads stdin.
     scene: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    /// Worker threads, 1 to 256 (default: all cores; more threads than cores only add
+    /// overhead).
+    #[arg(long, value_name = "N", value_parser = parse_threads)]
     threads: Option<u16>,
     /// Timed repetitions; the median is reported.
     #[arg(long, value_name = "R", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
@@ -112,33 +146,85 @@ struct CheckArgs {
     scene: PathBuf,
 }
 
-/// An error with the context the user needs: which file, then what.
+/// An error with the context the user needs: which file, then what (`FIELD: what is wrong`).
 #[derive(Debug)]
 pub(crate) struct CliError {
-    /// What was being read or written (a file name, `<stdin>`, `<stdout>`).
-    context: String,
+    /// What was being read or written (a file name, `<stdin>`, `<stdout>`), or `None` when
+    /// the error is not about a file (a flag's: the message starts with the flag).
+    context: Option<String>,
     /// The message.
     message: String,
 }
 
 impl CliError {
+    /// An error about a file (or `<stdin>`, `<stdout>`).
     pub(crate) fn new(context: impl Into<String>, message: impl std::fmt::Display) -> Self {
         Self {
-            context: context.into(),
+            context: Some(context.into()),
             message: message.to_string(),
+        }
+    }
+
+    /// An error of a flag's value: `--policy: unknown view id "nope"`. A message that
+    /// already starts with the flag (the parsers of `nbv_scene::rules` name it) is kept as
+    /// it is, so the flag is not repeated.
+    pub(crate) fn flag(flag: &str, message: impl std::fmt::Display) -> Self {
+        let message = message.to_string();
+        let named = message
+            .strip_prefix(flag)
+            .is_some_and(|rest| rest.starts_with(": "));
+        Self {
+            context: None,
+            message: if named {
+                message
+            } else {
+                format!("{flag}: {message}")
+            },
+        }
+    }
+
+    /// An error about neither a file nor a flag (the message says what it is about).
+    pub(crate) fn bare(message: impl std::fmt::Display) -> Self {
+        Self {
+            context: None,
+            message: message.to_string(),
+        }
+    }
+
+    /// Refuses `doc`, about to be printed, when it holds a NaN or an infinity (JSON would
+    /// show `null`): `source` names the input it was computed from.
+    pub(crate) fn check_finite<T: serde::Serialize + ?Sized>(
+        source: &str,
+        doc: &T,
+    ) -> Result<(), Self> {
+        match finite::first_non_finite(doc) {
+            None => Ok(()),
+            Some((path, value)) => Err(Self::new(
+                source,
+                format!(
+                    "the result is not a finite number: {path} is {value} (the inputs are too \
+                     extreme for f64 arithmetic)"
+                ),
+            )),
         }
     }
 }
 
 impl std::fmt::Display for CliError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.context, self.message)
+        match &self.context {
+            Some(context) => write!(f, "{context}: {}", self.message),
+            None => f.write_str(&self.message),
+        }
     }
 }
 
 /// Parses the arguments, runs the command, reports errors on stderr.
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => return usage_error(&err),
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
@@ -148,12 +234,46 @@ fn main() -> ExitCode {
     }
 }
 
+/// Reports clap's error (exit 2) as `nbv: error: ...`: a rejected value as
+/// `nbv: error: --threads: why`, with clap's hint to `--help` after it. Help and version
+/// requests print as clap prints them.
+fn usage_error(err: &clap::Error) -> ExitCode {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if !err.use_stderr() {
+        // --help, --version: not errors.
+        let _ = err.print();
+        return ExitCode::SUCCESS;
+    }
+    let flag = match err.get(ContextKind::InvalidArg) {
+        Some(ContextValue::String(arg)) => arg.split_whitespace().next().map(str::to_owned),
+        _ => None,
+    };
+    let why = std::error::Error::source(err).map(ToString::to_string);
+    let rendered = err.render().to_string();
+    let text = match (err.kind(), flag, why) {
+        (ErrorKind::ValueValidation, Some(flag), Some(why)) => {
+            format!("{flag}: {why}\n\nFor more information, try '--help'.\n")
+        }
+        _ => rendered
+            .strip_prefix("error: ")
+            .unwrap_or(&rendered)
+            .to_owned(),
+    };
+    eprint!("nbv: error: {text}");
+    ExitCode::from(u8::try_from(err.exit_code()).unwrap_or(EXIT_USAGE))
+}
+
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Generate(args) => generate::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Check(args) => {
             let (name, scene) = input::read_scene(&args.scene)?;
+            // Every check of rank, select and simulate, so that a scene that passes here
+            // does not fail there on its own data.
+            scene
+                .check_commands()
+                .map_err(|e| CliError::new(name.clone(), e))?;
             let normals = if scene.object.normals_object.is_some() {
                 "with normals"
             } else {
@@ -163,7 +283,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 "{name}: ok: {} points ({normals}), {} candidates, lambda {}\n",
                 scene.object.points_object.len(),
                 scene.candidates.len(),
-                scene.lambda
+                nbv::error::short_number(scene.lambda)
             ))
         }
         Command::Rank(args) => rank::rank(&args),

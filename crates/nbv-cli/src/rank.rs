@@ -7,6 +7,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nbv::problem::ViewProblem;
 use nbv::rank::{Progress, RankOptions, Ranking};
 use nbv::select::{SelectOptions, SelectionAlgorithm};
+use nbv_scene::scene::Scene;
 use serde::Serialize;
 
 use super::input::{read_scene, write_stdout};
@@ -62,12 +63,14 @@ fn with_progress<T>(
     }
 }
 
-fn load_problem(path: &std::path::Path) -> Result<(String, ViewProblem), CliError> {
+/// A scene's problem, with the scene to explain the ranking core's errors in its terms
+/// ([`Scene::explain`]) and the file's name.
+fn load_problem(path: &std::path::Path) -> Result<(String, Scene, ViewProblem), CliError> {
     let (name, scene) = read_scene(path)?;
     let problem = scene
         .to_problem()
         .map_err(|e| CliError::new(name.clone(), e))?;
-    Ok((name, problem))
+    Ok((name, scene, problem))
 }
 
 fn threads(t: Option<u16>) -> Option<usize> {
@@ -153,7 +156,7 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, lambda: f64) -> String {
 }
 
 pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
-    let (name, problem) = load_problem(&args.scene)?;
+    let (name, scene, problem) = load_problem(&args.scene)?;
     let options = RankOptions::with_threads(threads(args.threads));
     let ranking = with_progress(
         "ranking",
@@ -161,7 +164,8 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
         || problem.rank(&options),
         |progress| problem.rank_with_progress(&options, progress),
     )
-    .map_err(|e| CliError::new(name.clone(), e))?;
+    .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
+    CliError::check_finite(&name, &ranking)?;
     let top = args.top.unwrap_or(usize::MAX);
     let text = match args.format {
         Format::Json => to_json(&ranking, top)?,
@@ -181,7 +185,7 @@ struct SelectionJson<'a> {
 }
 
 pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
-    let (name, problem) = load_problem(&args.scene)?;
+    let (name, scene, problem) = load_problem(&args.scene)?;
     let (algorithm, method) = match args.method {
         // Lazy greedy makes exactly the picks of plain greedy, with fewer evaluations.
         Method::Greedy => (SelectionAlgorithm::LazyGreedy, "greedy"),
@@ -196,12 +200,13 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
         || problem.select(&options),
         |progress| problem.select_with_progress(&options, progress),
     )
-    .map_err(|e| CliError::new(name.clone(), e))?;
+    .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
     let doc = SelectionJson {
         version: OUTPUT_VERSION,
         method,
         selection: &selection,
     };
+    CliError::check_finite(&name, &doc)?;
     write_stdout(&json_text(&doc)?)
 }
 
@@ -218,7 +223,7 @@ struct BenchJson {
 }
 
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
-    let (name, problem) = load_problem(&args.scene)?;
+    let (name, scene, problem) = load_problem(&args.scene)?;
     let options = RankOptions::with_threads(threads(args.threads));
     let bar = if stderr_is_terminal() {
         ProgressBar::with_draw_target(Some(u64::from(args.repeat)), ProgressDrawTarget::stderr())
@@ -230,7 +235,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
         let start = Instant::now();
         let ranking = problem
             .rank(&options)
-            .map_err(|e| CliError::new(name.clone(), e))?;
+            .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
         seconds.push(start.elapsed().as_secs_f64());
         std::hint::black_box(ranking);
         bar.inc(1);
@@ -249,6 +254,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
         min_seconds: seconds.first().copied().unwrap_or(0.0),
         ns_per_view_point: median_seconds * 1e9 / per,
     };
+    CliError::check_finite(&name, &doc)?;
     write_stdout(&json_text(&doc)?)
 }
 

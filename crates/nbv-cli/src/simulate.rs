@@ -7,7 +7,9 @@ use std::fmt::Write as _;
 use indicatif::{ProgressBar, ProgressStyle};
 use nbv_active::active_loop::DEFAULT_LOOP_MAX_STEPS;
 use nbv_active::simulate::{SimulationReport, SimulationSpec, TruthSpec};
-use nbv_scene::rules::{parse_gripper_pose, parse_policy, parse_stop_in_gripper, parse_stop_json};
+use nbv_scene::rules::{
+    parse_gripper_pose, parse_policy, parse_pose_json, parse_stop_in_gripper, parse_stop_json,
+};
 use pose_belief::Se3;
 
 use super::input::{read_scene, write_stdout};
@@ -65,17 +67,18 @@ fn read_text(path: &std::path::Path) -> Result<String, CliError> {
         .map_err(|e| CliError::new(path.display().to_string(), format!("cannot read: {e}")))
 }
 
+/// A pose file, with named quaternion fields as in scene files (arrays are refused: their
+/// order is ambiguous, see [`parse_pose_json`]).
 fn read_pose(path: &std::path::Path) -> Result<Se3, CliError> {
-    serde_json::from_str::<Se3>(&read_text(path)?)
-        .map_err(|e| CliError::new(path.display().to_string(), e))
+    parse_pose_json(&read_text(path)?).map_err(|e| CliError::new(path.display().to_string(), e))
 }
 
 /// Runs the subcommand.
 pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
-    let (_, scene) = read_scene(&args.scene)?;
+    let (name, scene) = read_scene(&args.scene)?;
     let truth = args.true_pose.as_deref().map(read_pose).transpose()?;
     let t_object_gripper = match (&args.gripper, &args.gripper_file) {
-        (Some(s), _) => Some(parse_gripper_pose(s).map_err(|e| CliError::new("--gripper", e))?),
+        (Some(s), _) => Some(parse_gripper_pose(s).map_err(|e| CliError::flag("--gripper", e))?),
         (None, Some(path)) => Some(read_pose(path)?),
         (None, None) => None,
     };
@@ -86,10 +89,27 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
             args.stop.as_deref().unwrap_or(DEFAULT_STOP),
             t_object_gripper.as_ref(),
         )
-        .map_err(|e| CliError::new("--stop", e))?,
+        .map_err(|e| CliError::flag("--stop", e))?,
     };
+    let policy = parse_policy(&args.policy).map_err(|e| CliError::flag("--policy", e))?;
+    policy
+        .check(
+            &scene
+                .to_loop_scene()
+                .map_err(|e| CliError::new(name.clone(), e))?
+                .candidates,
+        )
+        .map_err(|e| CliError::flag("--policy", e))?;
+    if let Some(h) = args.huber_px {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(CliError::flag(
+                "--huber-px",
+                format!("must be positive and finite, got {h}"),
+            ));
+        }
+    }
     let spec = SimulationSpec {
-        policy: parse_policy(&args.policy).map_err(|e| CliError::new("--policy", e))?,
+        policy,
         stop,
         truth: match truth {
             Some(t_world_object) => TruthSpec::Fixed { t_world_object },
@@ -114,10 +134,11 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 b.set_position(done as u64);
             }
         })
-        .map_err(|e| CliError::new("simulate", e))?;
+        .map_err(|e| CliError::new(name.clone(), e))?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    CliError::check_finite(&name, &report)?;
     let text = match args.format {
         Format::Table => format_table(&report),
         Format::Json => {

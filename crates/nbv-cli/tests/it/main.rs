@@ -5,6 +5,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
 
+mod errors;
 mod rank;
 mod scene;
 mod simulate;

@@ -133,7 +133,7 @@ fn generate_invalid_radius_exits_1_with_the_reason() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         text(&out.stderr),
-        "nbv: error: generate: invalid radius: must be positive and finite, got -1\n"
+        "nbv: error: --radius: must be positive and finite, got -1\n"
     );
 }
 

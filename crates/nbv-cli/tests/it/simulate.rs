@@ -174,3 +174,25 @@ fn malformed_rule_files_fail_and_name_the_field() {
     ]);
     assert!(!out.status.success());
 }
+
+#[test]
+fn a_cost_budget_that_leaves_no_affordable_view_is_reported_as_the_cost_budget() {
+    // demo.json: the first view costs 0.397 of the 0.5 budget and no other view fits in
+    // the 0.103 left; 31 views are left, so the reason is the budget, not "no views left".
+    let out = run(&[
+        "simulate",
+        demo_path().to_str().unwrap(),
+        "--stop",
+        "views:3+cost:0.5",
+        "--format",
+        "json",
+    ]);
+    let rep = report(&out);
+    let trial = &rep["trials"][0];
+    assert_eq!(trial["steps"].as_array().unwrap().len(), 1);
+    assert_eq!(trial["stop_reason"]["kind"], "cost_budget");
+    let spent = trial["total_cost"].as_f64().unwrap();
+    assert_relative_eq!(trial["stop_reason"]["total_cost"].as_f64().unwrap(), spent);
+    assert!(spent <= 0.5, "spent {spent}");
+    assert_eq!(rep["summary"]["stop_reasons"]["cost_budget"], 1);
+}
