@@ -100,13 +100,11 @@ pub(crate) fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 .candidates,
         )
         .map_err(|e| CliError::flag("--policy", e))?;
-    if let Some(h) = args.huber_px {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(CliError::flag(
-                "--huber-px",
-                format!("must be positive and finite, got {h}"),
-            ));
-        }
+    if let Some(h) = args.huber_px.filter(|h| !(h.is_finite() && *h > 0.0)) {
+        return Err(CliError::flag(
+            "--huber-px",
+            format!("must be positive and finite, got {h}"),
+        ));
     }
     let spec = SimulationSpec {
         policy,

@@ -30,9 +30,9 @@ pub enum SceneError {
         path: String,
         /// What went wrong, in the scene's terms.
         reason: String,
-        /// The ranking core's error.
+        /// The ranking core's error (boxed: it is large, and rare).
         #[source]
-        source: nbv::NbvError,
+        source: Box<nbv::NbvError>,
     },
     /// A generator parameter, a rule written as text or a rule file is invalid.
     #[error("{parameter}: {reason}")]

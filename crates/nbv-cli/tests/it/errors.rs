@@ -497,7 +497,8 @@ fn usage_errors_keep_the_prefix_and_the_exit_code() {
 #[test]
 fn check_fails_exactly_when_rank_select_or_simulate_fails() {
     // Mutations the command-line fuzzing found, and extreme values that are still fine.
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+    type Edit = Box<dyn Fn(&mut Value)>;
+    let cases: Vec<(&str, Edit)> = vec![
         ("valid", Box::new(|_| {})),
         (
             "lambda",

@@ -34,7 +34,7 @@ fn ranking_field(path: impl Into<String>, reason: String, source: NbvError) -> S
     SceneError::RankingField {
         path: path.into(),
         reason,
-        source,
+        source: Box::new(source),
     }
 }
 
