@@ -232,7 +232,11 @@ impl<'a> ActiveLoop<'a> {
     }
 
     /// Runs the loop from `prior` until `stop` says so, the policy declines, no view is left,
-    /// or `max_steps` is reached.
+    /// no view left fits in what remains of the cost budget (reported as
+    /// [`StopReason::CostBudget`]), or `max_steps` is reached.
+    ///
+    /// Errors: those of [`ActiveLoop::score_views`], the sensor and the update, and a total
+    /// cost that overflows ([`ActiveError::CostOverflow`]).
     ///
     /// A view in which nothing is measured keeps the belief unchanged (logged with zero
     /// measurements). Costs are charged from the camera's pose before each move: the start
@@ -293,7 +297,16 @@ impl<'a> ActiveLoop<'a> {
                 current.as_ref(),
             )?;
             let Some(pick) = policy.choose(self.scorer, &scores) else {
-                break StopReason::NoViewsLeft;
+                // Views are left out of `scores` only when taken or beyond the budget: with
+                // untaken views left and none offered, the cost budget is what stopped us.
+                let untaken = self.allow_repeats || taken.iter().any(|t| !t);
+                break if scores.is_empty() && untaken {
+                    StopReason::CostBudget {
+                        total_cost: progress.total_cost,
+                    }
+                } else {
+                    StopReason::NoViewsLeft
+                };
             };
             let score = scores[pick];
             let view = &candidates[score.candidate];
@@ -317,6 +330,13 @@ impl<'a> ActiveLoop<'a> {
             current = Some(view.t_world_camera);
             progress.views_taken += 1;
             progress.total_cost += score.cost;
+            if !progress.total_cost.is_finite() {
+                return Err(ActiveError::CostOverflow {
+                    step: steps.len() + 1,
+                    view_id: view.id.clone(),
+                    cost: score.cost,
+                });
+            }
             steps.push(StepLog {
                 step: steps.len() + 1,
                 view_id: view.id.clone(),

@@ -128,12 +128,12 @@ impl DirectionGroup {
         }
         if directions.iter().any(|d| d.iter().any(|v| !v.is_finite())) {
             return Err(ActiveError::NonFinite {
-                field: "direction group directions",
+                field: "directions",
             });
         }
         if !(max_std.is_finite() && max_std > 0.0) {
             return Err(ActiveError::InvalidThreshold {
-                field: "direction group max_std",
+                field: "max_std",
                 value: max_std,
             });
         }
@@ -930,7 +930,8 @@ pub enum StopReason {
         /// Views taken.
         views_taken: usize,
     },
-    /// The cost budget is used up.
+    /// The cost budget is used up: the total cost reached it, or no view that is left fits
+    /// in what remains of it.
     CostBudget {
         /// Total cost spent.
         total_cost: f64,

@@ -5,7 +5,7 @@ use super::CliError;
 /// `--lambda`: validated as the scene's `lambda` is ([`nbv::cost::validate_lambda`]).
 pub(crate) fn lambda_override(lambda: Option<f64>) -> Result<Option<f64>, CliError> {
     if let Some(value) = lambda {
-        nbv::cost::validate_lambda(value).map_err(|e| CliError::new("--lambda", e))?;
+        nbv::cost::validate_lambda(value).map_err(|e| CliError::flag("--lambda", e))?;
     }
     Ok(lambda)
 }

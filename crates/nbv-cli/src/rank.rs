@@ -7,6 +7,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nbv::problem::ViewProblem;
 use nbv::rank::{Progress, RankOptions, Ranking};
 use nbv::select::{SelectOptions, Selection, SelectionAlgorithm};
+use nbv_scene::scene::Scene;
 use serde::Serialize;
 
 use super::flags::lambda_override;
@@ -61,29 +62,31 @@ fn with_progress<T>(
     }
 }
 
-fn load_problem(path: &std::path::Path) -> Result<(String, ViewProblem), CliError> {
+/// A scene's problem, with the scene to explain the ranking core's errors in its terms
+/// ([`Scene::explain`]) and the file's name.
+fn load_problem(path: &std::path::Path) -> Result<(String, Scene, ViewProblem), CliError> {
     let (name, scene) = read_scene(path)?;
     let problem = scene
         .to_problem()
         .map_err(|e| CliError::new(name.clone(), e))?;
-    Ok((name, problem))
+    Ok((name, scene, problem))
 }
 
 /// [`load_problem`] with `--lambda` (checked first) in place of the scene's.
 fn load_problem_with_lambda(
     path: &std::path::Path,
     lambda: Option<f64>,
-) -> Result<(String, ViewProblem), CliError> {
+) -> Result<(String, Scene, ViewProblem), CliError> {
     let lambda = lambda_override(lambda)?;
-    let (name, problem) = load_problem(path)?;
+    let (name, scene, problem) = load_problem(path)?;
     match lambda {
         Some(value) => {
             let problem = problem
                 .with_lambda(value)
-                .map_err(|e| CliError::new("--lambda", e))?;
-            Ok((name, problem))
+                .map_err(|e| CliError::flag("--lambda", e))?;
+            Ok((name, scene, problem))
         }
-        None => Ok((name, problem)),
+        None => Ok((name, scene, problem)),
     }
 }
 
@@ -160,7 +163,7 @@ fn to_table(name: &str, ranking: &Ranking, top: usize) -> String {
 }
 
 pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
-    let (name, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
+    let (name, scene, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
     let options = RankOptions::with_threads(threads(args.threads));
     let ranking = with_progress(
         "ranking",
@@ -168,7 +171,8 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
         || problem.rank(&options),
         |progress| problem.rank_with_progress(&options, progress),
     )
-    .map_err(|e| CliError::new(name.clone(), e))?;
+    .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
+    CliError::check_finite(&name, &ranking)?;
     let top = args.top.unwrap_or(usize::MAX);
     let text = match args.format {
         Format::Json => to_json(&ranking, top)?,
@@ -190,9 +194,9 @@ struct SelectionJson<'a> {
 
 pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
     if args.path && args.method == Method::Distorted {
-        return Err(CliError::new("--path", nbv::NbvError::PathNeedsGreedy));
+        return Err(CliError::flag("--path", nbv::NbvError::PathNeedsGreedy));
     }
-    let (name, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
+    let (name, scene, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
     let (algorithm, method) = match args.method {
         // Lazy greedy makes exactly the picks of plain greedy, with fewer evaluations.
         Method::Greedy => (SelectionAlgorithm::LazyGreedy, "greedy"),
@@ -208,14 +212,16 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
         || problem.select(&options),
         |progress| problem.select_with_progress(&options, progress),
     )
-    .map_err(|e| CliError::new(name.clone(), e))?;
+    .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
+    let doc = SelectionJson {
+        version: OUTPUT_VERSION,
+        method,
+        lambda: problem.lambda(),
+        selection: &selection,
+    };
+    CliError::check_finite(&name, &doc)?;
     let text = match args.format {
-        Format::Json => json_text(&SelectionJson {
-            version: OUTPUT_VERSION,
-            method,
-            lambda: problem.lambda(),
-            selection: &selection,
-        })?,
+        Format::Json => json_text(&doc)?,
         Format::Table => selection_table(&name, method, args.k, &problem, &selection),
     };
     write_stdout(&text)
@@ -315,7 +321,7 @@ struct BenchJson {
 const NS_PER_S: f64 = 1e9;
 
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
-    let (name, problem) = load_problem(&args.scene)?;
+    let (name, scene, problem) = load_problem(&args.scene)?;
     let options = RankOptions::with_threads(threads(args.threads));
     let bar = if stderr_is_terminal() {
         ProgressBar::with_draw_target(Some(u64::from(args.repeat)), ProgressDrawTarget::stderr())
@@ -327,7 +333,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
         let start = Instant::now();
         let ranking = problem
             .rank(&options)
-            .map_err(|e| CliError::new(name.clone(), e))?;
+            .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
         seconds.push(start.elapsed().as_secs_f64());
         std::hint::black_box(ranking);
         bar.inc(1);
@@ -346,6 +352,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
         min_time: seconds.first().copied().unwrap_or(0.0),
         time_per_view_point: median_time / per,
     };
+    CliError::check_finite(&name, &doc)?;
     let text = match args.format {
         Format::Json => json_text(&doc)?,
         Format::Table => format!(

@@ -45,6 +45,9 @@
 
 pub(crate) mod check;
 pub(crate) use check::camera_error;
+mod diagnose;
+
+pub(crate) use check::pose as check_pose;
 pub(crate) mod file;
 mod to_problem;
 pub(crate) mod write;

@@ -45,13 +45,26 @@ impl InformationProblem {
                 cost: p.cost,
             })
             .collect();
+        let total_score = total_gain_nats - self.lambda * total_cost;
+        let score_upper_bound = score_bound_empty.min(score_bound_final);
+        for (quantity, value) in [
+            ("total score", total_score),
+            ("score upper bound", score_upper_bound),
+        ] {
+            if !value.is_finite() {
+                return Err(NbvError::SelectionOverflow {
+                    quantity,
+                    lambda: self.lambda,
+                });
+            }
+        }
         Ok(Selection {
             picks: run.picks,
             total_gain_nats,
             total_cost,
-            total_score: total_gain_nats - self.lambda * total_cost,
+            total_score,
             gain_upper_bound_nats: gain_bound_empty.min(gain_bound_final),
-            score_upper_bound: score_bound_empty.min(score_bound_final),
+            score_upper_bound,
             posterior_std,
             gain_evaluations: run.evaluations,
             visits,
@@ -60,7 +73,9 @@ impl InformationProblem {
     }
 
     /// Totals and bounds of a selection along `path`: the cost is the path's, the gain
-    /// bound is [`Self::finish`]'s, the score bound `+∞` (a path's cost is not modular).
+    /// bound is [`Self::finish`]'s. A path's cost is not modular, so the score bound is
+    /// the gain bound: every path cost is ≥ 0 and λ ≥ 0, so any set's score along any
+    /// path is at most its gain.
     pub(super) fn finish_path(
         &self,
         run: Run,
@@ -73,7 +88,7 @@ impl InformationProblem {
             self.finish(run, k, singleton_gains, parallel, AdmissibleSets::ExactlyK)?;
         selection.total_cost = path.total_cost();
         selection.total_score = selection.total_gain_nats - self.lambda * selection.total_cost;
-        selection.score_upper_bound = f64::INFINITY;
+        selection.score_upper_bound = selection.gain_upper_bound_nats;
         selection.visits = path
             .order
             .iter()

@@ -95,7 +95,8 @@ impl InformationProblem {
     ///
     /// Errors: empty `terms`, duplicate ids, a prior covariance that is not
     /// finite, symmetric positive definite, an information matrix that is not
-    /// finite, a non-finite cost, or a `lambda` that is negative or not finite.
+    /// finite, a non-finite cost, a `lambda` that is negative or not finite, or a
+    /// `lambda · cost` that overflows ([`NbvError::ScoreOverflow`]).
     ///
     /// ```
     /// use nbv::select::{InformationProblem, InformationTerm};
@@ -129,6 +130,13 @@ impl InformationProblem {
                 return Err(NbvError::NonFiniteCost {
                     id: term.id,
                     value: term.cost,
+                });
+            }
+            if !(lambda * term.cost).is_finite() {
+                return Err(NbvError::ScoreOverflow {
+                    id: term.id,
+                    lambda,
+                    cost: term.cost,
                 });
             }
             ids.push(term.id);
@@ -418,7 +426,14 @@ impl ViewProblem {
     ) -> Result<InformationProblem, NbvError> {
         let n = self.candidates().len();
         let term = |index: usize| -> Result<InformationTerm, NbvError> {
-            let (information, _, _) = self.accumulate(index)?;
+            let (information, seen, _) = self.accumulate(index)?;
+            // A view that sees nothing carries no information, as ranking scores it (the
+            // accumulator of a pose too extreme to project anything may hold NaN).
+            let information = if seen == 0 {
+                Matrix6::zeros()
+            } else {
+                information
+            };
             Ok(InformationTerm {
                 id: self.candidates()[index].id.clone(),
                 information,
@@ -500,7 +515,7 @@ impl ViewProblem {
     /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
     /// let at = |x: f64| Se3::from_translation(Vector3::new(x, 0.0, 0.0));
     /// let candidates = vec![Candidate::new("a", at(0.5)), Candidate::new("b", at(0.2))];
-    /// let problem = ViewProblem::try_new(candidates, camera, 1.0, belief, points)?
+    /// let problem = ViewProblem::try_new(candidates, camera, camera::PixelNoise::try_new(1.0)?, belief, points)?
     ///     .with_current_view(Some(at(0.0)))?;
     /// // Default weights, 1 per metre: 0.3 m from a to b, 0.5 m from the current view to a.
     /// approx::assert_relative_eq!(problem.leg_cost(Some(0), 1)?, 0.3, max_relative = 1e-15);

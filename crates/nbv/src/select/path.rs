@@ -220,9 +220,9 @@ impl InformationProblem {
     ///
     /// The result's [`Selection::visits`] is the path in visiting order, each with its leg
     /// cost; each pick's `cost` is the insertion cost it paid, and `total_cost` the path's
-    /// cost. The gain bound is that of [`InformationProblem::select`]; the score bound is
-    /// `+∞` (a path's cost is not a sum of per-view costs, so the modular bound does not
-    /// hold). Greedy and lazy greedy both run plain greedy here (an insertion cost can grow
+    /// cost. The gain bound is that of [`InformationProblem::select`], and it is also the
+    /// score bound (a path's cost is not a sum of per-view costs, so the modular bound does
+    /// not hold; but path costs are ≥ 0 and λ ≥ 0, so a score never exceeds its gain). Greedy and lazy greedy both run plain greedy here (an insertion cost can grow
     /// as the path changes, so lazy evaluation's stale bounds are not valid).
     ///
     /// Errors: [`NbvError::PathNeedsGreedy`] for distorted greedy; as
