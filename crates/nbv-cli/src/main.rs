@@ -15,6 +15,7 @@
 
 mod finite;
 mod flags;
+mod formats;
 mod generate;
 mod input;
 mod output;
@@ -77,6 +78,12 @@ enum Command {
     Check(CheckArgs),
     /// Run the sense → update → stop loop with simulated pixels; print the step log.
     Simulate(simulate::SimulateArgs),
+    /// Read another tool's file (COLMAP, nerfstudio, ROS) as a viewpoint set or belief file.
+    #[command(subcommand)]
+    Import(formats::ImportCommand),
+    /// Write a viewpoint set or belief in another tool's format (COLMAP, nerfstudio, ROS).
+    #[command(subcommand)]
+    Export(formats::ExportCommand),
 }
 
 /// Output format of `rank`, `select`, `bench` and `simulate` (default: table).
@@ -90,7 +97,7 @@ enum Format {
 
 #[derive(Debug, clap::Args)]
 struct RankArgs {
-    /// Scene file (JSON, format version 1); `-` reads stdin.
+    /// Scene file (JSON, format version 1 or 2); `-` reads stdin.
     scene: PathBuf,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
@@ -118,7 +125,7 @@ enum Method {
 
 #[derive(Debug, clap::Args)]
 struct SelectArgs {
-    /// Scene file (JSON, format version 1); `-` reads stdin.
+    /// Scene file (JSON, format version 1 or 2); `-` reads stdin.
     scene: PathBuf,
     /// Number of views to select.
     #[arg(short, long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
@@ -145,7 +152,7 @@ struct SelectArgs {
 
 #[derive(Debug, clap::Args)]
 struct BenchArgs {
-    /// Scene file (JSON, format version 1); `-` reads stdin.
+    /// Scene file (JSON, format version 1 or 2); `-` reads stdin.
     scene: PathBuf,
     /// Worker threads, 1 to 256 (default: all cores; more threads than cores only add
     /// overhead).
@@ -161,7 +168,7 @@ struct BenchArgs {
 
 #[derive(Debug, clap::Args)]
 struct CheckArgs {
-    /// Scene file (JSON, format version 1); `-` reads stdin.
+    /// Scene file (JSON, format version 1 or 2); `-` reads stdin.
     scene: PathBuf,
 }
 
@@ -305,6 +312,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 nbv::error::short_number(scene.lambda)
             ))
         }
+        Command::Import(command) => formats::import(&command),
+        Command::Export(command) => formats::export(&command),
         Command::Rank(args) => rank::rank(&args),
         Command::Select(args) => rank::select(&args),
         Command::Bench(args) => rank::bench(&args),

@@ -7,6 +7,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
 
 mod errors;
+mod formats;
 // The scene schema's validator, shared so that both schemas are held by one implementation.
 #[path = "../../../nbv-scene/tests/it/json_schema.rs"]
 mod json_schema;

@@ -1,0 +1,215 @@
+//! `nbv import` and `nbv export`: other tools' files to and from viewpoint sets and
+//! belief files, through `nbv_scene::formats` (which holds every conversion).
+
+use std::path::{Path, PathBuf};
+
+use clap::Subcommand;
+use nbv_scene::formats::{belief, colmap, nerfstudio, ros};
+use nbv_scene::scene::Scene;
+use nbv_scene::viewpoint_set::ViewpointSet;
+
+use crate::CliError;
+use crate::input::write_output;
+
+/// Pixel noise written into imported viewpoint sets when `--pixel-sigma` is not given:
+/// one pixel, the usual order of a keypoint detector's error.
+const DEFAULT_PIXEL_SIGMA_PX: f64 = 1.0;
+
+#[derive(Debug, Subcommand)]
+pub(crate) enum ImportCommand {
+    /// A COLMAP sparse model folder (cameras.bin/images.bin, or the .txt pair) as a
+    /// viewpoint set: ids are image names, poses T_world_camera, principal point −0.5 px.
+    Colmap {
+        /// The model folder (e.g. sparse/0).
+        model_dir: PathBuf,
+        #[command(flatten)]
+        common: ViewsOut,
+    },
+    /// A nerfstudio / instant-ngp transforms.json as a viewpoint set (OpenGL camera axes
+    /// converted to OpenCV's, principal point −0.5 px).
+    Nerfstudio {
+        /// The transforms.json file.
+        transforms: PathBuf,
+        #[command(flatten)]
+        common: ViewsOut,
+    },
+    /// A ROS geometry_msgs/PoseWithCovariance(Stamped), as rosbridge JSON, as a belief
+    /// file (covariance read in the parent frame, as tf2 does).
+    Ros {
+        /// The message file (JSON).
+        message: PathBuf,
+        /// Standard deviations (millimetres, degrees) standing in for an all-zero
+        /// covariance, ROS's "unknown".
+        #[arg(long, value_name = "MM,DEG")]
+        prior_std: Option<String>,
+        /// Output file (`-` or absent: stdout).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+}
+
+#[derive(Debug, clap::Args)]
+pub(crate) struct ViewsOut {
+    /// Pixel noise to write into the viewpoint set's camera, px.
+    #[arg(long, value_name = "PX", default_value_t = DEFAULT_PIXEL_SIGMA_PX)]
+    pixel_sigma: f64,
+    /// Output file (`-` or absent: stdout).
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+#[derive(Debug, Subcommand)]
+pub(crate) enum ExportCommand {
+    /// A viewpoint set's (or a scene's) views as COLMAP cameras.txt and images.txt.
+    Colmap {
+        /// A viewpoint-set or scene file.
+        views: PathBuf,
+        /// The folder to write cameras.txt and images.txt into (created if missing).
+        #[arg(short, long, value_name = "DIR")]
+        output: PathBuf,
+    },
+    /// A viewpoint set's (or a scene's) views as a nerfstudio transforms.json.
+    Nerfstudio {
+        /// A viewpoint-set or scene file.
+        views: PathBuf,
+        /// Output file (`-` or absent: stdout).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// A belief file (or a scene's belief) as a ROS PoseWithCovariance(Stamped) in
+    /// rosbridge JSON.
+    Ros {
+        /// A belief or scene file.
+        belief: PathBuf,
+        /// The world frame's name: writes a PoseWithCovarianceStamped with this frame_id.
+        #[arg(long, value_name = "FRAME")]
+        frame_id: Option<String>,
+        /// Output file (`-` or absent: stdout).
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+}
+
+fn read_text(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| CliError::new(path.display().to_string(), format!("cannot read: {e}")))
+}
+
+fn name(path: &Path) -> String {
+    path.display().to_string()
+}
+
+/// A file that holds views: a scene (its candidates and camera) or a viewpoint set,
+/// told apart by the scene's `object`.
+fn read_views(path: &Path) -> Result<ViewpointSet, CliError> {
+    let text = read_text(path)?;
+    let is_scene =
+        serde_json::from_str::<serde_json::Value>(&text).is_ok_and(|v| v.get("object").is_some());
+    if is_scene {
+        let scene = Scene::from_path(path).map_err(|e| CliError::new(name(path), e))?;
+        Ok(ViewpointSet {
+            camera: scene.camera,
+            candidates: scene.candidates,
+        })
+    } else {
+        ViewpointSet::from_json_str(&text).map_err(|e| CliError::new(name(path), e))
+    }
+}
+
+/// A file that holds a belief: a scene (its object's) or a belief file.
+fn read_belief(path: &Path) -> Result<pose_belief::PoseGaussian, CliError> {
+    let text = read_text(path)?;
+    let is_scene =
+        serde_json::from_str::<serde_json::Value>(&text).is_ok_and(|v| v.get("object").is_some());
+    if is_scene {
+        let scene = Scene::from_path(path).map_err(|e| CliError::new(name(path), e))?;
+        Ok(scene.object.belief)
+    } else {
+        belief::from_json_str(&text).map_err(|e| CliError::new(name(path), e))
+    }
+}
+
+fn pixel_sigma(px: f64) -> Result<f64, CliError> {
+    if px.is_finite() && px > 0.0 {
+        Ok(px)
+    } else {
+        Err(CliError::flag(
+            "--pixel-sigma",
+            format!("must be positive and finite, got {px}"),
+        ))
+    }
+}
+
+fn write_set(set: &ViewpointSet, output: Option<&Path>, source: &str) -> Result<(), CliError> {
+    let text = set.to_json_string().map_err(|e| CliError::new(source, e))?;
+    write_output(output, &text)
+}
+
+/// Runs `nbv import …`.
+pub(crate) fn import(command: &ImportCommand) -> Result<(), CliError> {
+    match command {
+        ImportCommand::Colmap { model_dir, common } => {
+            let sigma = pixel_sigma(common.pixel_sigma)?;
+            let source = name(model_dir);
+            let set = colmap::Model::read_dir(model_dir)
+                .and_then(|m| m.to_viewpoint_set(sigma))
+                .map_err(|e| CliError::new(&source, e))?;
+            write_set(&set, common.output.as_deref(), &source)
+        }
+        ImportCommand::Nerfstudio { transforms, common } => {
+            let sigma = pixel_sigma(common.pixel_sigma)?;
+            let source = name(transforms);
+            let set = nerfstudio::from_json_str(&read_text(transforms)?, sigma)
+                .map_err(|e| CliError::new(&source, e))?;
+            write_set(&set, common.output.as_deref(), &source)
+        }
+        ImportCommand::Ros {
+            message,
+            prior_std,
+            output,
+        } => {
+            let prior = prior_std
+                .as_deref()
+                .map(ros::PriorStd::parse_mm_deg)
+                .transpose()
+                .map_err(|e| CliError::flag("--prior-std", e))?;
+            let source = name(message);
+            let read = ros::from_json_str(&read_text(message)?, prior)
+                .map_err(|e| CliError::new(&source, e))?;
+            let text =
+                belief::to_json_string(&read.belief).map_err(|e| CliError::new(&source, e))?;
+            write_output(output.as_deref(), &text)
+        }
+    }
+}
+
+/// Runs `nbv export …`.
+pub(crate) fn export(command: &ExportCommand) -> Result<(), CliError> {
+    match command {
+        ExportCommand::Colmap { views, output } => {
+            let set = read_views(views)?;
+            let (cameras, images) =
+                colmap::to_text(&set).map_err(|e| CliError::new(name(views), e))?;
+            std::fs::create_dir_all(output)
+                .map_err(|e| CliError::new(name(output), format!("cannot create: {e}")))?;
+            write_output(Some(&output.join("cameras.txt")), &cameras)?;
+            write_output(Some(&output.join("images.txt")), &images)
+        }
+        ExportCommand::Nerfstudio { views, output } => {
+            let set = read_views(views)?;
+            let text =
+                nerfstudio::to_json_string(&set).map_err(|e| CliError::new(name(views), e))?;
+            write_output(output.as_deref(), &text)
+        }
+        ExportCommand::Ros {
+            belief,
+            frame_id,
+            output,
+        } => {
+            let b = read_belief(belief)?;
+            let text = ros::to_json_string(&b, frame_id.as_deref())
+                .map_err(|e| CliError::new(name(belief), e))?;
+            write_output(output.as_deref(), &text)
+        }
+    }
+}

@@ -1,0 +1,233 @@
+//! `nbv import` and `nbv export`: COLMAP, nerfstudio and ROS files to viewpoint sets and
+//! belief files and back, and a ranking straight from an imported COLMAP model.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use nbv_scene::formats::belief;
+use nbv_scene::viewpoint_set::ViewpointSet;
+use serde_json::{Value, json};
+
+const NBV: &str = env!("CARGO_BIN_EXE_nbv");
+
+fn run(args: &[&str]) -> Output {
+    Command::new(NBV).args(args).output().expect("nbv runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn colmap_fixture() -> PathBuf {
+    repo().join("crates/nbv-scene/tests/fixtures/colmap/bin")
+}
+
+struct Temp(PathBuf);
+impl Temp {
+    fn new(tag: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("nbv-cli-formats-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        Self(p)
+    }
+    fn join(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+impl Drop for Temp {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn colmap_import_export_import_is_the_same_set() {
+    let tmp = Temp::new("colmap");
+    let first =
+        ViewpointSet::from_json_str(&ok(&["import", "colmap", s(&colmap_fixture())])).unwrap();
+    let ids: Vec<&str> = first.candidates.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, ["a.png", "b.png", "c.png"]);
+    assert_eq!(first.camera.model.intrinsics().cx(), 320.0);
+    let views = tmp.join("views.json");
+    ok(&[
+        "import",
+        "colmap",
+        s(&colmap_fixture()),
+        "--pixel-sigma",
+        "0.5",
+        "-o",
+        s(&views),
+    ]);
+    let dir = tmp.join("exported");
+    ok(&["export", "colmap", s(&views), "-o", s(&dir)]);
+    assert!(dir.join("cameras.txt").is_file() && dir.join("images.txt").is_file());
+    let again =
+        ViewpointSet::from_json_str(&ok(&["import", "colmap", s(&dir), "--pixel-sigma", "0.5"]))
+            .unwrap();
+    let written = ViewpointSet::from_path(&views).unwrap();
+    assert_eq!(
+        again.camera.model.intrinsics(),
+        written.camera.model.intrinsics()
+    );
+    assert_eq!(
+        again.camera.model.distortion(),
+        written.camera.model.distortion()
+    );
+    for (a, b) in again.candidates.iter().zip(&written.candidates) {
+        assert_eq!(a.id, b.id);
+        let err = b.t_world_camera.inverse().compose(&a.t_world_camera).log();
+        assert!(err.norm() < 1e-14, "{}: {err}", a.id);
+    }
+}
+
+#[test]
+fn a_ranking_straight_from_an_imported_colmap_model() {
+    // The object 1 m in front of a.png's camera; the scene refers to the imported set.
+    let tmp = Temp::new("rank");
+    ok(&[
+        "import",
+        "colmap",
+        s(&colmap_fixture()),
+        "-o",
+        s(&tmp.join("views.json")),
+    ]);
+    let belief_file = tmp.join("belief.json");
+    std::fs::write(
+        &belief_file,
+        json!({"version": 1, "pose": {"translation": [0.0, 0.0, 1.0], "quaternion": {"w": 1.0, "x": 0.0, "y": 0.0, "z": 0.0}},
+               "covariance": (0..6).map(|i| (0..6).map(|j| if i == j { if i < 3 { 1e-4 } else { 1e-3 } } else { 0.0 }).collect::<Vec<f64>>()).collect::<Vec<_>>()})
+        .to_string(),
+    )
+    .unwrap();
+    let b = belief::from_json_str(&std::fs::read_to_string(&belief_file).unwrap()).unwrap();
+    let cov: Vec<Vec<f64>> = (0..6)
+        .map(|i| (0..6).map(|j| b.covariance()[(i, j)]).collect())
+        .collect();
+    let points: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            let a = f64::from(i) * 0.785;
+            [0.05 * a.cos(), 0.05 * a.sin(), 0.02 * f64::from(i % 2)]
+        })
+        .collect();
+    let scene = json!({
+        "version": 2,
+        "object": {"pose": {"translation": [0.0, 0.0, 1.0], "quaternion": {"w": 1.0, "x": 0.0, "y": 0.0, "z": 0.0}},
+                   "covariance": cov, "points": points},
+        "viewpoints": "views.json"
+    });
+    std::fs::write(tmp.join("scene.json"), scene.to_string()).unwrap();
+    let ranking: Value = serde_json::from_str(&ok(&[
+        "rank",
+        s(&tmp.join("scene.json")),
+        "--format",
+        "json",
+    ]))
+    .unwrap();
+    let views = ranking["views"].as_array().unwrap();
+    assert_eq!(views.len(), 3);
+    // a.png looks straight at the object; b.png looks at the world origin, 1 m away from
+    // the object's side, and c.png is 2 m behind a.png: a.png sees the most.
+    assert_eq!(views[0]["id"], "a.png");
+}
+
+#[test]
+fn nerfstudio_export_then_import_keeps_the_views() {
+    let tmp = Temp::new("nerf");
+    let demo = repo().join("examples/scenes/demo.json");
+    let transforms = tmp.join("transforms.json");
+    ok(&["export", "nerfstudio", s(&demo), "-o", s(&transforms)]);
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&transforms).unwrap()).unwrap();
+    assert_eq!(doc["frames"].as_array().unwrap().len(), 32);
+    // COLMAP/nerfstudio pixel centres: the principal point is written +0.5 px.
+    assert_eq!(doc["cx"], 320.5);
+    let back = ViewpointSet::from_json_str(&ok(&["import", "nerfstudio", s(&transforms)])).unwrap();
+    let scene = nbv_scene::scene::Scene::from_path(&demo).unwrap();
+    for (a, b) in back.candidates.iter().zip(&scene.candidates) {
+        assert_eq!(a.id, b.id);
+        let err = b.t_world_camera.inverse().compose(&a.t_world_camera).log();
+        assert!(err.norm() < 1e-14, "{}: {err}", a.id);
+    }
+}
+
+#[test]
+fn ros_export_then_import_keeps_the_belief() {
+    let tmp = Temp::new("ros");
+    let demo = repo().join("examples/scenes/demo.json");
+    let msg = tmp.join("pose.json");
+    ok(&[
+        "export",
+        "ros",
+        s(&demo),
+        "--frame-id",
+        "table",
+        "-o",
+        s(&msg),
+    ]);
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&msg).unwrap()).unwrap();
+    assert_eq!(doc["header"]["frame_id"], "table");
+    assert_eq!(doc["pose"]["covariance"].as_array().unwrap().len(), 36);
+    let b = belief::from_json_str(&ok(&["import", "ros", s(&msg)])).unwrap();
+    let scene = nbv_scene::scene::Scene::from_path(&demo).unwrap();
+    let want = scene.object.belief.covariance();
+    let scale = want.amax();
+    assert!((b.covariance() - want).amax() <= 1e-12 * scale);
+}
+
+#[test]
+fn import_and_export_errors_name_the_file_or_flag() {
+    let tmp = Temp::new("errors");
+    let err = |args: &[&str]| {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        String::from_utf8(out.stderr).unwrap()
+    };
+    let missing = tmp.join("nope");
+    let e = err(&["import", "colmap", s(&missing)]);
+    assert!(
+        e.starts_with(&format!(
+            "nbv: error: {}: {}: neither cameras.bin nor cameras.txt",
+            missing.display(),
+            missing.display()
+        )),
+        "{e}"
+    );
+    let e = err(&[
+        "import",
+        "colmap",
+        s(&colmap_fixture()),
+        "--pixel-sigma",
+        "0",
+    ]);
+    assert_eq!(
+        e,
+        "nbv: error: --pixel-sigma: must be positive and finite, got 0\n"
+    );
+    let zero = tmp.join("zero.json");
+    std::fs::write(&zero, json!({"pose": {"position": {"x": 0, "y": 0, "z": 1}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}}, "covariance": vec![0.0; 36]}).to_string()).unwrap();
+    let e = err(&["import", "ros", s(&zero)]);
+    assert!(
+        e.starts_with(&format!(
+            "nbv: error: {}: covariance: all zero",
+            zero.display()
+        )),
+        "{e}"
+    );
+    let e = err(&["import", "ros", s(&zero), "--prior-std", "five"]);
+    assert!(e.starts_with("nbv: error: --prior-std: "), "{e}");
+    let b = belief::from_json_str(&ok(&["import", "ros", s(&zero), "--prior-std", "5,2"])).unwrap();
+    assert!((b.covariance()[(0, 0)] - 25e-6).abs() < 1e-18);
+}
