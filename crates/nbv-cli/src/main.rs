@@ -25,7 +25,7 @@ mod simulate;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 
 /// Exit code for input and runtime errors (clap uses 2 for usage errors).
 const EXIT_FAILURE: u8 = 1;
@@ -84,6 +84,14 @@ enum Command {
     /// Write a viewpoint set or belief in another tool's format (COLMAP, nerfstudio, ROS).
     #[command(subcommand)]
     Export(formats::ExportCommand),
+    /// Print a shell completion script (e.g. `nbv completions bash > ~/.local/share/bash-completion/completions/nbv`).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff; e.g. `nbv man > nbv.1 && man ./nbv.1`).
+    Man,
 }
 
 /// Output format of `rank`, `select`, `bench` and `simulate` (default: table).
@@ -311,6 +319,20 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 scene.candidates.len(),
                 nbv::error::short_number(scene.lambda)
             ))
+        }
+        Command::Completions { shell } => {
+            let mut text = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "nbv", &mut text);
+            input::write_stdout(&String::from_utf8_lossy(&text))
+        }
+        Command::Man => {
+            let mut text = Vec::new();
+            clap_mangen::Man::new(Cli::command())
+                .render(&mut text)
+                .map_err(|e| {
+                    CliError::new("<stdout>", format!("cannot render the man page: {e}"))
+                })?;
+            input::write_stdout(&String::from_utf8_lossy(&text))
         }
         Command::Import(command) => formats::import(&command),
         Command::Export(command) => formats::export(&command),

@@ -6,6 +6,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
 
+mod cli_doc;
 mod errors;
 mod formats;
 // The scene schema's validator, shared so that both schemas are held by one implementation.
