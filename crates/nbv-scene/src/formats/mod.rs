@@ -3,6 +3,7 @@
 //! - [`belief`]: belief files, `{"version": 1, "pose": ..., "covariance": ...}`, the
 //!   scene's `object.pose` and `object.covariance` on their own;
 //! - [`colmap`]: COLMAP sparse models (text and binary) to and from a viewpoint set;
+//! - [`estimators`]: FoundationPose and MegaPose outputs as a belief mean;
 //! - [`nerfstudio`]: nerfstudio / instant-ngp `transforms.json` to and from a viewpoint set;
 //! - [`ros`]: `geometry_msgs/PoseWithCovariance(Stamped)` as JSON (rosbridge's
 //!   shape), read into and written from a belief.
@@ -13,5 +14,6 @@
 
 pub mod belief;
 pub mod colmap;
+pub mod estimators;
 pub mod nerfstudio;
 pub mod ros;

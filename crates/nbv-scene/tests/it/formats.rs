@@ -626,3 +626,107 @@ fn nerfstudio_errors_name_the_key() {
     );
     assert_eq!(e("[]"), ".: expected a transforms.json object");
 }
+
+// --- pose estimators ---
+
+use nbv_scene::formats::estimators;
+
+fn prior() -> ros::PriorStd {
+    ros::PriorStd {
+        translation_m: 0.01,
+        rotation_rad: 0.05,
+    }
+}
+
+/// Rz(90°) written as float32 would write it: cos 90° is not exactly 0 and the unit
+/// entries are 0.99999994.
+const FOUNDATIONPOSE_RZ90: &str =
+    "-4.371139e-08 -0.99999994 0 0.1\n0.99999994 -4.371139e-08 0 0\n0 0 1 0.6\n0 0 0 1\n";
+
+#[test]
+fn foundationpose_pose_in_a_camera_becomes_the_world_pose() {
+    // The camera sits 1 m back along world −z, unrotated: an object 0.6 m in front of it
+    // and 0.1 m to its right is at world (0.1, 0, −0.4), turned 90° about z.
+    let t_world_camera = Se3::from_translation(Vector3::new(0.0, 0.0, -1.0));
+    let b = estimators::foundationpose_belief(
+        FOUNDATIONPOSE_RZ90,
+        "ob_in_cam/000001.txt",
+        &t_world_camera,
+        prior(),
+    )
+    .unwrap();
+    assert_relative_eq!(
+        b.mean().translation().as_slice(),
+        [0.1, 0.0, -0.4].as_slice(),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(
+        b.mean().rotation_matrix().as_slice(),
+        yawed_90(0.0).rotation_matrix().as_slice(),
+        epsilon = 1e-7
+    );
+    assert_relative_eq!(b.covariance()[(0, 0)], 1e-4, max_relative = 1e-15);
+    assert_relative_eq!(b.covariance()[(5, 5)], 0.0025, max_relative = 1e-15);
+    let e = |text: &str| {
+        estimators::foundationpose_belief(text, "p.txt", &Se3::identity(), prior())
+            .unwrap_err()
+            .to_string()
+    };
+    assert_eq!(
+        e("1 0 0 0\n0 1 0 0\n0 0 1 x\n0 0 0 1\n"),
+        "p.txt:3: not a finite number: \"x\""
+    );
+    assert!(
+        e("1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 1 1\n").starts_with("p.txt: last row must be 0 0 0 1")
+    );
+    assert!(
+        e("1 0 0 0\n0 1 0 0\n0 0 2 0\n0 0 0 1\n").starts_with("p.txt: matrix is not a rotation")
+    );
+    assert_eq!(e("1 0 0 0\n"), "p.txt: expected a 4x4 matrix, found 1 rows");
+}
+
+#[test]
+fn megapose_quaternion_is_scalar_last() {
+    // [qx, qy, qz, qw] = [0, 0, sin 45°, cos 45°] is Rz(90°); read scalar-first it would be
+    // a half turn about (0, 1, 1)/√2.
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let json = format!(
+        r#"[{{"label": "obj_000001", "TWO": [[0, 0, {s}, {s}], [0.1, 0.0, 0.6]]}},
+            {{"label": "obj_000005", "TWO": [[0, 0, 0, 1], [0.0, 0.0, 0.9]]}}]"#
+    );
+    let b =
+        estimators::megapose_belief(&json, Some("obj_000001"), &Se3::identity(), prior()).unwrap();
+    assert_relative_eq!(
+        b.mean().rotation_matrix().as_slice(),
+        yawed_90(0.0).rotation_matrix().as_slice(),
+        epsilon = 1e-15
+    );
+    assert_relative_eq!(
+        b.mean().translation().as_slice(),
+        [0.1, 0.0, 0.6].as_slice(),
+        epsilon = 1e-15
+    );
+    let e = |label: Option<&str>, json: &str| {
+        estimators::megapose_belief(json, label, &Se3::identity(), prior())
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(
+        e(None, &json)
+            .starts_with(".: 2 entries (labels: [\"obj_000001\", \"obj_000005\"]); say which"),
+        "{}",
+        e(None, &json)
+    );
+    assert!(e(Some("nope"), &json).starts_with(".: no entry with label \"nope\""));
+    assert_eq!(
+        e(None, r#"[{"label": "a", "TWO": [[0, 0, 1], [0, 0, 1]]}]"#),
+        "[0].TWO.quaternion: expected 4 finite numbers"
+    );
+    assert!(
+        e(
+            None,
+            r#"[{"label": "a", "TWO": [[0, 0, 0, 2], [0, 0, 1]]}]"#
+        )
+        .starts_with("[0].TWO.quaternion: ")
+    );
+}
