@@ -10,6 +10,9 @@ use nalgebra::Point3;
 pub(crate) struct OpenSegment {
     origin: [f64; 3],
     inv_dir: [f64; 3],
+    /// Per axis, 1 when the direction is negative: the index of the box bound the
+    /// segment meets first along that axis is `sign`, the last `1 - sign`.
+    sign: [usize; 3],
     /// Axis permutation: `kz` is the direction's largest component, `kx, ky` follow it
     /// cyclically, swapped when that component is negative (keeps the winding's sign).
     kx: usize,
@@ -49,6 +52,7 @@ impl OpenSegment {
         Some(OpenSegment {
             origin: [from.x, from.y, from.z],
             inv_dir: [1.0 / d.x, 1.0 / d.y, 1.0 / d.z],
+            sign: [d.x, d.y, d.z].map(|x| usize::from(x.is_sign_negative())),
             kx,
             ky,
             kz,
@@ -95,18 +99,23 @@ impl OpenSegment {
     /// Whether the segment runs toward larger coordinates along `axis`.
     #[inline]
     pub(crate) fn direction_positive(&self, axis: usize) -> bool {
-        self.inv_dir[axis] >= 0.0
+        self.sign[axis] == 0
     }
 
-    /// Whether the segment `0 ≤ t ≤ 1` meets the box (slab test). Conservative for boxes
-    /// padded by more than the rounding of `t` (see the BVH's padding).
+    /// Whether the segment `0 ≤ t ≤ 1` meets the box `[bounds[0], bounds[1]]` (slab
+    /// test). Conservative for boxes padded by more than the rounding of `t` (see the
+    /// BVH's padding). An axis-parallel direction has an infinite inverse; a slab bound
+    /// exactly at the origin then gives `0 · ∞ = NaN`, which `f64::min`/`max` drop: that
+    /// can reject only a box whose padded face the segment lies in, and the padding keeps
+    /// every triangle off that face.
     #[inline]
-    pub(crate) fn hits_box(&self, min: &[f64; 3], max: &[f64; 3]) -> bool {
+    pub(crate) fn hits_box(&self, bounds: &[[f64; 3]; 2]) -> bool {
+        let [lo, hi] = bounds;
         let mut near = 0.0f64;
         let mut far = 1.0f64;
-        for i in 0..3 {
-            let t0 = (min[i] - self.origin[i]) * self.inv_dir[i];
-            let t1 = (max[i] - self.origin[i]) * self.inv_dir[i];
+        for (i, (&o, &inv)) in self.origin.iter().zip(&self.inv_dir).enumerate() {
+            let t0 = (lo[i] - o) * inv;
+            let t1 = (hi[i] - o) * inv;
             near = near.max(t0.min(t1));
             far = far.min(t0.max(t1));
         }
@@ -153,11 +162,19 @@ mod tests {
     #[test]
     fn boxes() {
         let s = seg([-1.0, 0.5, 0.5], [2.0, 0.5, 0.5]);
-        assert!(s.hits_box(&[0.0; 3], &[1.0; 3]));
-        assert!(!s.hits_box(&[0.0, 0.6, 0.0], &[1.0, 1.0, 1.0]));
+        assert!(s.hits_box(&[[0.0; 3], [1.0; 3]]));
+        assert!(!s.hits_box(&[[0.0, 0.6, 0.0], [1.0, 1.0, 1.0]]));
         // Axis-parallel segment: infinite inverse components.
         let s = seg([0.5, 0.5, -1.0], [0.5, 0.5, -0.1]);
-        assert!(!s.hits_box(&[0.0; 3], &[1.0; 3]));
-        assert!(s.hits_box(&[0.0, 0.0, -0.5], &[1.0, 1.0, 1.0]));
+        assert!(!s.hits_box(&[[0.0; 3], [1.0; 3]]));
+        assert!(s.hits_box(&[[0.0, 0.0, -0.5], [1.0, 1.0, 1.0]]));
+        // Backwards through the box.
+        let s = seg([0.5, 0.2, 2.0], [0.5, 0.2, 0.5]);
+        assert!(s.hits_box(&[[0.0; 3], [1.0; 3]]));
+        assert!(!s.hits_box(&[[0.0, 0.3, 0.0], [1.0, 1.0, 1.0]]));
+        // Lying in a face of the box (0 · ∞ = NaN on that axis): rejected, which the
+        // BVH's padding makes harmless (no triangle lies on a padded face).
+        let s = seg([0.5, 0.0, 2.0], [0.5, 0.0, 0.5]);
+        assert!(!s.hits_box(&[[0.0; 3], [1.0; 3]]));
     }
 }

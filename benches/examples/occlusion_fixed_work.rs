@@ -1,0 +1,14 @@
+//! Fixed work for instruction counting: the occlusion workload of `benches/occlusion.rs`
+//! once, single-threaded. `valgrind --tool=callgrind target/release/examples/occlusion_fixed_work
+//! [points] [views]`, then divide the instruction count (minus the set-up run with
+//! views = 0) by points × views.
+
+fn main() {
+    let mut args = std::env::args().skip(1).map(|a| a.parse::<usize>());
+    let points = args.next().and_then(Result::ok).unwrap_or(1000);
+    let views = args.next().and_then(Result::ok).unwrap_or(100);
+    let facing_first = std::env::var_os("FACING_FIRST").is_some();
+    let workload = nbv_benches::occlusion::OcclusionWorkload::new(points, views);
+    let hidden = workload.hidden(1, facing_first);
+    println!("{points} points x {views} views: {hidden} hidden (facing_first = {facing_first})");
+}
