@@ -26,7 +26,8 @@ use nalgebra::{Point3, Vector3};
 /// treated as flat and keeps its source's majority winding.
 pub const FLAT_VOLUME_RELATIVE: f64 = 1e-9;
 
-/// What [`orient_outward`] found and did.
+/// What outward orientation (on every load) found and did; the rule is in
+/// `docs/derivations/occlusion.md`, section 6.
 ///
 /// ```
 /// let loaded = mesh::TriangleMesh::try_from_arrays(
