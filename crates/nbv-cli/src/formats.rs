@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::Subcommand;
-use nbv_scene::formats::{belief, colmap, nerfstudio, ros};
+use nbv_scene::formats::{belief, colmap, estimators, nerfstudio, ros};
 use nbv_scene::scene::Scene;
 use nbv_scene::viewpoint_set::ViewpointSet;
 
@@ -33,6 +33,23 @@ pub(crate) enum ImportCommand {
         #[command(flatten)]
         common: ViewsOut,
     },
+    /// A FoundationPose ob_in_cam/<frame>.txt (object → camera, metres) as a belief file.
+    Foundationpose {
+        /// The 4x4 pose file.
+        ob_in_cam: PathBuf,
+        #[command(flatten)]
+        estimate: EstimateOut,
+    },
+    /// A MegaPose object_data.json entry (TWO, quaternion x y z w) as a belief file.
+    Megapose {
+        /// The object_data.json file.
+        object_data: PathBuf,
+        /// The entry's label (needed when there are several).
+        #[arg(long, value_name = "LABEL")]
+        label: Option<String>,
+        #[command(flatten)]
+        estimate: EstimateOut,
+    },
     /// A ROS geometry_msgs/PoseWithCovariance(Stamped), as rosbridge JSON, as a belief
     /// file (covariance read in the parent frame, as tf2 does).
     Ros {
@@ -56,6 +73,39 @@ pub(crate) struct ViewsOut {
     /// Output file (`-` or absent: stdout).
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
+}
+
+#[derive(Debug, clap::Args)]
+pub(crate) struct EstimateOut {
+    /// Standard deviations (millimetres, degrees) of the belief: estimators report none.
+    #[arg(long, value_name = "MM,DEG")]
+    prior_std: String,
+    /// The camera's pose T_world_camera (a pose file, named quaternion fields); absent:
+    /// the world is the camera's frame.
+    #[arg(long, value_name = "POSE.json")]
+    camera_pose: Option<PathBuf>,
+    /// Output file (`-` or absent: stdout).
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+impl EstimateOut {
+    fn prior(&self) -> Result<ros::PriorStd, CliError> {
+        ros::PriorStd::parse_mm_deg(&self.prior_std).map_err(|e| CliError::flag("--prior-std", e))
+    }
+
+    fn t_world_camera(&self) -> Result<pose_belief::Se3, CliError> {
+        match &self.camera_pose {
+            None => Ok(pose_belief::Se3::identity()),
+            Some(path) => nbv_scene::rules::parse_pose_json(&read_text(path)?)
+                .map_err(|e| CliError::new(name(path), e)),
+        }
+    }
+
+    fn write(&self, b: &pose_belief::PoseGaussian, source: &str) -> Result<(), CliError> {
+        let text = belief::to_json_string(b).map_err(|e| CliError::new(source, e))?;
+        write_output(self.output.as_deref(), &text)
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -162,6 +212,35 @@ pub(crate) fn import(command: &ImportCommand) -> Result<(), CliError> {
             let set = nerfstudio::from_json_str(&read_text(transforms)?, sigma)
                 .map_err(|e| CliError::new(&source, e))?;
             write_set(&set, common.output.as_deref(), &source)
+        }
+        ImportCommand::Foundationpose {
+            ob_in_cam,
+            estimate,
+        } => {
+            let source = name(ob_in_cam);
+            let b = estimators::foundationpose_belief(
+                &read_text(ob_in_cam)?,
+                &source,
+                &estimate.t_world_camera()?,
+                estimate.prior()?,
+            )
+            .map_err(CliError::bare)?;
+            estimate.write(&b, &source)
+        }
+        ImportCommand::Megapose {
+            object_data,
+            label,
+            estimate,
+        } => {
+            let source = name(object_data);
+            let b = estimators::megapose_belief(
+                &read_text(object_data)?,
+                label.as_deref(),
+                &estimate.t_world_camera()?,
+                estimate.prior()?,
+            )
+            .map_err(|e| CliError::new(&source, e))?;
+            estimate.write(&b, &source)
         }
         ImportCommand::Ros {
             message,

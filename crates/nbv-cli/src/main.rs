@@ -78,7 +78,7 @@ enum Command {
     Check(CheckArgs),
     /// Run the sense → update → stop loop with simulated pixels; print the step log.
     Simulate(simulate::SimulateArgs),
-    /// Read another tool's file (COLMAP, nerfstudio, ROS) as a viewpoint set or belief file.
+    /// Read another tool's file (COLMAP, nerfstudio, ROS, FoundationPose, MegaPose) as a viewpoint set or belief file.
     #[command(subcommand)]
     Import(formats::ImportCommand),
     /// Write a viewpoint set or belief in another tool's format (COLMAP, nerfstudio, ROS).

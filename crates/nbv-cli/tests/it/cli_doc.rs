@@ -23,6 +23,8 @@ const COMMANDS: &[&[&str]] = &[
     &["import", "colmap"],
     &["import", "nerfstudio"],
     &["import", "ros"],
+    &["import", "foundationpose"],
+    &["import", "megapose"],
     &["export", "colmap"],
     &["export", "nerfstudio"],
     &["export", "ros"],

@@ -231,3 +231,50 @@ fn import_and_export_errors_name_the_file_or_flag() {
     let b = belief::from_json_str(&ok(&["import", "ros", s(&zero), "--prior-std", "5,2"])).unwrap();
     assert!((b.covariance()[(0, 0)] - 25e-6).abs() < 1e-18);
 }
+
+#[test]
+fn pose_estimator_outputs_become_belief_files_in_the_world() {
+    let tmp = Temp::new("estimators");
+    let fp = tmp.join("000001.txt");
+    std::fs::write(&fp, "1 0 0 0.1\n0 1 0 0\n0 0 1 0.6\n0 0 0 1\n").unwrap();
+    let camera = tmp.join("camera.json");
+    std::fs::write(
+        &camera,
+        r#"{"translation": [0, 0, -1], "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}}"#,
+    )
+    .unwrap();
+    let b = belief::from_json_str(&ok(&[
+        "import",
+        "foundationpose",
+        s(&fp),
+        "--prior-std",
+        "10,3",
+        "--camera-pose",
+        s(&camera),
+    ]))
+    .unwrap();
+    assert_eq!(b.mean().translation().as_slice(), [0.1, 0.0, -0.4]);
+    assert!((b.covariance()[(0, 0)] - 1e-4).abs() < 1e-18);
+    let mp = tmp.join("object_data.json");
+    std::fs::write(&mp, r#"[{"label": "a", "TWO": [[0, 0, 0, 1], [0, 0.1, 0.5]]}, {"label": "b", "TWO": [[0, 0, 0, 1], [0, 0, 0.7]]}]"#).unwrap();
+    let b = belief::from_json_str(&ok(&[
+        "import",
+        "megapose",
+        s(&mp),
+        "--label",
+        "b",
+        "--prior-std",
+        "5,2",
+    ]))
+    .unwrap();
+    assert_eq!(b.mean().translation().z, 0.7);
+    let out = run(&["import", "megapose", s(&mp), "--prior-std", "5,2"]);
+    assert_eq!(out.status.code(), Some(1));
+    let e = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        e.starts_with(&format!("nbv: error: {}: .: 2 entries", mp.display())),
+        "{e}"
+    );
+    let out = run(&["import", "foundationpose", s(&fp)]);
+    assert_eq!(out.status.code(), Some(2), "--prior-std is required");
+}
