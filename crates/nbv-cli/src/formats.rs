@@ -292,3 +292,90 @@ pub(crate) fn export(command: &ExportCommand) -> Result<(), CliError> {
         }
     }
 }
+
+/// `nbv scene`: a scene from its parts.
+#[derive(Debug, clap::Args)]
+pub(crate) struct SceneArgs {
+    /// The candidate views: a viewpoint-set file.
+    #[arg(long, value_name = "VIEWS.json")]
+    views: PathBuf,
+    /// The pose belief: a belief file.
+    #[arg(long, value_name = "BELIEF.json")]
+    belief: PathBuf,
+    /// The object's mesh (.ply or .obj), sampled into model points with outward normals.
+    #[arg(long, value_name = "MODEL")]
+    model: PathBuf,
+    /// The mesh's unit, never guessed (BOP models are in mm).
+    #[arg(long, value_parser = ["mm", "m"])]
+    unit: String,
+    /// Model points to sample.
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
+    points: u32,
+    /// Seed of the sampling.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    seed: u64,
+    /// `even` (farthest-point, spacing independent of luck) or `area` (independent draws).
+    #[arg(long, value_parser = ["even", "area"], default_value = "even")]
+    sampling: String,
+    /// Trade-off written into the scene (score = gain − lambda · cost).
+    #[arg(
+        long,
+        value_name = "LAMBDA",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    lambda: f64,
+    /// The camera's pose now, T_world_camera (a pose file); absent: every cost is 0.
+    #[arg(long, value_name = "POSE.json")]
+    current_view: Option<PathBuf>,
+    /// Output file (`-` or absent: stdout).
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
+}
+
+/// Runs `nbv scene`; the mesh reader's warnings (a size that suggests a mm/m slip) go
+/// to stderr.
+pub(crate) fn scene(args: &SceneArgs) -> Result<(), CliError> {
+    use nbv_scene::assemble::{ModelSampling, SamplingMethod, assemble_scene, model_points};
+    crate::flags::lambda_override(Some(args.lambda))?;
+    let views =
+        ViewpointSet::from_path(&args.views).map_err(|e| CliError::new(name(&args.views), e))?;
+    let b = belief::from_json_str(&read_text(&args.belief)?)
+        .map_err(|e| CliError::new(name(&args.belief), e))?;
+    let unit = if args.unit == "mm" {
+        mesh::Unit::Millimetre
+    } else {
+        mesh::Unit::Metre
+    };
+    let sampling = ModelSampling {
+        count: args.points as usize,
+        seed: args.seed,
+        method: if args.sampling == "area" {
+            SamplingMethod::Area
+        } else {
+            SamplingMethod::Even
+        },
+    };
+    let model = model_points(&args.model, unit, &sampling).map_err(CliError::bare)?;
+    for warning in &model.report.warnings {
+        eprintln!("nbv: warning: {}: {warning}", args.model.display());
+    }
+    let current_view = args
+        .current_view
+        .as_deref()
+        .map(|p| {
+            nbv_scene::rules::parse_pose_json(&read_text(p)?).map_err(|e| CliError::new(name(p), e))
+        })
+        .transpose()?;
+    let scene = assemble_scene(
+        views,
+        b,
+        model.points_object,
+        Some(model.normals_object),
+        args.lambda,
+        current_view,
+    )
+    .map_err(CliError::bare)?;
+    let text = scene.to_json_string().map_err(CliError::bare)?;
+    write_output(args.output.as_deref(), &text)
+}

@@ -84,6 +84,8 @@ enum Command {
     /// Write a viewpoint set or belief in another tool's format (COLMAP, nerfstudio, ROS).
     #[command(subcommand)]
     Export(formats::ExportCommand),
+    /// Assemble a scene from a viewpoint set, a belief file and a mesh (sampled into points).
+    Scene(formats::SceneArgs),
     /// Print a shell completion script (e.g. `nbv completions bash > ~/.local/share/bash-completion/completions/nbv`).
     Completions {
         /// The shell.
@@ -335,6 +337,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             input::write_stdout(&String::from_utf8_lossy(&text))
         }
         Command::Import(command) => formats::import(&command),
+        Command::Scene(args) => formats::scene(&args),
         Command::Export(command) => formats::export(&command),
         Command::Rank(args) => rank::rank(&args),
         Command::Select(args) => rank::select(&args),

@@ -45,6 +45,9 @@ pub enum SceneError {
     /// The ranking core rejected the scene's problem or a view.
     #[error(transparent)]
     Ranking(#[from] nbv::NbvError),
+    /// A mesh file could not be read (the message names the file and the element).
+    #[error(transparent)]
+    Mesh(#[from] mesh::MeshError),
     /// The active loop rejected a rule or failed while running.
     #[error(transparent)]
     Active(#[from] nbv_active::ActiveError),

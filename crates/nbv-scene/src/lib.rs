@@ -7,6 +7,7 @@
 //!   from one camera builder;
 //! - [`viewpoint_set`]: viewpoint-set documents, the candidate half of a scene
 //!   (camera and candidate poses), which version-2 scenes reference or inline;
+//! - [`assemble`]: a scene from a viewpoint set, a belief and a mesh sampled into model points;
 //! - [`formats`]: belief files and other tools' files (ROS);
 //! - [`generate`]: seeded benchmark scenes (box, cylinder, sphere);
 //! - [`rules`]: stopping rules and policies as text (`--stop`, `--policy`) and
@@ -24,6 +25,7 @@
 //! # Ok::<(), nbv_scene::SceneError>(())
 //! ```
 
+pub mod assemble;
 pub mod error;
 pub mod formats;
 pub mod generate;

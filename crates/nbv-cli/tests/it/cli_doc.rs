@@ -28,6 +28,7 @@ const COMMANDS: &[&[&str]] = &[
     &["export", "colmap"],
     &["export", "nerfstudio"],
     &["export", "ros"],
+    &["scene"],
     &["completions"],
     &["man"],
 ];

@@ -278,3 +278,122 @@ fn pose_estimator_outputs_become_belief_files_in_the_world() {
     let out = run(&["import", "foundationpose", s(&fp)]);
     assert_eq!(out.status.code(), Some(2), "--prior-std is required");
 }
+
+#[test]
+fn nbv_scene_assembles_views_belief_and_a_mesh_into_a_scene_that_ranks() {
+    let tmp = Temp::new("assemble");
+    let views = tmp.join("views.json");
+    ok(&["import", "colmap", s(&colmap_fixture()), "-o", s(&views)]);
+    let pose = tmp.join("pose.json");
+    std::fs::write(&pose, "1 0 0 0\n0 1 0 0\n0 0 1 0.6\n0 0 0 1\n").unwrap();
+    let belief_file = tmp.join("belief.json");
+    ok(&[
+        "import",
+        "foundationpose",
+        s(&pose),
+        "--prior-std",
+        "5,2",
+        "-o",
+        s(&belief_file),
+    ]);
+    // The mesh crate's plyfile fixture: a 40 x 20 x 10 mm box.
+    let model = repo().join("crates/mesh/tests/fixtures/box_mm_binary_le.ply");
+    let scene = tmp.join("scene.json");
+    let args = [
+        "scene",
+        "--views",
+        s(&views),
+        "--belief",
+        s(&belief_file),
+        "--model",
+        s(&model),
+        "--unit",
+        "mm",
+        "--points",
+        "60",
+        "--seed",
+        "3",
+        "--lambda",
+        "0.5",
+        "-o",
+        s(&scene),
+    ];
+    let out = run(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty(), "no warning for a plausible size");
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    let points = doc["object"]["points"].as_array().unwrap();
+    assert_eq!(points.len(), 60);
+    assert_eq!(doc["object"]["normals"].as_array().unwrap().len(), 60);
+    // Metres now: the box spans x 10..50 mm, y 20..40 mm, z 30..40 mm (the fixture script's
+    // docstring), and every sample lies on it.
+    let inside = |v: f64, lo: f64, hi: f64| (lo - 1e-12..=hi + 1e-12).contains(&v);
+    for p in points {
+        let p: Vec<f64> = p
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert!(
+            inside(p[0], 0.010, 0.050) && inside(p[1], 0.020, 0.040) && inside(p[2], 0.030, 0.040),
+            "{p:?}"
+        );
+    }
+    assert_eq!(doc["lambda"], 0.5);
+    // The same arguments give the same file (seeded).
+    let again = tmp.join("again.json");
+    let mut args2 = args;
+    args2[args2.len() - 1] = s(&again);
+    ok(&args2);
+    assert_eq!(
+        std::fs::read(&scene).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
+    let ranking: Value =
+        serde_json::from_str(&ok(&["rank", s(&scene), "--format", "json"])).unwrap();
+    assert_eq!(ranking["views"].as_array().unwrap().len(), 3);
+    // The same mesh read as metres is 40 m wide: accepted, with a warning naming the unit.
+    let out = run(&[
+        "scene",
+        "--views",
+        s(&views),
+        "--belief",
+        s(&belief_file),
+        "--model",
+        s(&model),
+        "--unit",
+        "m",
+        "-o",
+        s(&tmp.join("big.json")),
+    ]);
+    assert!(out.status.success());
+    let warning = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        warning.starts_with(&format!("nbv: warning: {}: ", model.display())),
+        "{warning}"
+    );
+    assert!(warning.contains("m"), "{warning}");
+    // A missing mesh names the file.
+    let out = run(&[
+        "scene",
+        "--views",
+        s(&views),
+        "--belief",
+        s(&belief_file),
+        "--model",
+        "nope.ply",
+        "--unit",
+        "mm",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .starts_with("nbv: error: nope.ply: ")
+    );
+}
