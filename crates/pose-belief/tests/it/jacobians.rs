@@ -4,11 +4,9 @@
 //! edge cases and random tangents.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
-
 use std::f64::consts::PI;
 
-use common::{assert_close, edge_tangents};
+use crate::common::{assert_close, edge_tangents};
 use pose_belief::{Matrix3, Matrix6, Se3, So3, Vector3, Vector6};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};

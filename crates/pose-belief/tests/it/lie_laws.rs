@@ -2,11 +2,9 @@
 //! curated edge cases (identity, 1e-8, 1e-4, near π, π, unit axes).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
-
 use std::f64::consts::PI;
 
-use common::{assert_close, edge_tangents};
+use crate::common::{assert_close, edge_tangents};
 use pose_belief::{Matrix3, Matrix4, Point3, Quaternion, Se3, So3, Vector3, Vector6, so3};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
@@ -210,7 +208,7 @@ fn tiny_angle_exp_is_accurate() {
 #[test]
 fn near_pi_log_is_accurate() {
     // acos-of-trace would lose ~8 digits here; the quaternion route does not.
-    for axis in common::edge_axes() {
+    for axis in crate::common::edge_axes() {
         let phi = axis * (PI - 1e-6);
         let log = So3::exp(&phi).log();
         assert_close(log.as_slice(), phi.as_slice(), 1e-15, "π − 1e-6");

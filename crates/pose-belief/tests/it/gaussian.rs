@@ -3,11 +3,9 @@
 //! (Information updates and gains live in the fisher crate, and are tested there.)
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
-
 use approx::assert_relative_eq;
 
-use common::{assert_close, assert_covariance_matches, sample_covariance};
+use crate::common::{assert_close, assert_covariance_matches, sample_covariance};
 use pose_belief::{Matrix6, PoseError, PoseGaussian, Se3, So3, Vector3, Vector6};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;

@@ -3,9 +3,7 @@
 //! through the exact definition of the other convention, re-estimate).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
-
-use common::{assert_close, assert_covariance_matches, sample_covariance};
+use crate::common::{assert_close, assert_covariance_matches, sample_covariance};
 use pose_belief::{Matrix6, PoseGaussian, Se3, So3, Vector3, Vector6, covariance};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;

@@ -1,9 +1,7 @@
 //! JSON shapes: round trips, the exact output shape, and every error case.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
-
-use common::assert_close;
+use crate::common::assert_close;
 use pose_belief::serde_types::{Matrix6Json, PoseGaussianJson, PoseJson, matrix6_from_json};
 use pose_belief::{Matrix6, PoseGaussian, Se3, Vector6};
 use serde_json::{Value, json};
