@@ -1,0 +1,58 @@
+//! Stop-rule files (`nbv simulate --stop-file`): `parse_stop_json`.
+//!
+//! Properties: no panic or hang; an error names the place in the document
+//! (`at \`rules[1].cost\``) and either the file position (`line N column M`)
+//! or, for a rule constructor's check, the field (`\`max_cost cost\` must be …`);
+//! an accepted rule has no NaN and reads back equal from its written form.
+//!
+//! Finding (not fixed here): a constructor's error has no position, and its
+//! path is the enclosing internally tagged rule (serde buffers those), so
+//! `{"kind":"any_of","rules":[{"kind":"max_cost","cost":-2}]}` reports `at \`.\``.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use nbv_fuzz::{check_stop_rule, has_position, known, text};
+use nbv_scene::SceneError;
+use nbv_scene::rules::parse_stop_json;
+
+/// A rule constructor's message names its field in backticks (`\`min_probability\``,
+/// `direction group \`x\``) or by name (`half_widths[3]`, the confidence level).
+fn names_a_rule_field(msg: &str) -> bool {
+    let reason = msg.split_once("`: ").map_or(msg, |(_, r)| r);
+    reason.contains('`')
+        || reason.contains("half_widths[")
+        || reason.contains("confidence level")
+        || reason.contains("directions")
+}
+
+fuzz_target!(|data: &[u8]| {
+    let Some(s) = text(data) else { return };
+    match parse_stop_json(s) {
+        Ok(rule) => check_stop_rule(&rule),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                matches!(
+                    e,
+                    SceneError::InvalidParameter {
+                        parameter: "stop rule file",
+                        ..
+                    }
+                ),
+                "unexpected error kind: {e:?}"
+            );
+            assert!(msg.contains("at `"), "no document path: {msg}");
+            if !has_position(&msg) && msg.contains("at `.`:") && !names_a_rule_field(&msg) {
+                // Finding of this campaign (reported, not fixed: the rule file types
+                // live in nbv-active): inside an internally tagged rule serde buffers
+                // the value, so its shape errors lose both the path and the position,
+                // e.g. a 7-element `half_widths` gives "at `.`: invalid length 7".
+                return known("stop rule file: shape error without path or position", msg);
+            }
+            assert!(
+                has_position(&msg) || names_a_rule_field(&msg),
+                "neither a line/column nor a field: {msg}"
+            );
+        }
+    }
+});

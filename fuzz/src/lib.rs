@@ -1,0 +1,117 @@
+//! Shared checks of the fuzz targets (see `docs/fuzzing.md`).
+//!
+//! Each target asserts the campaign's properties: no panic, no hang, no NaN or
+//! infinity in a successful output, and an error that names a field or a file
+//! position. A failed assertion is a crash that libFuzzer saves.
+//!
+//! Known findings that another change fixes are skipped (each skip names its
+//! finding); set `NBV_FUZZ_STRICT=1` to turn them back into crashes.
+
+use std::sync::OnceLock;
+
+/// Whether known findings crash (`NBV_FUZZ_STRICT=1`) instead of being skipped.
+pub fn strict() -> bool {
+    static STRICT: OnceLock<bool> = OnceLock::new();
+    *STRICT.get_or_init(|| std::env::var_os("NBV_FUZZ_STRICT").is_some_and(|v| v == "1"))
+}
+
+/// Skips a known finding, or crashes on it under `NBV_FUZZ_STRICT=1`.
+pub fn known(finding: &str, detail: impl std::fmt::Display) {
+    assert!(!strict(), "known finding ({finding}): {detail}");
+}
+
+/// The top-level fields of a scene document, the first segment of every path.
+const SCENE_FIELDS: [&str; 7] = [
+    "version",
+    "camera",
+    "object",
+    "current_view",
+    "candidates",
+    "lambda",
+    "cost",
+];
+
+/// `line N column M` in `msg` (serde_json's position suffix; the last one, so
+/// that a key or value quoted in the message cannot fake or hide it).
+pub fn has_position(msg: &str) -> bool {
+    let Some(at) = msg.rfind("line ") else {
+        return false;
+    };
+    let rest = &msg[at + 5..];
+    let digits = rest.bytes().take_while(u8::is_ascii_digit).count();
+    digits > 0 && rest[digits..].starts_with(" column ") && {
+        let col = &rest[digits + 8..];
+        col.bytes().next().is_some_and(|b| b.is_ascii_digit())
+    }
+}
+
+/// Whether a scene error's text starts with a field path (`camera.near: …`,
+/// `candidates[3].pose: …`), or names a file position (`line N column M`: serde's
+/// errors, where the path is the unknown key itself or `.`), or, for the document
+/// itself (`.: …`), its kind.
+pub fn scene_error_names_a_place(msg: &str) -> bool {
+    let Some((path, reason)) = msg.split_once(": ") else {
+        return false;
+    };
+    if has_position(reason) {
+        return true;
+    }
+    if path == "." {
+        return reason.contains("expected a scene object") || reason.starts_with("cannot read");
+    }
+    let first = path.split(['.', '[']).next().unwrap_or("");
+    SCENE_FIELDS.contains(&first)
+}
+
+/// Panics unless every number is finite.
+#[track_caller]
+pub fn assert_finite(what: &str, values: &[f64]) {
+    for (i, v) in values.iter().enumerate() {
+        assert!(v.is_finite(), "{what}[{i}] is {v}");
+    }
+}
+
+/// An accepted stopping rule holds no NaN, and reads back equal from its JSON
+/// file form (`parse_stop_json`); its cost budget, if any, is finite.
+/// (Infinite box half-widths are the format's "unbounded", written `null`.)
+pub fn check_stop_rule(rule: &nbv_active::stopping::StoppingRule) {
+    let json = serde_json::to_string(rule).unwrap_or_else(|e| panic!("rule does not write: {e}"));
+    let back = nbv_scene::rules::parse_stop_json(&json)
+        .unwrap_or_else(|e| panic!("written rule does not read back: {e}\n{json}"));
+    // Equality fails on a NaN anywhere, so this also asserts there is none.
+    assert_eq!(&back, rule, "rule changed through {json}");
+    if let Some(budget) = rule.cost_budget() {
+        assert!(budget.is_finite(), "cost budget {budget}");
+    }
+}
+
+/// The UTF-8 text of a fuzz input, or `None` (the parsers take `&str`).
+pub fn text(data: &[u8]) -> Option<&str> {
+    std::str::from_utf8(data).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_and_paths() {
+        assert!(has_position("expected `,` at line 3 column 17"));
+        assert!(!has_position("line x column 3"));
+        assert!(has_position(
+            "unknown field `idline 640, ` at line 1 column 29"
+        ));
+        assert!(scene_error_names_a_place(
+            "camera.near: must be positive, got 0"
+        ));
+        assert!(scene_error_names_a_place("candidates[2].id: empty id"));
+        assert!(scene_error_names_a_place(
+            ".: EOF while parsing at line 1 column 0"
+        ));
+        assert!(!scene_error_names_a_place(".: something"));
+        assert!(scene_error_names_a_place(
+            "ver: unknown field `ver`, expected one of `version` at line 1 column 6"
+        ));
+        assert!(!scene_error_names_a_place("pixel sigma is bad"));
+    }
+}
