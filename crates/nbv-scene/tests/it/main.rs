@@ -7,5 +7,6 @@
 
 mod one_scorer;
 mod scene_errors;
+mod scene_mutations;
 mod scene_roundtrip;
 mod scene_schema;
