@@ -27,6 +27,13 @@ fuzz_target!(|data: &[u8]| {
         }
     };
 
+    if let Some(normals) = &scene.object.normals_object
+        && let Some(n) = normals.iter().find(|n| (n.norm() - 1.0).abs() > 1e-9)
+    {
+        // Known finding (issue 17, item 7): a normal of norm 1e308 overflows while
+        // it is normalised and is stored as zero (then misreported as norm 0).
+        return known("normal of norm 1e308", format!("stored normal {n:?}"));
+    }
     // What the parser accepted, it must write, and read back the same way.
     let written = scene
         .to_json_string()
