@@ -31,27 +31,20 @@ fuzz_target!(|data: &[u8]| {
         Ok(rule) => check_stop_rule(&rule),
         Err(e) => {
             let msg = e.to_string();
-            assert!(
-                matches!(
-                    e,
-                    SceneError::InvalidParameter {
-                        parameter: "stop rule file",
-                        ..
-                    }
-                ),
-                "unexpected error kind: {e:?}"
-            );
-            assert!(msg.contains("at `"), "no document path: {msg}");
-            if !has_position(&msg) && msg.contains("at `.`:") && !names_a_rule_field(&msg) {
+            let SceneError::Field { path, reason } = &e else {
+                panic!("unexpected error kind: {e:?}");
+            };
+            if path == "." && !has_position(reason) && !names_a_rule_field(reason) {
                 // Finding of this campaign (reported, not fixed: the rule file types
                 // live in nbv-active): inside an internally tagged rule serde buffers
                 // the value, so its shape errors lose both the path and the position,
-                // e.g. a 7-element `half_widths` gives "at `.`: invalid length 7".
+                // e.g. a 7-element `half_widths` gives ".: invalid length 7"; an empty
+                // document is "EOF while parsing a value at line 1 column 0".
                 return known("stop rule file: shape error without path or position", msg);
             }
             assert!(
-                has_position(&msg) || names_a_rule_field(&msg),
-                "neither a line/column nor a field: {msg}"
+                path != "." || has_position(reason) || names_a_rule_field(reason),
+                "neither a path, a line/column nor a field: {msg}"
             );
         }
     }

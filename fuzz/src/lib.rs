@@ -21,8 +21,9 @@ pub fn known(finding: &str, detail: impl std::fmt::Display) {
 }
 
 /// The top-level fields of a scene document, the first segment of every path.
-const SCENE_FIELDS: [&str; 7] = [
+const SCENE_FIELDS: [&str; 8] = [
     "version",
+    "viewpoints",
     "camera",
     "object",
     "current_view",
@@ -57,7 +58,14 @@ pub fn scene_error_names_a_place(msg: &str) -> bool {
         return true;
     }
     if path == "." {
-        return reason.contains("expected a scene object") || reason.starts_with("cannot read");
+        // A missing top-level field is named in the reason, as serde says it.
+        let missing = reason
+            .strip_prefix("missing field `")
+            .and_then(|rest| rest.split('`').next())
+            .is_some_and(|name| SCENE_FIELDS.contains(&name));
+        return missing
+            || reason.contains("expected a scene object")
+            || reason.starts_with("cannot read");
     }
     let first = path.split(['.', '[']).next().unwrap_or("");
     SCENE_FIELDS.contains(&first)

@@ -243,8 +243,9 @@ fn write(value: &Value, at: &str, duplicates: &[(String, String)], out: &mut Str
     }
 }
 
-const SCENE_FIELDS: [&str; 7] = [
+const SCENE_FIELDS: [&str; 8] = [
     "version",
+    "viewpoints",
     "camera",
     "object",
     "current_view",
@@ -269,7 +270,13 @@ fn names_a_place(path: &str, reason: &str) -> bool {
         return true;
     }
     if path == "." {
-        return reason.contains("expected a scene object");
+        // A missing top-level field is named in the reason (`missing field `camera``, as
+        // serde says it; version 2 adds "(or `viewpoints`)").
+        let missing = reason
+            .strip_prefix("missing field `")
+            .and_then(|rest| rest.split('`').next())
+            .is_some_and(|name| SCENE_FIELDS.contains(&name));
+        return missing || reason.contains("expected a scene object");
     }
     let first = path.split(['.', '[']).next().unwrap_or("");
     SCENE_FIELDS.contains(&first)
