@@ -104,7 +104,7 @@ impl OcclusionWorkload {
         hidden
     }
 
-    /// [`Self::hidden_in`] over all views, split into `threads` contiguous chunks (scoped
+    /// `hidden_in` over all views, split into `threads` contiguous chunks (scoped
     /// threads; the count does not depend on the split).
     pub fn hidden(&self, threads: usize, facing_first: bool) -> usize {
         let n = self.cameras.len();

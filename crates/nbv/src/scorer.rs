@@ -422,7 +422,7 @@ impl ViewScorer {
         &self.points
     }
 
-    /// The motion cost model ([`WeightedMotionCost`](crate::cost::WeightedMotionCost)'s
+    /// The motion cost model ([`WeightedMotionCost`]'s
     /// defaults unless replaced: 1 per metre, 0 per radian).
     ///
     /// ```

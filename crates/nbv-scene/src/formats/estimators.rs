@@ -5,7 +5,7 @@
 //! `T_world_object = T_world_camera · T_camera_object`, with the camera's pose
 //! `T_world_camera` given (the identity when the world is that camera's frame).
 //! Neither estimator reports a covariance, so one is always supplied
-//! ([`PriorStd`](super::ros::PriorStd)).
+//! ([`PriorStd`]).
 //!
 //! - FoundationPose: `ob_in_cam/<frame>.txt`, a 4×4 matrix, one row per line,
 //!   numbers separated by spaces.
