@@ -180,6 +180,20 @@ struct BenchArgs {
 struct CheckArgs {
     /// Scene file (JSON, format version 1 or 2); `-` reads stdin.
     scene: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    format: Format,
+}
+
+/// `nbv check --format json`.
+#[derive(serde::Serialize)]
+struct CheckJson {
+    version: u32,
+    check: &'static str,
+    point_count: usize,
+    normals: bool,
+    candidate_count: usize,
+    lambda: f64,
 }
 
 /// An error with the context the user needs: which file, then what (`FIELD: what is wrong`).
@@ -310,17 +324,34 @@ fn run(cli: Cli) -> Result<(), CliError> {
             scene
                 .check_commands()
                 .map_err(|e| CliError::new(name.clone(), e))?;
-            let normals = if scene.object.normals_object.is_some() {
-                "with normals"
-            } else {
-                "without normals"
+            let has_normals = scene.object.normals_object.is_some();
+            let text = match args.format {
+                Format::Json => {
+                    let mut text = serde_json::to_string_pretty(&CheckJson {
+                        version: 1,
+                        check: "ok",
+                        point_count: scene.object.points_object.len(),
+                        normals: has_normals,
+                        candidate_count: scene.candidates.len(),
+                        lambda: scene.lambda,
+                    })
+                    .map_err(|e| CliError::new("<stdout>", format!("cannot serialise: {e}")))?;
+                    text.push('\n');
+                    text
+                }
+                Format::Table => format!(
+                    "{name}: ok: {} points ({}), {} candidates, lambda {}\n",
+                    scene.object.points_object.len(),
+                    if has_normals {
+                        "with normals"
+                    } else {
+                        "without normals"
+                    },
+                    scene.candidates.len(),
+                    nbv::error::short_number(scene.lambda)
+                ),
             };
-            input::write_stdout(&format!(
-                "{name}: ok: {} points ({normals}), {} candidates, lambda {}\n",
-                scene.object.points_object.len(),
-                scene.candidates.len(),
-                nbv::error::short_number(scene.lambda)
-            ))
+            input::write_stdout(&text)
         }
         Command::Completions { shell } => {
             let mut text = Vec::new();

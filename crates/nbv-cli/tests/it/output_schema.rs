@@ -78,6 +78,7 @@ fn keys(doc: &Value, path: &str, out: &mut Vec<(String, String)>) {
 fn documents(scene: &str) -> Vec<(&'static str, Vec<&str>)> {
     vec![
         ("rank", vec!["rank", scene]),
+        ("check", vec!["check", scene]),
         ("rank", vec!["rank", scene, "--top", "2", "--lambda", "0.5"]),
         ("select", vec!["select", scene, "-k", "3"]),
         (
@@ -137,7 +138,7 @@ fn every_command_s_json_is_valid_against_the_output_schema() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 27);
+    assert_eq!(checked, 30);
 }
 
 #[test]
