@@ -15,6 +15,7 @@ use nbv_active::stopping::{
 use pose_belief::Se3;
 
 use crate::SceneError;
+use crate::scene::check::ARRAY_QUATERNION_WHY;
 
 fn bad(parameter: &'static str, reason: impl Into<String>) -> SceneError {
     SceneError::InvalidParameter {
@@ -283,10 +284,6 @@ pub fn parse_gripper_pose(s: &str) -> Result<Se3, SceneError> {
     };
     Se3::try_from(json).map_err(|e| bad(P, e.to_string()))
 }
-
-/// Why a quaternion or a pose is not read from an array (the format's rule, as for scenes).
-pub(crate) const ARRAY_QUATERNION_WHY: &str = "an array is ambiguous: ROS orders a quaternion \
-     x, y, z, w and this format w, x, y, z";
 
 /// Parses a pose file `T_a_b` (`--true-pose`, `--gripper-file`): an object with
 /// `translation` (metres) and exactly one of `quaternion` (named fields `w`, `x`, `y`, `z`)

@@ -113,6 +113,20 @@ pub struct SceneCamera {
     pub noise: PixelNoise,
 }
 
+/// The viewpoint-set format version this build reads and writes.
+pub const VIEWPOINT_SET_FORMAT_VERSION: u32 = 1;
+
+/// A validated viewpoint set: the camera and the candidate views, ids unique. Read,
+/// written and documented in [`crate::viewpoint_set`]; defined here, beside the scene
+/// whose candidate half it is, so that the scene's checks need not import that module.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewpointSet {
+    /// The camera at every candidate view.
+    pub camera: SceneCamera,
+    /// Candidate views, in file order, ids unique.
+    pub candidates: Vec<SceneCandidate>,
+}
+
 /// The object: belief over its pose and its model points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneObject {

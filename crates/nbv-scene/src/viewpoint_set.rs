@@ -36,19 +36,9 @@ use camera::json::CameraJson;
 use crate::SceneError;
 use crate::scene::check;
 use crate::scene::file::ViewpointSetFile;
-use crate::scene::{SceneCamera, SceneCandidate, candidates_to_file, parse_document, write};
+use crate::scene::{candidates_to_file, parse_document, write};
 
-/// The viewpoint-set format version this build reads and writes.
-pub const VIEWPOINT_SET_FORMAT_VERSION: u32 = 1;
-
-/// A validated viewpoint set: the camera and the candidate views, ids unique.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ViewpointSet {
-    /// The camera at every candidate view.
-    pub camera: SceneCamera,
-    /// Candidate views, in file order, ids unique.
-    pub candidates: Vec<SceneCandidate>,
-}
+pub use crate::scene::{VIEWPOINT_SET_FORMAT_VERSION, ViewpointSet};
 
 impl ViewpointSet {
     /// Parses and validates a viewpoint-set document.

@@ -15,8 +15,8 @@ use super::{
     DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, NEWEST_SCENE_FORMAT_VERSION, Scene,
     SceneCamera, SceneCandidate, SceneCost, SceneObject,
 };
+use super::{VIEWPOINT_SET_FORMAT_VERSION, ViewpointSet};
 use crate::SceneError;
-use crate::viewpoint_set::{VIEWPOINT_SET_FORMAT_VERSION, ViewpointSet};
 
 /// A normal whose norm is within this of 1 is stored as given (a few ulps:
 /// renormalising would only move its last bits).
@@ -52,6 +52,11 @@ pub(crate) fn check_version(version: Option<&serde_json::Value>) -> Result<u32, 
     }
 }
 
+/// Why a quaternion or a pose is not read from an array (the format's rule, for scenes
+/// and for the pose files of `rules`).
+pub(crate) const ARRAY_QUATERNION_WHY: &str = "an array is ambiguous: ROS orders a quaternion \
+     x, y, z, w and this format w, x, y, z";
+
 /// The versions this build reads, as error messages say it.
 const READS: &str = "1 and 2";
 
@@ -84,7 +89,7 @@ pub(crate) fn pose_at(value: Option<&serde_json::Value>, path: &str) -> Result<(
             format!("{path}.quaternion"),
             format!(
                 "invalid type: sequence, expected an object with named fields w, x, y, z; {}",
-                crate::rules::ARRAY_QUATERNION_WHY
+                ARRAY_QUATERNION_WHY
             ),
         )),
         _ => Ok(()),
