@@ -400,13 +400,15 @@ mod tests {
         let bvh = Bvh::new(&m.mesh);
         assert_eq!(bvh.nodes.len(), 1);
         assert_eq!(bvh.nodes[0].count, 300);
-        // A long strip: deep but bounded.
+        // A long strip, spaced cubically so that splits are lopsided: deep but bounded.
+        // In micrometres, so that the last triangle (x = 1.25e5 m) stays inside
+        // MAX_COORDINATE_M.
         let n = 5000;
         let mut vertices = Vec::new();
         let mut triangles = Vec::new();
         for i in 0..n {
-            let x = (i as f64).powi(3);
-            vertices.extend([[x, 0.0, 0.0], [x + 0.5, 0.0, 0.0], [x, 1.0, 0.0]]);
+            let x = (i as f64).powi(3) * 1e-6;
+            vertices.extend([[x, 0.0, 0.0], [x + 0.5e-6, 0.0, 0.0], [x, 1e-6, 0.0]]);
             triangles.push([3 * i, 3 * i + 1, 3 * i + 2]);
         }
         let m = TriangleMesh::try_from_arrays(&vertices, &triangles, Unit::Metre, "t").unwrap();

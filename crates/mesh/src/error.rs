@@ -142,6 +142,35 @@ pub enum MeshError {
         /// The value.
         value: f64,
     },
+    /// A coordinate, in metres after unit conversion, is beyond
+    /// [`crate::MAX_COORDINATE_M`] in magnitude.
+    ///
+    /// ```
+    /// use mesh::{TriangleMesh, Unit};
+    /// let far = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2e9, 0.0]];
+    /// let err = TriangleMesh::try_from_arrays(&far, &[[0, 1, 2]], Unit::Millimetre, "inline")
+    ///     .unwrap_err();
+    /// assert_eq!(
+    ///     err.to_string(),
+    ///     "inline: vertex 2: y is 2000000 m after conversion, beyond ±1000000 m \
+    ///      (a corrupt file, or a binary layout misread?)"
+    /// );
+    /// ```
+    #[error(
+        "{file}: {at}: {field} is {value_m} m after conversion, beyond ±{max} m \
+         (a corrupt file, or a binary layout misread?)",
+        max = crate::MAX_COORDINATE_M
+    )]
+    CoordinateTooLarge {
+        /// The source.
+        file: String,
+        /// The vertex (counted from 0 in the file's vertex order).
+        at: Location,
+        /// `"x"`, `"y"` or `"z"`.
+        field: &'static str,
+        /// The coordinate, metres.
+        value_m: f64,
+    },
     /// A face has fewer than three vertices.
     #[error("{file}: {at}: a face needs at least 3 vertices, got {count}")]
     ShortFace {

@@ -65,8 +65,8 @@ pub use bvh::{Bvh, SELF_HIT_RELATIVE_TOLERANCE};
 pub use error::{Location, MeshError, MeshWarning};
 pub use load::{load_mesh, read_obj, read_ply};
 pub use mesh::{
-    Aabb, DEGENERATE_RELATIVE_AREA, LoadReport, LoadedMesh, MAX_PLAUSIBLE_DIAGONAL_M,
-    MIN_PLAUSIBLE_DIAGONAL_M, TriangleMesh,
+    Aabb, DEGENERATE_RELATIVE_AREA, LoadReport, LoadedMesh, MAX_COORDINATE_M,
+    MAX_PLAUSIBLE_DIAGONAL_M, MIN_PLAUSIBLE_DIAGONAL_M, TriangleMesh,
 };
 pub use occlusion::{Blocker, OcclusionScene, Plane, ViewOcclusion, tolerance_for_diagonal};
 pub use orient::{FLAT_VOLUME_RELATIVE, OrientationReport};

@@ -18,6 +18,12 @@ pub const MIN_PLAUSIBLE_DIAGONAL_M: f64 = 1e-3;
 /// a gap no wider than that, far below the occlusion tolerance.
 pub const DEGENERATE_RELATIVE_AREA: f64 = 1e-12;
 
+/// The largest coordinate magnitude a mesh may have after unit conversion: 1000 km.
+/// No object model is that large, so a coordinate beyond it is a corrupt file (or a
+/// binary file read with the wrong layout), and refusing it keeps every edge product
+/// (at most $(2 \cdot 10^6)^2$) far from overflow, so face normals stay finite.
+pub const MAX_COORDINATE_M: f64 = 1e6;
+
 /// An axis-aligned bounding box, metres.
 ///
 /// ```
@@ -185,6 +191,18 @@ impl TriangleMesh {
             .iter()
             .map(|v| Point3::new(v[0] * scale, v[1] * scale, v[2] * scale))
             .collect();
+        for (index, v) in vertices.iter().enumerate() {
+            for (&value_m, field) in v.coords.iter().zip(["x", "y", "z"]) {
+                if value_m.abs() > MAX_COORDINATE_M {
+                    return Err(MeshError::CoordinateTooLarge {
+                        file: file.to_owned(),
+                        at: Location::element("vertex", index),
+                        field,
+                        value_m,
+                    });
+                }
+            }
+        }
         let normals = raw.normals.map(|ns| {
             ns.iter()
                 .map(|v| Vector3::new(v[0], v[1], v[2]))

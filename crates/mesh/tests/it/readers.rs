@@ -163,6 +163,22 @@ fn bad_input_is_a_typed_error_naming_file_element_and_index() {
         err.to_string(),
         "models/obj_01.ply: vertex 2: y is not finite (NaN)"
     );
+    // Finite but absurd (found by fuzzing a binary PLY whose edge cross products
+    // overflowed to NaN normals): 2e12 mm is 2e9 m.
+    let err = read(&ascii_with("50 40 30", "50 2e12 30"));
+    assert_eq!(
+        err.to_string(),
+        "models/obj_01.ply: vertex 2: y is 2000000000 m after conversion, beyond ±1000000 m \
+         (a corrupt file, or a binary layout misread?)"
+    );
+    // The limit is on metres: 9e8 mm (900 km) is accepted, with the size warning.
+    let far = read_ply(
+        ascii_with("50 40 30", "50 9e8 30").as_bytes(),
+        Unit::Millimetre,
+        "models/obj_01.ply",
+    )
+    .unwrap();
+    assert_eq!(far.report.warnings.len(), 1);
     let err = read(&ascii_with("50 40 30", "50 forty 30"));
     assert!(
         matches!(&err, MeshError::BadNumber { field, token, .. } if field == "y" && token == "forty")

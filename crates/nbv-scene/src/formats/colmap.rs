@@ -160,7 +160,7 @@ pub fn parse_cameras_txt(text: &str, file: &str) -> Result<BTreeMap<u32, Camera>
         let width = number(tokens.next(), &at, "WIDTH")?;
         let height = number(tokens.next(), &at, "HEIGHT")?;
         let params = tokens
-            .map(|t| number(Some(t), &at, "a parameter"))
+            .map(|t| number(Some(t), &at, "a parameter").and_then(|v| finite_param(v, &at)))
             .collect::<Result<Vec<f64>, _>>()?;
         let camera = Camera {
             model,
@@ -174,6 +174,16 @@ pub fn parse_cameras_txt(text: &str, file: &str) -> Result<BTreeMap<u32, Camera>
         }
     }
     Ok(cameras)
+}
+
+/// A camera parameter, refused unless finite (COLMAP never writes NaN or infinity;
+/// such a value is a corrupt file, and would become NaN intrinsics).
+fn finite_param(value: f64, at: &str) -> Result<f64, SceneError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(field(at, format!("a parameter is not finite ({value})")))
+    }
 }
 
 fn check_params(camera: &Camera, at: &str) -> Result<(), SceneError> {
@@ -340,7 +350,10 @@ pub fn parse_cameras_bin(data: &[u8], file: &str) -> Result<BTreeMap<u32, Camera
             )
         })?;
         let params = (0..count)
-            .map(|_| b.f64("a parameter"))
+            .map(|_| {
+                let at = b.at();
+                b.f64("a parameter").and_then(|v| finite_param(v, &at))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let camera = Camera {
             model: model.to_owned(),

@@ -141,6 +141,9 @@ pub fn megapose_belief(
             )
         })?,
         None if entries.len() == 1 => 0,
+        None if entries.is_empty() => {
+            return Err(field(".", "the list is empty: no object was estimated"));
+        }
         None => {
             return Err(field(
                 ".",

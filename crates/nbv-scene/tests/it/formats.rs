@@ -416,6 +416,26 @@ fn colmap_errors_name_the_file_and_line_or_offset() {
         e(txt("1 PINHOLE 640 480 500 x 320 240\n", "")),
         "cameras.txt:1: a parameter is not a number: \"x\""
     );
+    // Rust parses "nan" and "inf"; COLMAP never writes them (found by fuzzing: they
+    // became NaN intrinsics).
+    assert_eq!(
+        e(txt("1 PINHOLE 640 480 500 500 nan 240\n", "")),
+        "cameras.txt:1: a parameter is not finite (NaN)"
+    );
+    let mut cameras_bin = 1u64.to_le_bytes().to_vec();
+    cameras_bin.extend(1u32.to_le_bytes());
+    cameras_bin.extend(1i32.to_le_bytes()); // PINHOLE: fx fy cx cy
+    cameras_bin.extend(640u64.to_le_bytes());
+    cameras_bin.extend(480u64.to_le_bytes());
+    for v in [500.0f64, 500.0, 320.0, f64::INFINITY] {
+        cameras_bin.extend(v.to_le_bytes());
+    }
+    assert_eq!(
+        colmap::parse_cameras_bin(&cameras_bin, "cameras.bin")
+            .unwrap_err()
+            .to_string(),
+        "cameras.bin@56: a parameter is not finite (inf)"
+    );
     assert_eq!(
         e(txt("", "1 1 0 0 0 0 0 0\n")),
         "images.txt:1: missing CAMERA_ID"
@@ -718,6 +738,10 @@ fn megapose_quaternion_is_scalar_last() {
         e(None, &json)
     );
     assert!(e(Some("nope"), &json).starts_with(".: no entry with label \"nope\""));
+    assert_eq!(
+        e(None, "[]"),
+        ".: the list is empty: no object was estimated"
+    );
     assert_eq!(
         e(None, r#"[{"label": "a", "TWO": [[0, 0, 1], [0, 0, 1]]}]"#),
         "[0].TWO.quaternion: expected 4 finite numbers"
