@@ -110,3 +110,58 @@ poses = [
 ]
 for i, p in enumerate(poses):
     w("pose_file", "%02d.json" % i, p)
+
+# The importers. JSON: a viewpoint set, a belief file, nerfstudio transforms, ROS
+# messages (stamped and not), a MegaPose object_data.json.
+camera = {"intrinsics": {"fx": 600.0, "fy": 600.0, "cx": 320.0, "cy": 240.0, "width": 640, "height": 480},
+          "pixel_sigma": 1.0}
+importers = [
+    {"version": 1, "camera": camera,
+     "candidates": [{"id": "a", "pose": {"translation": [0, 0, -0.5], "quaternion": ident}},
+                    {"id": "b", "pose": {"translation": [0.1, 0, -0.5],
+                                         "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}}]},
+    {"version": 1, "pose": {"translation": [0, 0, 1], "quaternion": ident}, "covariance": cov},
+    {"camera_model": "OPENCV", "fl_x": 600, "fl_y": 610, "cx": 320.5, "cy": 240.5, "w": 640, "h": 480,
+     "k1": -0.1, "k2": 0.01, "p1": 0.001, "p2": -0.002,
+     "frames": [{"file_path": "images/frame_00001.png",
+                 "transform_matrix": [[0, 0, 1, 1], [1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 1]]},
+                {"file_path": "b", "fl_x": 400,
+                 "transform_matrix": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]}]},
+    {"camera_angle_x": 1.5707963267948966, "w": 800, "h": 800,
+     "frames": [{"file_path": "a", "transform_matrix": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 2], [0, 0, 0, 1]]}]},
+    {"header": {"seq": 7, "stamp": {"secs": 1, "nsecs": 2}, "frame_id": "table"},
+     "pose": {"pose": {"position": {"x": 1.0, "y": 0.0, "z": 0.0},
+                       "orientation": {"w": 0.7071067811865476, "x": 0.0, "y": 0.0, "z": 0.7071067811865476}},
+              "covariance": [4.0, 0.5, 0, 0, 0, 0, 0.5, 1.0, 0, 0, 0, 0, 0, 0, 0.25, 0, 0, 0,
+                             0, 0, 0, 0.04, 0, 0, 0, 0, 0, 0, 0.09, 0, 0, 0, 0, 0, 0, 0.01]}},
+    {"pose": {"position": {"x": 0, "y": 0, "z": 1}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}},
+     "covariance": [0] * 36},
+    [{"label": "obj_000001", "TWO": [[0, 0, 0, 1], [0.1, 0.0, 0.6]]}],
+]
+for i, d in enumerate(importers):
+    w("importers_json", "%02d.json" % i, d)
+
+# COLMAP: the fixtures COLMAP itself wrote (text and binary), and FoundationPose files.
+colmap_dir = os.path.join(root, "crates", "nbv-scene", "tests", "fixtures", "colmap")
+for kind in ("text", "bin"):
+    for name in ("cameras", "images"):
+        ext = "txt" if kind == "text" else "bin"
+        with open(os.path.join(colmap_dir, kind, "%s.%s" % (name, ext)), "rb") as f:
+            data = f.read()
+        os.makedirs(os.path.join(out, "colmap"), exist_ok=True)
+        with open(os.path.join(out, "colmap", "%s-%s.%s" % (kind, name, ext)), "wb") as f:
+            f.write(data)
+w("colmap", "ob_in_cam.txt", "1 0 0 0.1\n0 1 0 0\n0 0 1 0.6\n0 0 0 1\n")
+w("colmap", "ob_in_cam-3rows.txt", "0 -1 0 0\n1 0 0 0\n0 0 1 0.5\n")
+
+# Meshes: the mesh crate's PLY fixtures (ASCII, binary LE and BE) and an OBJ.
+mesh_dir = os.path.join(root, "crates", "mesh", "tests", "fixtures")
+for p in sorted(glob.glob(os.path.join(mesh_dir, "*.ply"))):
+    with open(p, "rb") as f:
+        data = f.read()
+    os.makedirs(os.path.join(out, "mesh"), exist_ok=True)
+    with open(os.path.join(out, "mesh", os.path.basename(p)), "wb") as f:
+        f.write(data)
+w("mesh", "tetra.obj", "# a tetrahedron\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+  "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+w("mesh", "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n")

@@ -93,6 +93,60 @@ pub fn check_stop_rule(rule: &nbv_active::stopping::StoppingRule) {
     }
 }
 
+/// Whether an importer's error names where the problem is: a serde position
+/// (`line N column M`), or a leading place with no spaces in it: a field path
+/// (`frames[2].transform_matrix: …`, `pose.covariance: …`), or a file and line
+/// (`images.txt:7: …`). The document itself (`.`) counts only with a serde
+/// "missing field" or "expected" reason.
+pub fn importer_error_names_a_place(msg: &str) -> bool {
+    if has_position(msg) {
+        return true;
+    }
+    // An unknown key is named by serde in the reason; the path before it ends with the
+    // key as written, spaces, colons and all.
+    if let Some(at) = msg.find(": unknown field `") {
+        return at > 0;
+    }
+    let Some((place, reason)) = msg.split_once(": ") else {
+        return false;
+    };
+    if place.is_empty() || place.contains(char::is_whitespace) {
+        return false;
+    }
+    // The document itself: serde names the missing field, or the shape it expected.
+    place != "." || reason.starts_with("missing field `") || reason.contains("expected")
+}
+
+/// Panics unless `t` is finite with an orthonormal rotation of determinant 1.
+#[track_caller]
+pub fn assert_rigid(what: &str, t: &pose_belief::Se3) {
+    assert_finite(&format!("{what} translation"), t.translation().as_slice());
+    let r = t.rotation_matrix();
+    assert_finite(&format!("{what} rotation"), r.as_slice());
+    let off = (r.transpose() * r - nalgebra::Matrix3::identity())
+        .abs()
+        .max();
+    assert!(off < 1e-12, "{what}: rotation not orthonormal by {off}");
+    let det = r.determinant();
+    assert!((det - 1.0).abs() < 1e-12, "{what}: det {det}");
+}
+
+/// Panics unless a belief's mean is rigid and its covariance finite with positive
+/// standard deviations.
+#[track_caller]
+pub fn assert_belief(what: &str, belief: &pose_belief::PoseGaussian) {
+    assert_rigid(&format!("{what} mean"), belief.mean());
+    assert_finite(
+        &format!("{what} covariance"),
+        belief.covariance().as_slice(),
+    );
+    let std = belief.std_per_axis();
+    assert!(
+        std.iter().all(|s| s.is_finite() && *s > 0.0),
+        "{what} std {std:?}"
+    );
+}
+
 /// The UTF-8 text of a fuzz input, or `None` (the parsers take `&str`).
 pub fn text(data: &[u8]) -> Option<&str> {
     std::str::from_utf8(data).ok()
@@ -121,5 +175,24 @@ mod tests {
             "ver: unknown field `ver`, expected one of `version` at line 1 column 6"
         ));
         assert!(!scene_error_names_a_place("pixel sigma is bad"));
+        assert!(importer_error_names_a_place(
+            "images.txt:7: expected 10 fields"
+        ));
+        assert!(importer_error_names_a_place(
+            "frames[2].fl_x: must be positive"
+        ));
+        assert!(importer_error_names_a_place(".: missing field `frames`"));
+        assert!(importer_error_names_a_place(
+            ".: invalid type: sequence, expected a viewpoint-set object"
+        ));
+        assert!(!importer_error_names_a_place(".: something odd"));
+        assert!(!importer_error_names_a_place("bad input: no place"));
+        assert!(importer_error_names_a_place(
+            "pose.orienta}i aon: unknown field `orienta}i aon`, expected `position`"
+        ));
+        assert!(importer_error_names_a_place(
+            "version : 04 &pose: unknown field `version : 04 &pose`, expected `pose`"
+        ));
+        assert!(!importer_error_names_a_place("no separator"));
     }
 }
