@@ -5,9 +5,10 @@
 //! or, for a rule constructor's check, the field (`\`max_cost cost\` must be …`);
 //! an accepted rule has no NaN and reads back equal from its written form.
 //!
-//! Finding (not fixed here): a constructor's error has no position, and its
-//! path is the enclosing internally tagged rule (serde buffers those), so
-//! `{"kind":"any_of","rules":[{"kind":"max_cost","cost":-2}]}` reports `at \`.\``.
+//! Finding (partly fixed): serde buffers internally tagged values, so an error
+//! inside one has no position; `parse_stop_json` names the innermost tagged value
+//! that fails (`{"kind":"any_of","rules":[{"kind":"max_cost","cost":-2}]}` reports
+//! `rules[0]`), but an error in the top-level rule's own fields still reports `.`.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

@@ -13,6 +13,7 @@ use nbv_active::stopping::{
     d_gripper_d_object,
 };
 use pose_belief::Se3;
+use serde::Deserialize;
 
 use crate::SceneError;
 use crate::scene::check::ARRAY_QUATERNION_WHY;
@@ -227,6 +228,9 @@ pub fn parse_stop_in_gripper(
 /// Parses a stopping rule from JSON (the serialised [`StoppingRule`], e.g. a file given to
 /// `--stop-file`), through the same validated constructors as code; errors are
 /// [`SceneError::Field`]s that name the place in the document (`.` for the document itself).
+/// An error inside a tagged value (a rule of `any_of`, a `region`, an `estimator`) names the
+/// innermost such value that fails on its own (`rules[1]`, `rules[0].estimator`): serde
+/// reports no path or position inside them.
 ///
 /// ```
 /// use nbv_scene::rules::parse_stop_json;
@@ -236,6 +240,8 @@ pub fn parse_stop_in_gripper(
 /// assert_eq!(r.cost_budget(), Some(2.5));
 /// let err = parse_stop_json(r#"{"kind": "max_cost", "cost": -1}"#).unwrap_err().to_string();
 /// assert!(err.contains("max_cost cost"), "{err}");
+/// let err = parse_stop_json(r#"{"kind": "any_of", "rules": [{"kind": "max_cost", "cost": -1}]}"#);
+/// assert!(err.unwrap_err().to_string().starts_with("rules[0]: "));
 /// # Ok::<(), nbv_scene::SceneError>(())
 /// ```
 pub fn parse_stop_json(text: &str) -> Result<StoppingRule, SceneError> {
@@ -245,11 +251,91 @@ pub fn parse_stop_json(text: &str) -> Result<StoppingRule, SceneError> {
             p if p == "?" || p.is_empty() => ".".to_owned(),
             p => p,
         };
-        SceneError::Field {
-            path,
-            reason: e.into_inner().to_string(),
+        let reason = e.into_inner().to_string();
+        // Rules, regions and estimators are internally tagged (`"kind"`): serde buffers
+        // such a value before it reads it, and an error inside it loses both the path
+        // and the file position. The document is valid JSON then (a syntax error keeps
+        // its position), so find the innermost tagged value that fails on its own.
+        if path == "."
+            && let Ok(value) = serde_json::from_str::<serde_json::Value>(text)
+            && let Some((path, reason)) = innermost_failure(&value, String::new(), Tagged::Rule)
+        {
+            return SceneError::Field {
+                path: if path.is_empty() {
+                    ".".to_owned()
+                } else {
+                    path
+                },
+                reason,
+            };
         }
+        SceneError::Field { path, reason }
     })
+}
+
+/// The internally tagged types of a rule file.
+#[derive(Debug, Clone, Copy)]
+enum Tagged {
+    Rule,
+    Region,
+    Estimator,
+}
+
+impl Tagged {
+    /// Reads `value` as this type, or says why not.
+    fn check(self, value: &serde_json::Value) -> Result<(), String> {
+        let result = match self {
+            Tagged::Rule => StoppingRule::deserialize(value).map(drop),
+            Tagged::Region => SuccessRegion::deserialize(value).map(drop),
+            Tagged::Estimator => SuccessEstimator::deserialize(value).map(drop),
+        };
+        result.map_err(|e| e.to_string())
+    }
+
+    /// The tagged values directly inside `value` (a value of this type), with their
+    /// paths relative to it.
+    fn children(self, value: &serde_json::Value) -> Vec<(String, &serde_json::Value, Tagged)> {
+        let kind = value.get("kind").and_then(serde_json::Value::as_str);
+        match (self, kind) {
+            (Tagged::Rule, Some("any_of")) => value
+                .get("rules")
+                .and_then(serde_json::Value::as_array)
+                .map(|rules| {
+                    let each = rules.iter().enumerate();
+                    each.map(|(i, r)| (format!("rules[{i}]"), r, Tagged::Rule))
+                        .collect()
+                })
+                .unwrap_or_default(),
+            (Tagged::Rule, Some("success_probability")) => {
+                [("region", Tagged::Region), ("estimator", Tagged::Estimator)]
+                    .into_iter()
+                    .filter_map(|(key, ty)| value.get(key).map(|v| (key.to_owned(), v, ty)))
+                    .collect()
+            }
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// The path (from `path`, `""` for the document) and error of the innermost tagged value
+/// under `value` that fails to read on its own, or of `value` itself; `None` when it reads.
+fn innermost_failure(
+    value: &serde_json::Value,
+    path: String,
+    ty: Tagged,
+) -> Option<(String, String)> {
+    let reason = ty.check(value).err()?;
+    for (key, child, child_ty) in ty.children(value) {
+        let child_path = if path.is_empty() {
+            key
+        } else {
+            format!("{path}.{key}")
+        };
+        if let Some(found) = innermost_failure(child, child_path, child_ty) {
+            return Some(found);
+        }
+    }
+    Some((path, reason))
 }
 
 /// Parses a gripper pose `T_object_gripper` written `TX,TY,TZ,QW,QX,QY,QZ`: translation in

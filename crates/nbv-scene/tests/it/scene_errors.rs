@@ -920,3 +920,58 @@ fn pose_files_refuse_array_quaternions_and_say_why() {
         "an array is ambiguous: ROS orders a quaternion x, y, z, w and this format w, x, y, z",
     );
 }
+
+/// A stop-rule file's error inside an internally tagged value (a rule of `any_of`, a
+/// region, an estimator) names the innermost such value: serde buffers tagged values, so
+/// its own error has neither path nor position (issue #17's fuzz finding).
+#[test]
+fn stop_rule_file_errors_name_the_innermost_tagged_value() {
+    use nbv_scene::rules::parse_stop_json;
+    let err = |json: &str| match parse_stop_json(json) {
+        Ok(rule) => panic!("accepted {json}: {rule:?}"),
+        Err(SceneError::Field { path, reason }) => (path, reason),
+        Err(other) => panic!("not a field error: {other:?}"),
+    };
+    let (path, reason) = err(
+        r#"{"kind": "any_of", "rules": [{"kind": "max_views", "views": 2}, {"kind": "max_cost", "cost": -2}]}"#,
+    );
+    assert_eq!(path, "rules[1]");
+    assert!(
+        reason.contains("`max_cost cost`") && reason.contains("-2"),
+        "{reason}"
+    );
+
+    let identity =
+        "[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]";
+    let psucc = |widths: &str, estimator: &str| {
+        format!(
+            r#"{{"kind": "success_probability", "min_probability": 0.9,
+                "region": {{"kind": "box", "d_box_d_xi": {identity}, "half_widths": {widths}}},
+                "estimator": {estimator}}}"#
+        )
+    };
+    let gauss = r#"{"kind": "gaussian_lower_bound"}"#;
+    let (path, reason) = err(&psucc("[0.01, 0.01, 0.01, 0.1, 0.1, 0.1, 0.1]", gauss));
+    assert_eq!(path, "region");
+    assert!(reason.contains("invalid length 7"), "{reason}");
+
+    let bad_samples = r#"{"kind": "monte_carlo", "samples": 0, "seed": 1, "confidence": 0.95, "interval": "wilson"}"#;
+    let nested = format!(
+        r#"{{"kind": "any_of", "rules": [{}]}}"#,
+        psucc("[0.01, 0.01, 0.01, 0.1, 0.1, 0.1]", bad_samples)
+    );
+    let (path, reason) = err(&nested);
+    assert_eq!(path, "rules[0].estimator");
+    assert!(reason.contains("samples"), "{reason}");
+
+    // A region that reads but a rule that does not: the rule is named.
+    let (path, reason) =
+        err(&psucc("[0.01, 0.01, 0.01, 0.1, 0.1, 0.1]", gauss).replace("0.9,", "1.5,"));
+    assert_eq!(path, ".");
+    assert!(reason.contains("min_probability"), "{reason}");
+
+    // Syntax errors keep serde's path and position.
+    let (path, reason) = err(r#"{"kind": "max_views", "views": }"#);
+    assert_eq!(path, "views");
+    assert!(reason.contains("line 1 column 32"), "{reason}");
+}
