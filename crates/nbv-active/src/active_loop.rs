@@ -236,7 +236,8 @@ impl<'a> ActiveLoop<'a> {
     /// [`StopReason::CostBudget`]), or `max_steps` is reached.
     ///
     /// Errors: those of [`ActiveLoop::score_views`], the sensor and the update, and a total
-    /// cost that overflows ([`ActiveError::CostOverflow`]).
+    /// cost that overflows ([`ActiveError::CostOverflow`]), or a picked view whose policy objective
+    /// is not finite ([`ActiveError::ScoreOverflow`]).
     ///
     /// A view in which nothing is measured keeps the belief unchanged (logged with zero
     /// measurements). Costs are charged from the camera's pose before each move: the start
@@ -310,6 +311,17 @@ impl<'a> ActiveLoop<'a> {
             };
             let score = scores[pick];
             let view = &candidates[score.candidate];
+            if let Some(objective) = policy.objective(&score)
+                && !objective.is_finite()
+            {
+                return Err(ActiveError::ScoreOverflow {
+                    step: steps.len() + 1,
+                    view_id: view.id.clone(),
+                    score: objective,
+                    gain_nats: score.gain_nats,
+                    cost: score.cost,
+                });
+            }
             let measurements = sensor.observe(view)?;
             let entropy_before = belief.entropy_nats();
             let (iterations, outcome, points_dropped) = if measurements.is_empty() {

@@ -139,6 +139,25 @@ pub enum ActiveError {
         /// Its cost.
         cost: f64,
     },
+    /// The policy's objective for the view it picked is not finite (gain − λ·cost with a
+    /// λ·cost beyond what an f64 holds): every view compared equal, so the pick means
+    /// nothing.
+    #[error(
+        "the policy's score of view {view_id:?} at step {step} is {score} (gain {gain_nats} \
+         nats, cost {cost}): lambda·cost overflows; use a smaller lambda"
+    )]
+    ScoreOverflow {
+        /// The step (from 1) whose pick was refused.
+        step: usize,
+        /// The view the policy picked.
+        view_id: String,
+        /// Its objective.
+        score: f64,
+        /// Its predicted gain, nats.
+        gain_nats: f64,
+        /// Its cost.
+        cost: f64,
+    },
     /// A policy names a view id that is not among the candidates.
     #[error("unknown view id {id:?} (the candidates are {known})")]
     UnknownViewId {

@@ -33,6 +33,20 @@ pub trait SelectionPolicy {
     /// `scorer`); returns its position in `scores`, or `None` to stop because nothing
     /// is worth taking.
     fn choose(&mut self, scorer: &ViewScorer, scores: &[ViewScore]) -> Option<usize>;
+    /// The number this policy maximises for a view, when it maximises one (`None`, the
+    /// default, for policies that do not). The loop refuses a pick whose objective is not
+    /// finite ([`ActiveError::ScoreOverflow`]): the comparison that chose it was meaningless.
+    ///
+    /// ```
+    /// use nbv_active::policy::{GainMinusCost, SelectionPolicy, ViewScore};
+    /// let view = ViewScore { candidate: 0, gain_nats: 1.5, cost: 2.0, points_seen: 10 };
+    /// assert_eq!(GainMinusCost { lambda: 0.5 }.objective(&view), Some(0.5));
+    /// assert_eq!(GainMinusCost { lambda: 1e308 }.objective(&view), Some(f64::NEG_INFINITY));
+    /// ```
+    fn objective(&self, view: &ViewScore) -> Option<f64> {
+        let _ = view;
+        None
+    }
 }
 
 /// Position of the best view by `key` under the one ranking rule of the ranking core
@@ -68,6 +82,9 @@ impl SelectionPolicy for InformationGreedy {
     fn choose(&mut self, scorer: &ViewScorer, scores: &[ViewScore]) -> Option<usize> {
         best_by(scorer, scores, |s| s.gain_nats)
     }
+    fn objective(&self, view: &ViewScore) -> Option<f64> {
+        Some(view.gain_nats)
+    }
 }
 
 /// Gain minus cost: the view maximising $\Delta H - \lambda c$.
@@ -83,6 +100,9 @@ impl SelectionPolicy for GainMinusCost {
     }
     fn choose(&mut self, scorer: &ViewScorer, scores: &[ViewScore]) -> Option<usize> {
         best_by(scorer, scores, |s| s.gain_nats - self.lambda * s.cost)
+    }
+    fn objective(&self, view: &ViewScore) -> Option<f64> {
+        Some(view.gain_nats - self.lambda * view.cost)
     }
 }
 

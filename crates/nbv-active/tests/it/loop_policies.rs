@@ -687,6 +687,37 @@ fn a_total_cost_that_overflows_is_an_error() {
 }
 
 #[test]
+fn a_score_that_overflows_is_an_error_not_a_pick() {
+    // λ = 1e308 is finite and non-negative, so the spec is valid, but λ·cost overflows
+    // for every view that costs more than 1.8: all scores are −inf and compare equal.
+    let mut s = scene();
+    for c in &mut s.candidates {
+        c.fixed_cost = 2.0;
+    }
+    let stop = StoppingRule::MaxViews { views: 3 };
+    let policy = PolicySpec::GainMinusCost { lambda: 1e308 };
+    let err = run_simulation(&s, &spec(policy, stop.clone(), 1), &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(
+            &err,
+            nbv_active::ActiveError::ScoreOverflow { step: 1, score, cost, .. }
+                if *score == f64::NEG_INFINITY && *cost >= 2.0
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().contains("use a smaller lambda"), "{err}");
+    // With free views the same λ is harmless: λ·0 = 0, and the loop runs.
+    for c in &mut s.candidates {
+        c.fixed_cost = 0.0;
+    }
+    s.motion_cost = None;
+    let policy = PolicySpec::GainMinusCost { lambda: 1e308 };
+    let rep =
+        run_simulation(&s, &spec(policy, stop, 1), &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(rep.trials[0].steps.len(), 3);
+}
+
+#[test]
 fn policies_naming_unknown_views_or_a_negative_lambda_are_refused() {
     let s = scene();
     let stop = StoppingRule::MaxViews { views: 2 };
