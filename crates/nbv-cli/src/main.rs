@@ -271,7 +271,11 @@ impl std::fmt::Display for CliError {
 
 /// Parses the arguments, runs the command, reports errors on stderr.
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    use clap::FromArgMatches;
+    let parsed = command_taking_negative_numbers(Cli::command())
+        .try_get_matches()
+        .and_then(|matches| Cli::from_arg_matches(&matches));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(err) => return usage_error(&err),
     };
@@ -282,6 +286,20 @@ fn main() -> ExitCode {
             ExitCode::from(EXIT_FAILURE)
         }
     }
+}
+
+/// `cmd` with every option that takes a value accepting one that looks like a negative
+/// number: `--huber-px -1` reaches the flag's own check ("--huber-px: must be positive")
+/// instead of clap's "unexpected argument '-1' found".
+fn command_taking_negative_numbers(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|arg| {
+        if arg.get_action().takes_values() && !arg.is_positional() {
+            arg.allow_negative_numbers(true)
+        } else {
+            arg
+        }
+    })
+    .mut_subcommands(command_taking_negative_numbers)
 }
 
 /// Reports clap's error (exit 2) as `nbv: error: ...`: a rejected value as

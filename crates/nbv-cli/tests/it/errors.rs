@@ -356,6 +356,20 @@ fn cases() -> Vec<(Vec<String>, &'static str, i32, String)> {
             1,
             flag("--huber-px: must be positive and finite, got -1"),
         ),
+        // A negative number after a space is the flag's value too, not an unknown
+        // argument: the flag's own check answers.
+        (
+            sim(&["--huber-px", "-1"]),
+            "",
+            1,
+            flag("--huber-px: must be positive and finite, got -1"),
+        ),
+        (
+            sim(&["--trials", "-1"]),
+            "",
+            2,
+            format!("nbv: error: --trials: -1 is not in 1..=4294967295{help}"),
+        ),
         // Pose and rule files: FILE, then the field in it.
         (
             sim(&["--true-pose", &pose_array]),
