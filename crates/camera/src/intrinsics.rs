@@ -170,6 +170,23 @@ impl PinholeIntrinsics {
         )
     }
 
+    /// The (distorted) normalized image point of a pixel, the inverse of
+    /// [`pixel_from_normalized`](Self::pixel_from_normalized):
+    /// $((u - c_x) / f_x, (v - c_y) / f_y)$. Drawing a camera's field of view uses it on
+    /// the image corners.
+    ///
+    /// ```
+    /// use nalgebra::Vector2;
+    /// let k = camera::PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?;
+    /// let xy = k.normalized_from_pixel(&Vector2::new(370.0, 138.0));
+    /// approx::assert_relative_eq!(xy.as_slice(), Vector2::new(0.1, -0.2).as_slice(), epsilon = 1e-15);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline]
+    pub fn normalized_from_pixel(&self, uv: &Vector2<f64>) -> Vector2<f64> {
+        Vector2::new((uv.x - self.cx) / self.fx, (uv.y - self.cy) / self.fy)
+    }
+
     /// Whether a pixel lies in the image, $[0, w) \times [0, h)$.
     ///
     /// ```
