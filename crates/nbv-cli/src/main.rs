@@ -21,6 +21,7 @@ mod input;
 mod output;
 mod rank;
 mod simulate;
+mod view;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -78,6 +79,8 @@ enum Command {
     Check(CheckArgs),
     /// Run the sense → update → stop loop with simulated pixels; print the step log.
     Simulate(simulate::SimulateArgs),
+    /// Write a self-contained HTML page of a scene: object, belief, candidate views coloured by score.
+    View(view::ViewArgs),
     /// Read another tool's file (COLMAP, nerfstudio, ROS, FoundationPose, MegaPose) as a viewpoint set or belief file.
     #[command(subcommand)]
     Import(formats::ImportCommand),
@@ -317,6 +320,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Generate(args) => generate::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::View(args) => view::run(&args),
         Command::Check(args) => {
             let (name, scene) = input::read_scene(&args.scene)?;
             // Every check of rank, select and simulate, so that a scene that passes here
