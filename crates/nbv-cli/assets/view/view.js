@@ -171,6 +171,12 @@ function main({ THREE, OrbitControls }) {
     controls.target.copy(sphere.center);
     controls.update();
 
+    // Layer 1 holds what the close-up shows: the object and the belief's glyphs.
+    const CLOSE_UP_LAYER = 1;
+    const closeUp = (o) => {
+        o.layers.enable(CLOSE_UP_LAYER);
+        return o;
+    };
     const legend = [];
     const addLegend = (swatch, text, kind = "", detail = "") => legend.push({ swatch, text, kind, detail });
 
@@ -186,7 +192,7 @@ function main({ THREE, OrbitControls }) {
     // The object: model points (and a mesh when the scene has one).
     const pointsGeometry = new THREE.BufferGeometry();
     pointsGeometry.setAttribute("position", new THREE.Float32BufferAttribute(data.object.points, 3));
-    scene.add(new THREE.Points(pointsGeometry, new THREE.PointsMaterial({ color: COLOURS.points, size: 3.5, sizeAttenuation: false })));
+    scene.add(closeUp(new THREE.Points(pointsGeometry, new THREE.PointsMaterial({ color: COLOURS.points, size: 3.5, sizeAttenuation: false }))));
     const drawnPoints = data.object.points.length / 3;
     addLegend(COLOURS.points, `object model points at the belief mean (${drawnPoints}` +
         (drawnPoints < data.object.point_count ? ` of ${data.object.point_count} drawn)` : ")"));
@@ -198,7 +204,7 @@ function main({ THREE, OrbitControls }) {
         return new THREE.Mesh(g, new THREE.MeshLambertMaterial({ color: hex, transparent: opacity < 1, opacity, side: THREE.DoubleSide, depthWrite: opacity >= 1 }));
     };
     if (data.object.mesh) {
-        scene.add(triangles(data.object.mesh, COLOURS.mesh, 1));
+        scene.add(closeUp(triangles(data.object.mesh, COLOURS.mesh, 1)));
         addLegend(COLOURS.mesh, "object mesh");
     }
     for (const occluder of data.occluders) {
@@ -212,7 +218,7 @@ function main({ THREE, OrbitControls }) {
     const ellipsoid = new THREE.Mesh(new THREE.SphereGeometry(1, 48, 24),
         new THREE.MeshLambertMaterial({ color: COLOURS.ellipsoid, transparent: true, opacity: 0.3, depthWrite: false }));
     ellipsoid.applyMatrix4(basis);
-    scene.add(ellipsoid);
+    scene.add(closeUp(ellipsoid));
     const ring = (u, v, centrePoint, segments = 96) => {
         const p = [];
         for (let k = 0; k <= segments; k++) {
@@ -223,7 +229,7 @@ function main({ THREE, OrbitControls }) {
     };
     const lineMaterial = (hex, opacity = 1) => new THREE.LineBasicMaterial({ color: hex, transparent: opacity < 1, opacity });
     for (const [u, v] of [[a0, a1], [a1, a2], [a2, a0]]) {
-        scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(ring(u, v, origin)), lineMaterial(COLOURS.ellipsoid)));
+        scene.add(closeUp(new THREE.Line(new THREE.BufferGeometry().setFromPoints(ring(u, v, origin)), lineMaterial(COLOURS.ellipsoid))));
     }
     addLegend(COLOURS.ellipsoid, "position of the object origin, 3σ ellipsoid");
     const axisLength = AXIS_LENGTH_RADII * data.object.radius;
@@ -234,13 +240,13 @@ function main({ THREE, OrbitControls }) {
         const tip = origin.clone().addScaledVector(axis, axisLength);
         const e0 = new THREE.Vector3(...cone.ellipse[0]).multiplyScalar(axisLength);
         const e1 = new THREE.Vector3(...cone.ellipse[1]).multiplyScalar(axisLength);
-        scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints([origin, tip]), lineMaterial(COLOURS.axes[k])));
+        scene.add(closeUp(new THREE.Line(new THREE.BufferGeometry().setFromPoints([origin, tip]), lineMaterial(COLOURS.axes[k]))));
         const base = ring(e0, e1, tip, 48);
-        scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(base), lineMaterial(COLOURS.axes[k])));
+        scene.add(closeUp(new THREE.Line(new THREE.BufferGeometry().setFromPoints(base), lineMaterial(COLOURS.axes[k]))));
         const fan = [];
         for (let j = 0; j + 1 < base.length; j++) fan.push(origin, base[j], base[j + 1]);
         const fanGeometry = new THREE.BufferGeometry().setFromPoints(fan);
-        scene.add(new THREE.Mesh(fanGeometry, new THREE.MeshBasicMaterial({ color: COLOURS.axes[k], transparent: true, opacity: 0.28, side: THREE.DoubleSide, depthWrite: false })));
+        scene.add(closeUp(new THREE.Mesh(fanGeometry, new THREE.MeshBasicMaterial({ color: COLOURS.axes[k], transparent: true, opacity: 0.28, side: THREE.DoubleSide, depthWrite: false }))));
         const insetLabel = element("div", { class: "label axis" }, name);
         insetLabel.style.color = COLOURS.axes[k];
         document.getElementById("inset-labels").append(insetLabel);
@@ -429,6 +435,7 @@ function main({ THREE, OrbitControls }) {
     // The close-up of the object (bottom left): the main view's direction, zoomed to
     // the object and its belief glyphs.
     const insetCamera = new THREE.PerspectiveCamera(30, 1, data.object.radius * 1e-2, size * 100);
+    insetCamera.layers.set(CLOSE_UP_LAYER);
     const insetRadius = 1.15 * Math.max(axisLength, ...lengths, data.object.radius);
     const insetBox = document.getElementById("inset");
     function insetRect() {
