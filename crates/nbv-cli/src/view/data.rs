@@ -199,7 +199,7 @@ pub(crate) fn drawn_frusta(
     let mut k = 0usize;
     for d in &mut drawn {
         if !*d {
-            if k % stride == 0 {
+            if k.is_multiple_of(stride) {
                 *d = true;
             }
             k += 1;

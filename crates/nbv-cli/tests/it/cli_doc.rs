@@ -17,6 +17,7 @@ const COMMANDS: &[&[&str]] = &[
     &["rank"],
     &["select"],
     &["simulate"],
+    &["view"],
     &["check"],
     &["generate"],
     &["bench"],

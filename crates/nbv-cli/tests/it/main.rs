@@ -16,3 +16,4 @@ mod output_schema;
 mod rank;
 mod scene;
 mod simulate;
+mod view;

@@ -1,0 +1,400 @@
+//! `nbv view`: the page's structure without a browser (the data embedded, every element
+//! the script fills, nothing fetched), the documents it reads, and its errors.
+//! scripts/check-view-page.sh renders the page in headless Chromium.
+
+// Helpers outside #[test] functions may panic too: this is test code.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+const NBV: &str = env!("CARGO_BIN_EXE_nbv");
+
+/// The page data block's opening tag.
+const DATA_OPEN: &str = r#"<script type="application/json" id="nbv-data">"#;
+
+fn demo() -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/scenes/demo.json")
+        .to_str()
+        .expect("utf-8 path")
+        .to_owned()
+}
+
+fn dir() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_view");
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+fn path(name: &str) -> String {
+    dir().join(name).to_str().expect("utf-8 path").to_owned()
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(NBV).args(args).output().expect("nbv runs")
+}
+
+fn ok(args: &[&str]) -> Vec<u8> {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+/// `nbv ARGS` with its JSON stdout written to `name`; returns the path and the JSON.
+fn json_file(name: &str, args: &[&str]) -> (String, Value) {
+    let stdout = ok(args);
+    let p = path(name);
+    std::fs::write(&p, &stdout).expect("write");
+    (p, serde_json::from_slice(&stdout).expect("JSON"))
+}
+
+fn stderr(args: &[&str]) -> String {
+    let out = run(args);
+    assert_eq!(out.status.code(), Some(1), "{args:?}");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Writes the page and returns its text and its data.
+fn page(name: &str, args: &[&str]) -> (String, Value) {
+    let out = path(name);
+    let mut all = vec!["view"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["-o", &out]);
+    ok(&all);
+    let html = std::fs::read_to_string(&out).expect("page");
+    let start = html.find(DATA_OPEN).expect("data block") + DATA_OPEN.len();
+    let end = start
+        + html[start..]
+            .find("</script>")
+            .expect("end of the data block");
+    let data = serde_json::from_str(&html[start..end]).expect("the page data is JSON");
+    (html, data)
+}
+
+fn ids(doc: &Value, key: &str) -> Vec<String> {
+    doc[key]
+        .as_array()
+        .expect("array")
+        .iter()
+        .map(|v| v["id"].as_str().expect("id").to_owned())
+        .collect()
+}
+
+fn step_ids(data: &Value, highlight: usize) -> Vec<String> {
+    let all = data["candidates"]["ids"].as_array().unwrap();
+    data["highlights"][highlight]["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            all[s["index"].as_u64().unwrap() as usize]
+                .as_str()
+                .unwrap()
+                .to_owned()
+        })
+        .collect()
+}
+
+#[test]
+fn the_demo_page_holds_every_candidate_its_scores_and_every_element() {
+    let (html, data) = page("demo.html", &[&demo()]);
+    let (_, ranking) = json_file("demo.rank.json", &["rank", &demo(), "--format", "json"]);
+    let scene: Value = serde_json::from_str(&std::fs::read_to_string(demo()).unwrap()).unwrap();
+
+    // Every candidate, in scene order, with nbv rank's numbers (f32 in the page).
+    let c = &data["candidates"];
+    assert_eq!(c["count"], 32);
+    assert_eq!(
+        c["ids"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect::<Vec<_>>(),
+        ids(&scene, "candidates")
+    );
+    for v in ranking["views"].as_array().unwrap() {
+        let i = scene["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .position(|s| s["id"] == v["id"])
+            .unwrap();
+        for key in ["gain", "cost", "score"] {
+            approx::assert_relative_eq!(
+                c[key][i].as_f64().unwrap(),
+                v[key].as_f64().unwrap(),
+                max_relative = 1e-6,
+                epsilon = 1e-7
+            );
+        }
+        assert_eq!(c["rank"][i], v["rank"]);
+        assert_eq!(c["seen"][i], v["seen"]);
+        let t = &scene["candidates"][i]["pose"]["translation"];
+        for k in 0..3 {
+            approx::assert_relative_eq!(
+                c["position"][3 * i + k].as_f64().unwrap(),
+                t[k].as_f64().unwrap(),
+                epsilon = 1e-6
+            );
+        }
+    }
+    let scores: Vec<f64> = ranking["views"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["score"].as_f64().unwrap())
+        .collect();
+    let lo = scores.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = scores.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    approx::assert_relative_eq!(data["score_range"][0].as_f64().unwrap(), lo);
+    approx::assert_relative_eq!(data["score_range"][1].as_f64().unwrap(), hi);
+    assert_eq!(data["lambda"], 2.0);
+    // 32 candidates: every frustum drawn, no note.
+    assert_eq!(data["drawn"].as_array().unwrap().len(), 32);
+    assert_eq!(data["drawn_note"], Value::Null);
+    // The demo's belief: σ_ρ = 1 cm on each axis, so the ellipsoid's semi-axes are 3 cm
+    // to the precision of the covariance's correlations.
+    for a in data["belief"]["ellipsoid_axes"].as_array().unwrap() {
+        let len = a
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap().powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!((0.02..0.04).contains(&len), "{len}");
+    }
+    assert_eq!(data["object"]["points"].as_array().unwrap().len(), 3 * 200);
+    assert_eq!(data["occluders"], serde_json::json!([]));
+    assert_eq!(data["object"]["mesh"], Value::Null);
+    assert!(data["current_view"]["position"].is_array());
+
+    // Every element the script fills, and three.js inline; nothing is fetched.
+    for id in [
+        "viewport",
+        "labels",
+        "inset",
+        "title",
+        "subtitle",
+        "drawn-note",
+        "legend-items",
+        "belief-table",
+        "colorbar-canvas",
+        "colorbar-ticks",
+        "colorbar-unit",
+        "table-toggle",
+        "table-body",
+        "table-filter",
+        "candidate-table",
+        "table-page",
+        "tooltip",
+        "nbv-errors",
+        "nbv-data",
+        "three-core",
+        "three-module",
+        "three-orbit",
+    ] {
+        assert!(html.contains(&format!("id=\"{id}\"")), "no #{id}");
+    }
+    assert!(html.contains("const t=\"185\""), "three.js r185 is inlined");
+    for external in [
+        "src=\"http",
+        "href=\"http",
+        "<link",
+        "import(\"http",
+        "from \"http",
+    ] {
+        assert!(!html.contains(external), "{external}");
+    }
+}
+
+#[test]
+fn a_ranking_file_gives_the_scores_ranked_here() {
+    let (rank_file, _) = json_file("same.rank.json", &["rank", &demo(), "--format", "json"]);
+    let (_, here) = page("same-here.html", &[&demo()]);
+    let (_, from_file) = page("same-file.html", &[&demo(), "--ranking", &rank_file]);
+    assert_eq!(here["candidates"], from_file["candidates"]);
+    assert_eq!(here["score_range"], from_file["score_range"]);
+    assert!(
+        from_file["score_source"]
+            .as_str()
+            .unwrap()
+            .contains("same.rank.json")
+    );
+
+    // A ranking of the best 5 only: the others have no score.
+    let (top_file, _) = json_file(
+        "top.rank.json",
+        &["rank", &demo(), "--format", "json", "--top", "5"],
+    );
+    let (_, top) = page("top.html", &[&demo(), "--ranking", &top_file]);
+    let scored = top["candidates"]["score"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| !s.is_null())
+        .count();
+    assert_eq!(scored, 5);
+}
+
+#[test]
+fn a_selection_and_a_loop_are_highlighted_in_order() {
+    let (sel_file, selection) = json_file(
+        "sel.json",
+        &["select", &demo(), "-k", "3", "--path", "--format", "json"],
+    );
+    let (log_file, log) = json_file(
+        "log.json",
+        &["simulate", &demo(), "--stop", "views:3", "--format", "json"],
+    );
+    let (_, data) = page(
+        "highlights.html",
+        &[&demo(), "--selection", &sel_file, "--log", &log_file],
+    );
+    assert_eq!(data["highlights"][0]["kind"], "selection");
+    assert_eq!(step_ids(&data, 0), ids(&selection, "selected"));
+    let all = data["candidates"]["ids"].as_array().unwrap();
+    let path: Vec<String> = data["highlights"][0]["path"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| {
+            all[i.as_u64().unwrap() as usize]
+                .as_str()
+                .unwrap()
+                .to_owned()
+        })
+        .collect();
+    assert_eq!(path, ids(&selection, "visits"));
+    assert_eq!(data["highlights"][1]["kind"], "loop");
+    assert_eq!(step_ids(&data, 1), ids(&log["trials"][0], "steps"));
+    assert_eq!(step_ids(&data, 1).len(), 3);
+}
+
+#[test]
+fn many_candidates_are_subsampled_and_the_page_says_so() {
+    let scene = path("many.json");
+    ok(&[
+        "generate", "--shape", "box", "--points", "20", "--views", "3000", "-o", &scene,
+    ]);
+    let (_, data) = page("many.html", &[&scene, "--max-frusta", "100"]);
+    let drawn = data["drawn"].as_array().unwrap().len();
+    assert!((90..=101).contains(&drawn), "{drawn}");
+    let note = data["drawn_note"].as_str().unwrap();
+    assert!(
+        note.starts_with(&format!("{drawn} of 3000 candidates drawn as frusta")),
+        "{note}"
+    );
+    assert!(note.contains("the 10 best scores"), "{note}");
+    // Every candidate stays in the hover data.
+    assert_eq!(data["candidates"]["ids"].as_array().unwrap().len(), 3000);
+    assert_eq!(data["candidates"]["score"].as_array().unwrap().len(), 3000);
+    assert_eq!(
+        data["candidates"]["position"].as_array().unwrap().len(),
+        9000
+    );
+}
+
+#[test]
+fn an_id_cannot_end_the_data_block() {
+    let text = std::fs::read_to_string(demo()).unwrap();
+    let mut scene: Value = serde_json::from_str(&text).unwrap();
+    let evil = "</script><script>alert(1)</script><!--";
+    scene["candidates"][0]["id"] = Value::from(evil);
+    let file = path("evil.json");
+    std::fs::write(&file, serde_json::to_string(&scene).unwrap()).unwrap();
+    let (html, data) = page("evil.html", &[&file]);
+    assert_eq!(data["candidates"]["ids"][0], evil);
+    let start = html.find(DATA_OPEN).unwrap();
+    let block = &html[start..start + html[start..].find("</script>").unwrap()];
+    let body = &block[DATA_OPEN.len()..];
+    assert!(!body.contains('<'), "a raw < in the data block");
+    assert!(body.contains("\\u003c/script\\u003e\\u003cscript\\u003e"));
+}
+
+#[test]
+fn bad_documents_name_the_file_and_the_field() {
+    let d = demo();
+    let (sel_file, _) = json_file(
+        "bad.sel.json",
+        &["select", &d, "-k", "2", "--format", "json"],
+    );
+    let (rank_file, ranking) = json_file("bad.rank.json", &["rank", &d, "--format", "json"]);
+    let (log_file, _) = json_file(
+        "bad.log.json",
+        &["simulate", &d, "--stop", "views:2", "--format", "json"],
+    );
+    let edited = |name: &str, edit: &dyn Fn(&mut Value)| {
+        let mut doc = ranking.clone();
+        edit(&mut doc);
+        let p = path(name);
+        std::fs::write(&p, serde_json::to_string(&doc).unwrap()).unwrap();
+        p
+    };
+    let out = path("bad.html");
+
+    assert_eq!(
+        stderr(&["view", &d, "--ranking", &sel_file, "-o", &out]),
+        format!(
+            "nbv: error: {sel_file}: views: missing (expected `nbv rank --format json` output); \
+             this is `nbv select --format json` output, pass it with --selection\n"
+        )
+    );
+    let unknown = edited("unknown.rank.json", &|doc| {
+        doc["views"][0]["id"] = Value::from("nope")
+    });
+    assert_eq!(
+        stderr(&["view", &d, "--ranking", &unknown, "-o", &out]),
+        format!(
+            "nbv: error: {unknown}: views[0].id: unknown view id \"nope\": {d} has no such candidate\n"
+        )
+    );
+    let moved = edited("moved.rank.json", &|doc| {
+        let x = doc["views"][1]["pose"]["translation"][0].as_f64().unwrap();
+        doc["views"][1]["pose"]["translation"][0] = Value::from(x + 0.01);
+    });
+    let message = stderr(&["view", &d, "--ranking", &moved, "-o", &out]);
+    assert!(
+        message.starts_with(&format!(
+            "nbv: error: {moved}: views[1].pose: differs from {d}'s candidate"
+        )),
+        "{message}"
+    );
+    let typed = edited("typed.rank.json", &|doc| {
+        doc["views"][2]["gain"] = Value::from("x")
+    });
+    assert_eq!(
+        stderr(&["view", &d, "--ranking", &typed, "-o", &out]),
+        format!("nbv: error: {typed}: views[2].gain: invalid type: string \"x\", expected f64\n")
+    );
+    let versioned = edited("v2.rank.json", &|doc| doc["version"] = Value::from(2));
+    assert_eq!(
+        stderr(&["view", &d, "--ranking", &versioned, "-o", &out]),
+        format!("nbv: error: {versioned}: version: expected 1 (the nbv output version), got 2\n")
+    );
+    assert_eq!(
+        stderr(&["view", &d, "--log", &log_file, "--trial", "3", "-o", &out]),
+        format!("nbv: error: --trial: {log_file} has 1 trial(s), so --trial is 1 to 1; got 3\n")
+    );
+    assert_eq!(
+        stderr(&["view", &d, "--selection", &rank_file, "-o", &out]),
+        format!(
+            "nbv: error: {rank_file}: selected: missing (expected `nbv select --format json` \
+             output); this is `nbv rank --format json` output, pass it with --ranking\n"
+        )
+    );
+    let nowhere = "/nonexistent-dir/page.html";
+    let message = stderr(&["view", &d, "-o", nowhere]);
+    assert!(
+        message.starts_with(&format!("nbv: error: {nowhere}: cannot write: ")),
+        "{message}"
+    );
+}
