@@ -11,7 +11,9 @@
 #     background in the middle of the window);
 #   - the colour bar's two extreme colours (viridis ends, #440154 and #fde725)
 #     appear in the screenshot.
-# The large page must also say that its frusta are subsampled. Screenshots,
+# The demo page is opened hovering its first pick with the table open
+# (#hover=ID&table), and the hover text must show the pick; the large page must
+# say that its frusta are subsampled. Screenshots,
 # DOM dumps and logs go to target/view-check/ for a person to look at.
 #
 # Usage:
@@ -210,13 +212,13 @@ attr() {
     { grep -o "$1=\"[^\"]*\"" "$2" || true; } | head -n1 | cut -d'"' -f2
 }
 
-# check NAME HTML [EXPECT-TEXT]
+# check_page NAME HTML [EXPECT-TEXT [FRAGMENT]]: FRAGMENT is the URL's #part.
 check_page() {
-    local name="$1" page="$2" expect="${3:-}"
+    local name="$1" page="$2" expect="${3:-}" fragment="${4:-}"
     local dom="$out_dir/$name.dom.html" png="$out_dir/$name.png" log="$out_dir/$name.log"
     local problems=() ready errors png_result
-    "$browser" "${chromium_flags[@]}" --dump-dom "file://$page" >"$dom" 2>"$log"
-    "$browser" "${chromium_flags[@]}" --screenshot="$png" "file://$page" >>"$log" 2>&1
+    "$browser" "${chromium_flags[@]}" --dump-dom "file://$page$fragment" >"$dom" 2>"$log"
+    "$browser" "${chromium_flags[@]}" --screenshot="$png" "file://$page$fragment" >>"$log" 2>&1
     ready="$({ grep -o 'data-view-ready="[^"]*"' "$dom" || true; } | head -n1)"
     errors="$({ grep -o 'data-error-count="[0-9]*"' "$dom" || true; } | head -n1 | tr -dc 0-9)"
     [[ "$ready" == 'data-view-ready="1"' ]] || problems+=("the page's script did not finish (no data-view-ready=\"1\")")
@@ -259,7 +261,9 @@ echo "+ nbv select/simulate/view $demo"
 "$nbv" simulate "$demo" --stop views:4 --format json >"$out_dir/demo.log.json"
 "$nbv" view "$demo" --selection "$out_dir/demo.selection.json" --log "$out_dir/demo.log.json" \
     -o "$out_dir/demo.html"
-check_page demo "$out_dir/demo.html"
+# Open it hovering the first pick, with the table open: the hover text must show its numbers.
+first_pick="$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["selected"][0]["id"])' "$out_dir/demo.selection.json")"
+check_page demo "$out_dir/demo.html" "pick 1: marginal gain" "#hover=$first_pick&table"
 
 if [[ $large -eq 1 ]]; then
     echo "+ nbv generate --views $LARGE_VIEWS, nbv view"

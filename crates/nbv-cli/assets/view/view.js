@@ -338,8 +338,8 @@ function main({ THREE, OrbitControls }) {
         addLegend(hex, h.kind === "loop" ? "loop path, numbered in step order" : "selected set, numbered in pick order", "line", h.title);
     }
 
-    // A ring marking the hovered candidate.
-    const marker = new THREE.Mesh(new THREE.SphereGeometry(depth * 0.12, 16, 8), new THREE.MeshBasicMaterial({ color: 0xff1744 }));
+    // A ball marking the hovered candidate.
+    const marker = new THREE.Mesh(new THREE.SphereGeometry(depth * 0.22, 16, 8), new THREE.MeshBasicMaterial({ color: 0xff1744 }));
     marker.visible = false;
     scene.add(marker);
 
@@ -527,8 +527,10 @@ function main({ THREE, OrbitControls }) {
         } else {
             tooltip.textContent = describe(i);
             tooltip.hidden = false;
-            tooltip.style.left = Math.min(x + 14, window.innerWidth - tooltip.offsetWidth - 4) + "px";
-            tooltip.style.top = Math.min(y + 14, window.innerHeight - tooltip.offsetHeight - 4) + "px";
+            // On the side of the pointer with more room, so it covers little of the panels.
+            const left = x > window.innerWidth / 2 ? x - 14 - tooltip.offsetWidth : x + 14;
+            tooltip.style.left = Math.max(4, Math.min(left, window.innerWidth - tooltip.offsetWidth - 4)) + "px";
+            tooltip.style.top = Math.max(4, Math.min(y + 14, window.innerHeight - tooltip.offsetHeight - 4)) + "px";
             marker.position.copy(centre(i));
             marker.visible = true;
         }
@@ -588,6 +590,17 @@ function main({ THREE, OrbitControls }) {
     fillTable();
 
     render();
+    // A link can open the page on a view's hover and with the table open
+    // (page.html#hover=v012&table), for screenshots and the headless check.
+    const options = new URLSearchParams(window.location.hash.slice(1));
+    if (options.has("table")) document.getElementById("table-toggle").click();
+    const hovered = options.get("hover");
+    if (hovered !== null) {
+        const i = c.ids.indexOf(hovered);
+        if (i < 0) throw new Error(`#hover=${hovered}: no candidate has this id`);
+        const v = (farCentre.get(i) || centre(i)).clone().project(camera);
+        show(i, ((v.x + 1) / 2) * window.innerWidth, ((1 - v.y) / 2) * window.innerHeight);
+    }
     const root = document.documentElement;
     root.setAttribute("data-frusta-drawn", String(data.drawn.length));
     root.setAttribute("data-candidates", String(n));
