@@ -84,8 +84,13 @@ if ! browser="$(find_browser)"; then
     fi
 fi
 if ! command -v python3 >/dev/null 2>&1; then
-    echo "error: python3 is needed to read the screenshot" >&2
-    exit 1
+    if [[ $install -eq 1 ]]; then
+        echo "+ apt-get install python3 (needed to read the screenshot)"
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends python3
+    else
+        echo "error: python3 is needed to read the screenshot (or pass --install)" >&2
+        exit 1
+    fi
 fi
 
 if [[ $build -eq 1 ]]; then
