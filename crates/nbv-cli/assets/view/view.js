@@ -216,7 +216,7 @@ function main({ THREE, OrbitControls }) {
     const [a0, a1, a2] = data.belief.ellipsoid_axes.map((a) => new THREE.Vector3(...a));
     const basis = new THREE.Matrix4().makeBasis(a0, a1, a2).setPosition(origin);
     const ellipsoid = new THREE.Mesh(new THREE.SphereGeometry(1, 48, 24),
-        new THREE.MeshLambertMaterial({ color: COLOURS.ellipsoid, transparent: true, opacity: 0.3, depthWrite: false }));
+        new THREE.MeshLambertMaterial({ color: COLOURS.ellipsoid, emissive: COLOURS.ellipsoid, emissiveIntensity: 0.45, transparent: true, opacity: 0.35, depthWrite: false }));
     ellipsoid.applyMatrix4(basis);
     scene.add(closeUp(ellipsoid));
     const ring = (u, v, centrePoint, segments = 96) => {
