@@ -46,34 +46,9 @@ if [[ ${#pages[@]} -eq 0 ]]; then
     pages=("$target_dir/doc/fisher/index.html")
 fi
 
-find_browser() {
-    if [[ -n "${CHROMIUM:-}" ]]; then
-        command -v "$CHROMIUM"
-        return
-    fi
-    local name
-    for name in chromium chromium-browser google-chrome-stable google-chrome; do
-        if command -v "$name" >/dev/null 2>&1; then
-            command -v "$name"
-            return
-        fi
-    done
-    return 1
-}
-
-if ! browser="$(find_browser)"; then
-    if [[ $install -eq 1 ]]; then
-        echo "+ apt-get install chromium (no browser found)"
-        export DEBIAN_FRONTEND=noninteractive
-        apt-get update -q
-        apt-get install -y -q --no-install-recommends chromium
-        browser="$(find_browser)"
-    else
-        echo "error: no Chromium found; install Debian's chromium (apt-get install chromium)," >&2
-        echo "       set CHROMIUM=/path/to/browser, or pass --install" >&2
-        exit 1
-    fi
-fi
+# shellcheck source=lib/chromium.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib/chromium.sh"
+find_chromium "$install"
 
 if [[ $build -eq 1 ]]; then
     echo "+ RUSTDOCFLAGS=\"-D warnings --html-in-header $root/docs/katex-header.html\" cargo doc --workspace --no-deps --locked"
