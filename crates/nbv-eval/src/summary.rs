@@ -1,0 +1,1 @@
+//! Per-policy summary statistics.
