@@ -13,6 +13,8 @@
 //! left out when the error is not about a file and FIELD a flag (`--policy`) when a flag
 //! is at fault.
 
+mod eval;
+mod eval_plots;
 mod finite;
 mod flags;
 mod formats;
@@ -21,6 +23,7 @@ mod input;
 mod output;
 mod rank;
 mod simulate;
+mod svg;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -86,6 +89,8 @@ enum Command {
     Export(formats::ExportCommand),
     /// Assemble a scene from a viewpoint set, a belief file and a mesh (sampled into points).
     Scene(formats::SceneArgs),
+    /// Run every policy on every scene of a suite; print a summary, the records or plots.
+    Eval(eval::EvalArgs),
     /// Print a shell completion script (e.g. `nbv completions bash > ~/.local/share/bash-completion/completions/nbv`).
     Completions {
         /// The shell.
@@ -317,6 +322,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Generate(args) => generate::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Eval(args) => eval::run(&args),
         Command::Check(args) => {
             let (name, scene) = input::read_scene(&args.scene)?;
             // Every check of rank, select and simulate, so that a scene that passes here

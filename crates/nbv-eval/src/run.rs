@@ -243,15 +243,22 @@ impl SceneContext<'_> {
                     .with_parallelism(Parallelism::Serial),
             )
         };
+        // Greedy and distorted greedy run for every scene (the certificate takes both);
+        // their time counts in their own records.
+        let started = Instant::now();
         let greedy =
             select(SelectionAlgorithm::Greedy).map_err(self.selection_err(Policy::Greedy))?;
+        let greedy_time = started.elapsed();
+        let started = Instant::now();
         let distorted = select(SelectionAlgorithm::DistortedGreedy)
             .map_err(self.selection_err(Policy::Distorted))?;
+        let distorted_time = started.elapsed();
         let upper_bound = greedy
             .gain_upper_bound_nats
             .min(distorted.gain_upper_bound_nats);
 
         let mut out = SceneEvaluation::default();
+        let started = Instant::now();
         let oracle = if self.spec.policies.contains(&Policy::Oracle) {
             match binomial_at_most(n, k, self.spec.oracle_max_sets) {
                 Some(_) => Some(
@@ -274,7 +281,16 @@ impl SceneContext<'_> {
             None
         };
 
+        let oracle_time = started.elapsed();
+
         for &policy in &self.spec.policies {
+            // The selections computed above for every policy count in their own records.
+            let before = match policy {
+                Policy::Greedy => greedy_time,
+                Policy::Distorted => distorted_time,
+                Policy::Oracle => oracle_time,
+                _ => std::time::Duration::ZERO,
+            };
             let started = Instant::now();
             let picks = match policy {
                 Policy::Greedy => Picks {
@@ -306,8 +322,13 @@ impl SceneContext<'_> {
                     None => continue,
                 },
             };
-            out.records
-                .push(self.record(policy, &picks, upper_bound, oracle.as_ref(), started)?);
+            out.records.push(self.record(
+                policy,
+                &picks,
+                upper_bound,
+                oracle.as_ref(),
+                (started, before),
+            )?);
         }
         Ok(out)
     }
@@ -357,7 +378,7 @@ impl SceneContext<'_> {
         picks: &Picks,
         upper_bound: f64,
         oracle: Option<&Oracle>,
-        started: Instant,
+        (started, before): (Instant, std::time::Duration),
     ) -> Result<EvalRecord, EvalError> {
         let info = self.information;
         let err = self.selection_err(policy);
@@ -396,7 +417,7 @@ impl SceneContext<'_> {
             final_translation_error: summary.final_translation_error_m.mean,
             final_rotation_error: summary.final_rotation_error_rad.mean,
             mean_nees: summary.final_nees.mean,
-            seconds: started.elapsed().as_secs_f64(),
+            seconds: (started.elapsed() + before).as_secs_f64(),
         })
     }
 
