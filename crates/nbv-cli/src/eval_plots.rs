@@ -8,7 +8,7 @@ use nbv_eval::{EvalRecord, Policy};
 use plotters::prelude::*;
 
 use super::CliError;
-use super::svg::{DrawResult, LABEL_FONT, PALETTE, TITLE_FONT, write_svg};
+use super::svg::{DrawResult, LABEL_FONT, PALETTE, TICK_FONT, TITLE_FONT, write_svg};
 
 /// File names written into the plot folder.
 pub(crate) const GAIN_VS_K_SVG: &str = "gain-vs-k.svg";
@@ -115,6 +115,7 @@ fn gain_vs_k(
         .x_labels(k.min(20))
         .x_label_formatter(&|x| format!("{x:.0}"))
         .axis_desc_style(("sans-serif", LABEL_FONT))
+        .label_style(("sans-serif", TICK_FONT))
         .draw()?;
     for (policy, colour, radius, points) in &series {
         let (colour, radius) = (*colour, *radius);
@@ -194,6 +195,7 @@ fn views_to_stop(
             }
         })
         .axis_desc_style(("sans-serif", LABEL_FONT))
+        .label_style(("sans-serif", TICK_FONT))
         .draw()?;
     for (i, (_, colour, interval)) in bars.iter().enumerate() {
         let x = i as f64;
@@ -272,6 +274,7 @@ fn ratio_to_bound(
         .y_desc("gain / upper bound (ratio, 1 = optimal)")
         .x_label_formatter(&|x| format!("{x:.0}"))
         .axis_desc_style(("sans-serif", LABEL_FONT))
+        .label_style(("sans-serif", TICK_FONT))
         .draw()?;
     for (policy, colour, radius) in policies(records) {
         let points: Vec<(f64, f64)> = records

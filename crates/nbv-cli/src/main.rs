@@ -21,6 +21,7 @@ mod formats;
 mod generate;
 mod input;
 mod output;
+mod plot;
 mod rank;
 mod simulate;
 mod svg;
@@ -91,6 +92,9 @@ enum Command {
     Scene(formats::SceneArgs),
     /// Run every policy on every scene of a suite; print a summary, the records or plots.
     Eval(eval::EvalArgs),
+    /// Write an SVG figure: a scene's gain map, or a simulated loop's entropy and σ.
+    #[command(subcommand)]
+    Plot(plot::PlotCommand),
     /// Print a shell completion script (e.g. `nbv completions bash > ~/.local/share/bash-completion/completions/nbv`).
     Completions {
         /// The shell.
@@ -323,6 +327,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Generate(args) => generate::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Eval(args) => eval::run(&args),
+        Command::Plot(command) => plot::run(&command),
         Command::Check(args) => {
             let (name, scene) = input::read_scene(&args.scene)?;
             // Every check of rank, select and simulate, so that a scene that passes here

@@ -17,6 +17,12 @@ pub(crate) const TITLE_FONT: u32 = 20;
 /// Font size of axis descriptions and legends.
 pub(crate) const LABEL_FONT: u32 = 15;
 
+/// Font size of tick labels.
+pub(crate) const TICK_FONT: u32 = 12;
+
+/// Space above a title, pixels.
+pub(crate) const TITLE_TOP_MARGIN_PX: u32 = 8;
+
 /// One colour per series (matplotlib's tab10, colour-blind tolerable in this order).
 pub(crate) const PALETTE: [RGBColor; 6] = [
     RGBColor(31, 119, 180),

@@ -8,11 +8,13 @@
 
 mod cli_doc;
 mod errors;
+mod eval;
 mod formats;
 // The scene schema's validator, shared so that both schemas are held by one implementation.
 #[path = "../../../nbv-scene/tests/it/json_schema.rs"]
 mod json_schema;
 mod output_schema;
+mod plot;
 mod rank;
 mod scene;
 mod simulate;

@@ -201,3 +201,29 @@ fn the_schema_rejects_the_old_dialects() {
     let one = command_schema(&schema, "bench");
     assert!(!Validator::new(&one).errors(&null_threads).is_empty());
 }
+
+#[test]
+fn eval_json_is_valid_against_the_output_schema() {
+    // The bundled scenes' folder as a suite (no manifest: every *.json, k = 3, every policy).
+    let schema = schema();
+    let folder = repo_root().join("examples/scenes");
+    let doc = json_of(&["eval", folder.to_str().unwrap(), "--format", "json"]);
+    let errors = Validator::new(&command_schema(&schema, "eval")).errors(&doc);
+    assert!(errors.is_empty(), "{errors:#?}");
+    assert!(Validator::new(&schema).errors(&doc).is_empty());
+    assert_eq!(
+        doc["records"].as_array().unwrap().len(),
+        bundled_scenes().len() * 6 - doc["not_computed"].as_array().unwrap().len()
+    );
+    let mut names = Vec::new();
+    keys(&doc, "", &mut names);
+    for (pointer, key) in names {
+        if pointer.contains("/stop_reasons/") {
+            continue;
+        }
+        assert!(
+            !UNIT_SUFFIXES.iter().any(|s| key.ends_with(s)),
+            "{pointer} carries a unit suffix"
+        );
+    }
+}
