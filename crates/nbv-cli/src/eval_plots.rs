@@ -271,7 +271,7 @@ fn ratio_to_bound(
     chart
         .configure_mesh()
         .x_desc("scene (index in the suite)")
-        .y_desc("gain / upper bound (ratio, 1 = optimal)")
+        .y_desc("gain / upper bound (ratio; the optimum is at or below 1)")
         .x_label_formatter(&|x| format!("{x:.0}"))
         .axis_desc_style(("sans-serif", LABEL_FONT))
         .label_style(("sans-serif", TICK_FONT))
