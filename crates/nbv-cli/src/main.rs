@@ -4,7 +4,8 @@
 //!
 //! Argument parsing (clap), tables and progress bars live in this crate only;
 //! the numbers come from the library crates `nbv` (ranking and selection),
-//! `nbv-active` (the loop) and `nbv-scene` (the file formats).
+//! `nbv-active` (the loop), `nbv-scene` (the file formats) and `nbv-eval` (benchmark
+//! suites); `nbv eval --plots` and `nbv plot` draw SVG with plotters.
 //!
 //! Exit codes: 0 success, 1 an input or runtime error (message on stderr,
 //! naming the file and the field), 2 a usage error (from clap).
