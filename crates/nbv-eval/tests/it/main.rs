@@ -252,3 +252,56 @@ fn manifest_errors_name_the_file_and_field() {
             .ends_with("no scene files (*.json) in the folder")
     );
 }
+
+/// The standard suite's committed results (`benchmarks/suites/standard/results.json`, written
+/// by `regenerate.sh`) are what the runner computes now, on its first and last scenes (the
+/// whole suite takes too long for a debug test). When a change moves them on purpose, rerun
+/// `sh benchmarks/suites/standard/regenerate.sh`.
+#[test]
+fn the_standard_suite_s_committed_results_are_current() {
+    let root =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benchmarks/suites/standard");
+    let suite = Suite::from_path(&root.join("suite.json")).unwrap_or_else(|e| panic!("{e}"));
+    let text = std::fs::read_to_string(root.join("results.json")).unwrap_or_else(|e| panic!("{e}"));
+    let committed: serde_json::Value =
+        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}"));
+    let committed: Vec<EvalRecord> =
+        serde_json::from_value(committed["records"].clone()).unwrap_or_else(|e| panic!("{e}"));
+    let last = suite.scenes.len() - 1;
+    for index in [0, last] {
+        let scene = &suite.scenes[index];
+        let now = nbv_eval::evaluate_scene(&scene.path, &scene.label, &suite.spec, index)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let then: Vec<&EvalRecord> = committed
+            .iter()
+            .filter(|r| r.scene_index == index)
+            .collect();
+        assert_eq!(now.records.len(), then.len(), "{}", scene.label);
+        for (a, b) in now.records.iter().zip(then) {
+            let hint = format!(
+                "{} {}: rerun sh benchmarks/suites/standard/regenerate.sh",
+                a.scene, a.policy
+            );
+            assert_eq!(
+                (&a.scene, a.policy, &a.selected, &a.stop_reasons),
+                (&b.scene, b.policy, &b.selected, &b.stop_reasons),
+                "{hint}"
+            );
+            for (x, y) in [
+                (a.total_gain, b.total_gain),
+                (a.total_score, b.total_score),
+                (a.upper_bound, b.upper_bound),
+                (a.views_to_stop, b.views_to_stop),
+                (a.final_translation_error, b.final_translation_error),
+                (a.final_rotation_error, b.final_rotation_error),
+                (a.mean_nees, b.mean_nees),
+            ] {
+                assert!(
+                    (x - y).abs() <= 1e-9 * x.abs().max(y.abs()),
+                    "{hint}: {x} now, {y} committed"
+                );
+            }
+            assert_eq!(a.optimum.is_some(), b.optimum.is_some(), "{hint}");
+        }
+    }
+}
