@@ -4,7 +4,8 @@
 //!
 //! Argument parsing (clap), tables and progress bars live in this crate only;
 //! the numbers come from the library crates `nbv` (ranking and selection),
-//! `nbv-active` (the loop) and `nbv-scene` (the file formats).
+//! `nbv-active` (the loop), `nbv-scene` (the file formats) and `nbv-eval` (benchmark
+//! suites); `nbv eval --plots` and `nbv plot` draw SVG with plotters.
 //!
 //! Exit codes: 0 success, 1 an input or runtime error (message on stderr,
 //! naming the file and the field), 2 a usage error (from clap).
@@ -13,14 +14,18 @@
 //! left out when the error is not about a file and FIELD a flag (`--policy`) when a flag
 //! is at fault.
 
+mod eval;
+mod eval_plots;
 mod finite;
 mod flags;
 mod formats;
 mod generate;
 mod input;
 mod output;
+mod plot;
 mod rank;
 mod simulate;
+mod svg;
 mod view;
 
 use std::path::PathBuf;
@@ -89,6 +94,11 @@ enum Command {
     Export(formats::ExportCommand),
     /// Assemble a scene from a viewpoint set, a belief file and a mesh (sampled into points).
     Scene(formats::SceneArgs),
+    /// Run every policy on every scene of a suite; print a summary, the records or plots.
+    Eval(eval::EvalArgs),
+    /// Write an SVG figure: a scene's gain map, or a simulated loop's entropy and σ.
+    #[command(subcommand)]
+    Plot(plot::PlotCommand),
     /// Print a shell completion script (e.g. `nbv completions bash > ~/.local/share/bash-completion/completions/nbv`).
     Completions {
         /// The shell.
@@ -339,6 +349,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Generate(args) => generate::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::View(args) => view::run(&args),
+        Command::Eval(args) => eval::run(&args),
+        Command::Plot(command) => plot::run(&command),
         Command::Check(args) => {
             let (name, scene) = input::read_scene(&args.scene)?;
             // Every check of rank, select and simulate, so that a scene that passes here
