@@ -137,6 +137,25 @@ pub enum FisherError {
         #[source]
         source: pose_belief::PoseError,
     },
+    /// A symmetry's field is invalid (an axis that is zero or not finite, an offset that is not
+    /// finite, a discretisation step that is not positive).
+    #[error("symmetry {field}: {reason}")]
+    InvalidSymmetry {
+        /// Which field (`"axis"`, `"offset"`, `"max_sym_disc_step"`).
+        field: &'static str,
+        /// The symmetry's index, when the caller knows it.
+        index: Option<usize>,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Continuous symmetries that no bounded object has together.
+    #[error("continuous symmetry {index}: {reason}")]
+    IncompatibleSymmetries {
+        /// The first axis that does not fit the others.
+        index: usize,
+        /// Why.
+        reason: String,
+    },
     /// Finite inputs produced a non-finite result (overflow), e.g. information of order 1e300.
     #[error("{quantity} is not finite (overflow from extreme but finite inputs)")]
     NonFiniteResult {

@@ -27,6 +27,10 @@
 //! The D gain does not depend on this choice (it is invariant under any invertible change of
 //! tangent coordinates); A, E and task gains do. Gains are in nats.
 //!
+//! **Symmetric objects.** [`symmetry`] holds an object's symmetries and the gain modulo them:
+//! the efficient information about the pose modulo a continuous symmetry, in a padded 6×6
+//! form that [`GaussianPrior6`] evaluates unchanged (`docs/derivations/symmetry.md`).
+//!
 //! Derivations of every formula: `docs/derivations/information-gain.md`
 //! (in the repository root).
 //!
@@ -60,6 +64,7 @@ mod error;
 pub mod fixed6;
 mod prior;
 mod prior6;
+pub mod symmetry;
 mod validate;
 
 pub use criteria::{Criterion, TASK_RANK_REL_TOL};
