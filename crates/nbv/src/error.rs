@@ -159,6 +159,19 @@ pub enum NbvError {
         #[source]
         source: fisher::FisherError,
     },
+    /// The object's continuous symmetries cannot be used together.
+    #[error("object symmetries: {source}")]
+    InvalidSymmetries {
+        /// Why (the `fisher` crate's check).
+        #[source]
+        source: fisher::FisherError,
+    },
+    /// A belief prepared for another scorer's symmetry was passed to a scorer: prepare it
+    /// with [`crate::scorer::ViewScorer::prepare`] of the scorer that evaluates.
+    #[error(
+        "the belief was prepared for another symmetry quotient than the scorer's; prepare it with the scorer's `prepare`"
+    )]
+    SymmetryMismatch,
     /// A candidate index is out of range.
     #[error("candidate index {index} is out of range for {len} candidates")]
     IndexOutOfRange {

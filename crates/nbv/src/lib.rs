@@ -75,9 +75,14 @@ pub mod progress;
 pub mod rank;
 pub mod scorer;
 pub mod select;
+mod symmetric;
 pub mod viewpoints;
 
 pub use error::NbvError;
+
+/// Object symmetries and the quotient gain (the `fisher` crate's module, re-exported for the
+/// crates that build scorers).
+pub use fisher::symmetry;
 
 /// The types a pipeline needs to rank views, in one import:
 /// `use nbv::prelude::*;`.

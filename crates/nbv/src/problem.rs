@@ -26,6 +26,7 @@ use crate::NbvError;
 use crate::cost::CostModel;
 pub use crate::scorer::Candidate;
 use crate::scorer::{NotSeen, PreparedBelief, ViewScorer, check_pose};
+use crate::symmetry::ObjectSymmetries;
 
 /// A validated next-best-view problem.
 #[derive(Clone)]
@@ -100,7 +101,7 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn from_scorer(scorer: ViewScorer, belief: PoseGaussian) -> Result<Self, NbvError> {
-        let prepared = PreparedBelief::try_new(&belief)?;
+        let prepared = scorer.prepare(&belief)?;
         Ok(Self {
             scorer,
             belief,
@@ -135,8 +136,35 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn with_belief(mut self, belief: PoseGaussian) -> Result<Self, NbvError> {
-        self.prepared = PreparedBelief::try_new(&belief)?;
+        self.prepared = self.scorer.prepare(&belief)?;
         self.belief = belief;
+        Ok(self)
+    }
+
+    /// The same problem for an object with `symmetries` ([`ViewScorer::with_symmetries`]):
+    /// ranking and selection score views modulo its continuous symmetries.
+    ///
+    /// Errors: as [`ViewScorer::with_symmetries`], and a covariance the gain cannot factor.
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// use nbv::symmetry::{ContinuousSymmetry, ObjectSymmetries};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0)], None)?;
+    /// let can = ObjectSymmetries::try_new(vec![ContinuousSymmetry::try_new(Vector3::z(), Vector3::zeros())?], vec![])?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?
+    ///     .with_symmetries(&can)?;
+    /// // Five quotient coordinates, the sixth (the spin) reported as 0.
+    /// assert_eq!(problem.prepared_belief().prior_std()[5], 0.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_symmetries(mut self, symmetries: &ObjectSymmetries) -> Result<Self, NbvError> {
+        self.scorer = self.scorer.with_symmetries(symmetries)?;
+        self.prepared = self.scorer.prepare(&self.belief)?;
         Ok(self)
     }
 

@@ -21,6 +21,7 @@ use std::sync::Arc;
 
 use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
 use fisher::accumulate::view_information;
+use fisher::symmetry::{ObjectSymmetries, SymmetryQuotient};
 use nalgebra::Matrix6;
 use pose_belief::{PoseGaussian, Se3};
 use serde::Serialize;
@@ -28,6 +29,7 @@ use serde::Serialize;
 use crate::NbvError;
 use crate::cost::{CostModel, WeightedMotionCost};
 use crate::prior::{PreparedCovariance, kernel_information};
+use crate::symmetric::{reported_std, scoring_covariance, scoring_information};
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -130,7 +132,9 @@ pub struct ViewEvaluation {
     /// Object points the view sees at the belief mean.
     pub seen: usize,
     /// Posterior standard deviation per tangent axis after this view (the prior's
-    /// when nothing is seen), metres then radians.
+    /// when nothing is seen), metres then radians. With a continuous symmetry
+    /// ([`ViewScorer::with_symmetries`]) the first $m$ entries are the quotient's coordinates,
+    /// named by [`SymmetryQuotient::coordinate_names`], and the rest are 0.
     pub posterior_std: [f64; DIM],
     /// Why the view sees nothing (`None` when it sees at least one point).
     pub not_seen: Option<NotSeen>,
@@ -157,6 +161,8 @@ impl ViewEvaluation {
 pub struct PreparedBelief {
     mean: Se3,
     prior: PreparedCovariance,
+    /// The quotient the covariance was carried into (`None`: the full tangent).
+    quotient: Option<SymmetryQuotient>,
 }
 
 impl PreparedBelief {
@@ -187,9 +193,19 @@ impl PreparedBelief {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn try_new(belief: &PoseGaussian) -> Result<Self, NbvError> {
+        Self::try_new_in(belief, None)
+    }
+
+    /// Prepares `belief` for a scorer with the quotient `quotient` (its covariance carried
+    /// into the quotient first; `None` is [`PreparedBelief::try_new`]).
+    fn try_new_in(
+        belief: &PoseGaussian,
+        quotient: Option<&SymmetryQuotient>,
+    ) -> Result<Self, NbvError> {
         Ok(Self {
             mean: *belief.mean(),
-            prior: PreparedCovariance::new(belief.covariance())?,
+            prior: PreparedCovariance::new(&scoring_covariance(quotient, belief.covariance()))?,
+            quotient: quotient.copied(),
         })
     }
 
@@ -203,7 +219,7 @@ impl PreparedBelief {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn prior_std(&self) -> [f64; DIM] {
-        self.prior.std()
+        reported_std(self.quotient.as_ref(), self.prior.std())
     }
 }
 
@@ -218,6 +234,10 @@ pub struct ViewScorer {
     noise: PixelNoise,
     points: ObjectPoints,
     cost_model: Arc<dyn CostModel>,
+    /// The object's symmetries, as given.
+    symmetries: ObjectSymmetries,
+    /// The quotient by the object's continuous symmetries (`None`: the ordinary gain).
+    symmetry: Option<SymmetryQuotient>,
 }
 
 impl fmt::Debug for ViewScorer {
@@ -295,6 +315,8 @@ impl ViewScorer {
             noise,
             points,
             cost_model: Arc::new(WeightedMotionCost::default()),
+            symmetries: ObjectSymmetries::none(),
+            symmetry: None,
         })
     }
 
@@ -341,6 +363,84 @@ impl ViewScorer {
     pub fn with_shared_cost_model(mut self, cost_model: Arc<dyn CostModel>) -> Self {
         self.cost_model = cost_model;
         self
+    }
+
+    /// The same scorer for an object with `symmetries`: with a continuous symmetry every gain,
+    /// posterior standard deviation and set gain is taken modulo it,
+    /// $\tfrac12\log\det(I + P\Sigma P^\top I_v)$ with $I_v$ the efficient information
+    /// (`fisher::symmetry`, `docs/derivations/symmetry.md`); discrete symmetries alone leave
+    /// the gain unchanged. [`ObjectSymmetries::none`] restores the ordinary gain.
+    ///
+    /// Errors: continuous axes no bounded object has together
+    /// ([`NbvError::InvalidSymmetries`]).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::{Point3, Vector3};
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// use fisher::symmetry::{ContinuousSymmetry, ObjectSymmetries};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// // A ring of points about the object's z axis, seen along that axis.
+    /// let ring: Vec<Point3<f64>> = (0..12)
+    ///     .map(|k| { let a = k as f64 * std::f64::consts::TAU / 12.0; Point3::new(0.05 * a.cos(), 0.05 * a.sin(), 0.0) })
+    ///     .collect();
+    /// let points = ObjectPoints::try_new(&ring, None)?;
+    /// let plain = ViewScorer::try_new(vec![Candidate::new("top", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// let can = ObjectSymmetries::try_new(vec![ContinuousSymmetry::try_new(Vector3::z(), Vector3::zeros())?], vec![])?;
+    /// let symmetric = plain.clone().with_symmetries(&can)?;
+    /// let mut sigma = Matrix6::identity() * 1e-4;
+    /// sigma[(5, 5)] = 1.0; // the spin about the axis is unknown
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 0.5)), sigma)?;
+    /// let g_plain = plain.evaluate(&plain.prepare(&belief)?, 0, None)?.gain_nats;
+    /// let g_sym = symmetric.evaluate(&symmetric.prepare(&belief)?, 0, None)?.gain_nats;
+    /// // The plain gain counts nats for the spin, which no view can learn on a ring.
+    /// assert!(g_plain > g_sym + 1.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_symmetries(mut self, symmetries: &ObjectSymmetries) -> Result<Self, NbvError> {
+        self.symmetry = symmetries
+            .quotient()
+            .map_err(|source| NbvError::InvalidSymmetries { source })?;
+        self.symmetries = symmetries.clone();
+        Ok(self)
+    }
+
+    /// The object's symmetries ([`ObjectSymmetries::none`] unless set).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::Se3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// assert!(scorer.symmetries().is_empty());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn symmetries(&self) -> &ObjectSymmetries {
+        &self.symmetries
+    }
+
+    /// The quotient every gain is taken in, `None` without a continuous symmetry.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::Se3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// assert!(scorer.symmetry_quotient().is_none());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn symmetry_quotient(&self) -> Option<&SymmetryQuotient> {
+        self.symmetry.as_ref()
     }
 
     /// The candidates, in input order.
@@ -445,11 +545,26 @@ impl ViewScorer {
         &self.cost_model
     }
 
-    /// Prepares a belief for scoring ([`PreparedBelief::try_new`]).
+    /// Prepares a belief for scoring ([`PreparedBelief::try_new`]; with a symmetry, its
+    /// covariance carried into the quotient first).
     ///
     /// Errors: a covariance the gain cannot factor.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-2)?;
+    /// approx::assert_relative_eq!(scorer.prepare(&belief)?.prior_std()[0], 0.1, max_relative = 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn prepare(&self, belief: &PoseGaussian) -> Result<PreparedBelief, NbvError> {
-        PreparedBelief::try_new(belief)
+        PreparedBelief::try_new_in(belief, self.symmetry.as_ref())
     }
 
     fn candidate(&self, index: usize) -> Result<&Candidate, NbvError> {
@@ -569,6 +684,9 @@ impl ViewScorer {
         index: usize,
         current: Option<&Se3>,
     ) -> Result<ViewEvaluation, NbvError> {
+        if belief.quotient != self.symmetry {
+            return Err(NbvError::SymmetryMismatch);
+        }
         let (j, seen, tally) = self.information(index, &belief.mean)?;
         let cost = self.cost(index, current)?;
         if seen == 0 {
@@ -576,12 +694,14 @@ impl ViewScorer {
                 gain_nats: 0.0,
                 cost,
                 seen,
-                posterior_std: belief.prior.std(),
+                posterior_std: belief.prior_std(),
                 not_seen: Some(tally),
             });
         }
         let id = &self.candidates[index].id;
         let j = kernel_information(id, index, &j)?;
+        // The symmetry hook: J_v into the quotient (the identity without a symmetry).
+        let j = scoring_information(self.symmetry.as_ref(), id, index, j)?;
         let (gain_nats, posterior_std) =
             belief
                 .prior
@@ -601,7 +721,7 @@ impl ViewScorer {
             gain_nats,
             cost,
             seen,
-            posterior_std,
+            posterior_std: reported_std(self.symmetry.as_ref(), posterior_std),
             not_seen: None,
         })
     }

@@ -33,7 +33,8 @@ impl InformationProblem {
         let final_gains = self.marginal_gains(&run.belief, &run.selected, parallel)?;
         let (gain_bound_final, score_bound_final) =
             self.top_k_bounds(total_gain_nats, &final_gains, k, sets);
-        let posterior_std = run.belief.std();
+        let posterior_std =
+            crate::symmetric::reported_std(self.quotient.as_ref(), run.belief.std());
         // Each view is charged from the current pose: the visiting order is the pick order.
         let visits = run
             .picks

@@ -59,7 +59,9 @@ use crate::prior::{PreparedCovariance, validated_information};
 use crate::problem::ViewProblem;
 use crate::progress::{Progress, ProgressCounter};
 use crate::scorer::id_ranks;
+use crate::symmetric::scoring_covariance;
 use bounds::AdmissibleSets;
+use fisher::symmetry::SymmetryQuotient;
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -88,6 +90,9 @@ pub struct InformationProblem {
     /// the tie-break (smaller id wins) used by every algorithm.
     id_rank: Vec<usize>,
     lambda: f64,
+    /// The symmetry quotient the terms are in, for reporting standard deviations
+    /// (`None`: the full tangent).
+    quotient: Option<SymmetryQuotient>,
 }
 
 impl InformationProblem {
@@ -151,6 +156,7 @@ impl InformationProblem {
             costs,
             id_rank,
             lambda,
+            quotient: None,
         })
     }
 
@@ -429,10 +435,17 @@ impl ViewProblem {
             let (information, seen, _) = self.accumulate(index)?;
             // A view that sees nothing carries no information, as ranking scores it (the
             // accumulator of a pose too extreme to project anything may hold NaN).
-            let information = if seen == 0 {
-                Matrix6::zeros()
-            } else {
-                information
+            let information = match (seen, self.scorer().symmetry_quotient()) {
+                (0, _) => Matrix6::zeros(),
+                (_, None) => information,
+                // The symmetry hook: the efficient information about the quotient.
+                (_, Some(q)) => q.efficient_information(&information).map_err(|source| {
+                    NbvError::InvalidInformation {
+                        id: self.candidates()[index].id.clone(),
+                        index,
+                        source,
+                    }
+                })?,
             };
             Ok(InformationTerm {
                 id: self.candidates()[index].id.clone(),
@@ -445,7 +458,14 @@ impl ViewProblem {
         } else {
             with_threads(parallelism, || evaluate_all(n, true, progress, term))??
         };
-        InformationProblem::new(*self.belief().covariance(), terms, self.lambda())
+        let quotient = self.scorer().symmetry_quotient();
+        let mut problem = InformationProblem::new(
+            scoring_covariance(quotient, self.belief().covariance()),
+            terms,
+            self.lambda(),
+        )?;
+        problem.quotient = quotient.copied();
+        Ok(problem)
     }
 
     /// Selects up to `options.k` views (see [`InformationProblem::select`]).

@@ -10,4 +10,5 @@ mod rank_golden;
 mod rank_properties;
 mod select_greedy;
 mod select_path;
+mod symmetry_gain;
 mod viewpoints;
