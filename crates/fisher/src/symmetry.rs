@@ -325,22 +325,31 @@ impl ObjectSymmetries {
             .try_inverse()
             .map(|inv| inv * rhs)
             .filter(|c| c.iter().all(|v| v.is_finite()));
-        for (index, s) in self.continuous.iter().enumerate() {
-            let distance =
-                centre.map(|c| (c - s.offset_object).cross(s.axis_object.as_ref()).norm());
-            if !distance.is_some_and(|d| d <= SYMMETRY_AXIS_TOLERANCE) {
-                return Err(FisherError::IncompatibleSymmetries {
+        let meets = |c: &Vector3<f64>| {
+            self.continuous.iter().all(|s| {
+                (c - s.offset_object).cross(s.axis_object.as_ref()).norm()
+                    <= SYMMETRY_AXIS_TOLERANCE
+            })
+        };
+        match centre {
+            Some(c) if meets(&c) => Ok(Some(SymmetryQuotient::point(c))),
+            _ => {
+                // Blame the first axis that is not axis 0 (one exists: not all coincide).
+                let index = self
+                    .continuous
+                    .iter()
+                    .position(|s| !same_line(s))
+                    .unwrap_or(0);
+                Err(FisherError::IncompatibleSymmetries {
                     index,
                     reason: format!(
                         "its axis neither coincides with axis 0 nor meets the other axes in one \
                          point (within {SYMMETRY_AXIS_TOLERANCE:e} m); rotations about such axes \
                          compose to translations, which no bounded object is symmetric under"
                     ),
-                });
+                })
             }
         }
-        // `distance.is_some_and` above held for index 0, so the centre exists.
-        Ok(centre.map(SymmetryQuotient::point))
     }
 
     /// Every symmetry transform `T_object_object'` the BOP toolkit compares poses under, in its
@@ -764,6 +773,34 @@ mod tests {
         approx::assert_relative_eq!(info[(0, 0)], 1.0, epsilon = 1e-12);
         approx::assert_relative_eq!(info[(3, 3)], 1.0, epsilon = 1e-12);
         assert!(info.iter().all(|v| v.is_finite()));
+    }
+
+    #[test]
+    fn incompatible_axes_name_the_axis_that_does_not_fit() {
+        let z = ContinuousSymmetry::try_new(Vector3::z(), Vector3::zeros()).unwrap();
+        let shifted =
+            ContinuousSymmetry::try_new(Vector3::z(), Vector3::new(0.1, 0.0, 0.0)).unwrap();
+        let skew = ContinuousSymmetry::try_new(Vector3::x(), Vector3::new(0.0, 0.1, 0.0)).unwrap();
+        for others in [vec![z, shifted], vec![z, z, skew]] {
+            let want = others.len() - 1;
+            match ObjectSymmetries::try_new(others, vec![]) {
+                Err(FisherError::IncompatibleSymmetries { index, .. }) => assert_eq!(index, want),
+                other => panic!("{other:?}"),
+            }
+        }
+        // Three axes through (0, 0, 0.1): a sphere about that point.
+        let x = ContinuousSymmetry::try_new(Vector3::x(), Vector3::new(0.0, 0.0, 0.1)).unwrap();
+        let y = ContinuousSymmetry::try_new(Vector3::y(), Vector3::new(0.0, 0.0, 0.1)).unwrap();
+        let z1 = ContinuousSymmetry::try_new(Vector3::z(), Vector3::zeros()).unwrap();
+        let q = ObjectSymmetries::try_new(vec![x, y, z1], vec![])
+            .unwrap()
+            .quotient()
+            .unwrap()
+            .unwrap();
+        assert_eq!(q.dim(), 3);
+        let w_inv = q.tangent_from_coordinates();
+        // The symmetry columns are rotations about (0, 0, 0.1).
+        approx::assert_relative_eq!(w_inv[(1, 3)], 0.1, epsilon = 1e-15);
     }
 
     #[test]
