@@ -17,6 +17,7 @@
 //! Derivation: `docs/derivations/estimation-and-stopping.md`, sections 1 and 5.
 
 use nbv::scorer::ViewScorer;
+use nbv::symmetry::ObjectSymmetries;
 use pose_belief::{PoseGaussian, Se3};
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +27,7 @@ use crate::policy::{SelectionPolicy, ViewScore};
 use crate::sensor::Sensor;
 #[cfg(doc)]
 use crate::sensor::SimulatedSensor;
-use crate::stopping::{LoopProgress, StopReason, StoppingRule};
+use crate::stopping::{LoopProgress, PoseErrorModel, StopReason, StoppingRule};
 
 /// The belief's error against the truth.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -168,6 +169,10 @@ pub struct ActiveLoop<'a> {
     /// The camera's pose before the first view (e.g. a scene's `current_view`); `None` when
     /// unknown, in which case the cost model decides (the weighted cost charges nothing).
     pub t_world_camera_start: Option<Se3>,
+    /// The symmetries the MSSD and ADD-S stopping rules minimise over; `None`: the scorer's
+    /// ([`ViewScorer::symmetries`]). Set it to judge success with the object's symmetries while
+    /// planning without them (a plain-gain baseline).
+    pub success_symmetries: Option<ObjectSymmetries>,
 }
 
 /// Default step cap of [`ActiveLoop::new`].
@@ -193,6 +198,7 @@ impl<'a> ActiveLoop<'a> {
             allow_repeats: false,
             max_steps: DEFAULT_LOOP_MAX_STEPS,
             t_world_camera_start: None,
+            success_symmetries: None,
         }
     }
 
@@ -281,8 +287,22 @@ impl<'a> ActiveLoop<'a> {
         let mut steps = Vec::new();
         let cost_budget = stop.cost_budget().unwrap_or(f64::INFINITY);
         let mut current = self.t_world_camera_start;
+        // The object model of the pose-error rules (MSSD, ADD-S), built once per run.
+        let model = if stop.needs_model() {
+            let points = self.scorer.points();
+            let points_object = (0..points.len()).filter_map(|i| points.point(i)).collect();
+            let symmetries = self
+                .success_symmetries
+                .as_ref()
+                .unwrap_or_else(|| self.scorer.symmetries());
+            Some(PoseErrorModel::try_new(points_object, symmetries)?)
+        } else {
+            None
+        };
         let stop_reason = loop {
-            if let Some(reason) = stop.check(belief.covariance(), &progress)? {
+            if let Some(reason) =
+                stop.check_with_model(belief.covariance(), &progress, model.as_ref())?
+            {
                 break reason;
             }
             if steps.len() >= self.max_steps {

@@ -10,6 +10,7 @@ use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 use nbv::cost::WeightedMotionCost;
 use nbv::problem::Candidate;
 use nbv::scorer::ViewScorer;
+use nbv::symmetry::ObjectSymmetries;
 use pose_belief::sampling::tangent_sample;
 use pose_belief::{PoseGaussian, Se3};
 use rand::SeedableRng;
@@ -68,6 +69,9 @@ pub struct LoopScene {
     pub motion_cost: Option<WeightedMotionCost>,
     /// The camera's pose before the first view.
     pub t_world_camera_start: Option<Se3>,
+    /// The object's symmetries: with a continuous one the scorer (hence every policy) scores
+    /// views modulo it, and the MSSD / ADD-S rules minimise over them.
+    pub symmetries: ObjectSymmetries,
 }
 
 /// Half extents of the standard scene's box object, metres (a 16 × 10 × 6 cm box).
@@ -173,6 +177,7 @@ impl LoopScene {
             sigma_px: 1.0,
             motion_cost: None,
             t_world_camera_start: None,
+            symmetries: ObjectSymmetries::none(),
         })
     }
 
@@ -204,7 +209,8 @@ impl LoopScene {
             noise,
             self.points.clone(),
         )?
-        .with_cost_model(motion))
+        .with_cost_model(motion)
+        .with_symmetries(&self.symmetries)?)
     }
 
     /// Ids of the standard scene's fixed ring, in azimuth order.

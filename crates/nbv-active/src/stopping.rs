@@ -9,6 +9,9 @@
 //!   for a success region in the tangent ([`SuccessRegion`]); estimated by seeded Monte Carlo
 //!   with a Wilson or Clopper–Pearson interval ([`monte_carlo_success`]) or bounded in closed
 //!   form from the Gaussian ([`gaussian_success_bounds`]).
+//! * [`PoseErrorRule`]: symmetry-aware success in the metrics pose users know, BOP's MSSD and
+//!   ADD-S: $P(e(\bar T, T) \le \tau) \ge \rho$ by seeded Monte Carlo over the belief with the
+//!   object's points and symmetries ([`PoseErrorModel`]), with the same intervals.
 //! * Budgets: number of views and total cost ([`StoppingRule::MaxViews`], [`StoppingRule::MaxCost`]).
 //!
 //! Everything acts on the belief's covariance $\Sigma$ in the tangent at its mean, in the
@@ -17,7 +20,10 @@
 
 mod checked;
 mod fixed_serde;
+mod pose_error;
 pub mod stats;
+
+pub use pose_error::{PoseErrorModel, PoseErrorRule, PoseMetric};
 
 use nalgebra::{DMatrix, Matrix6, SymmetricEigen, Vector6};
 use rand::SeedableRng;
@@ -892,6 +898,9 @@ pub enum StoppingRule {
     DirectionStd(DirectionStdRule),
     /// Stop when the success probability is at least $\rho$.
     SuccessProbability(Box<SuccessRule>),
+    /// Stop when the probability that the MSSD or ADD-S of the belief mean is within a
+    /// threshold is at least $\rho$ (needs the object model: [`StoppingRule::check_with_model`]).
+    PoseError(Box<PoseErrorRule>),
     /// Stop after this many views.
     MaxViews {
         /// The view budget.
@@ -922,6 +931,19 @@ pub enum StopReason {
     SuccessProbabilityReached {
         /// The lower value that met the threshold.
         lower_probability: f64,
+        /// The threshold $\rho$.
+        min_probability: f64,
+    },
+    /// The Monte Carlo lower value of $P(e \le \tau)$ reached $\rho$.
+    PoseErrorReached {
+        /// `mssd` or `add_s`.
+        metric: PoseMetric,
+        /// The threshold $\tau$, metres.
+        max_error: f64,
+        /// The interval's lower end that met the threshold.
+        lower_probability: f64,
+        /// The point estimate.
+        p_hat: f64,
         /// The threshold $\rho$.
         min_probability: f64,
     },
@@ -1018,7 +1040,67 @@ impl StoppingRule {
         covariance: &Matrix6<f64>,
         progress: &LoopProgress,
     ) -> Result<Option<StopReason>, ActiveError> {
+        self.check_with_model(covariance, progress, None)
+    }
+
+    /// Whether the rule (or one of its parts) is a [`StoppingRule::PoseError`], which needs the
+    /// object model.
+    ///
+    /// ```
+    /// use nbv_active::stopping::StoppingRule;
+    /// assert!(!StoppingRule::MaxViews { views: 1 }.needs_model());
+    /// ```
+    pub fn needs_model(&self) -> bool {
+        match self {
+            Self::PoseError(_) => true,
+            Self::AnyOf { rules } => rules.iter().any(Self::needs_model),
+            _ => false,
+        }
+    }
+
+    /// [`StoppingRule::check`] with the object model the pose-error rules need.
+    ///
+    /// Errors: a [`StoppingRule::PoseError`] without a model, and [`StoppingRule::check`]'s.
+    ///
+    /// ```
+    /// use nalgebra::{Matrix6, Point3};
+    /// use fisher::symmetry::ObjectSymmetries;
+    /// use nbv_active::stopping::*;
+    /// let mc = MonteCarloSettings::try_new(500, 1, 0.95, IntervalKind::Wilson)?;
+    /// let rule = StoppingRule::PoseError(Box::new(PoseErrorRule::try_new(PoseMetric::Mssd, 0.01, 0.9, mc)?));
+    /// let model = PoseErrorModel::try_new(vec![Point3::new(0.05, 0.0, 0.0)], &ObjectSymmetries::none())?;
+    /// let tight = Matrix6::identity() * 1e-8;
+    /// let reason = rule.check_with_model(&tight, &LoopProgress::default(), Some(&model))?;
+    /// assert!(matches!(reason, Some(StopReason::PoseErrorReached { .. })));
+    /// assert!(rule.check(&tight, &LoopProgress::default()).is_err());
+    /// # Ok::<(), nbv_active::ActiveError>(())
+    /// ```
+    pub fn check_with_model(
+        &self,
+        covariance: &Matrix6<f64>,
+        progress: &LoopProgress,
+        model: Option<&PoseErrorModel>,
+    ) -> Result<Option<StopReason>, ActiveError> {
         Ok(match self {
+            Self::PoseError(rule) => {
+                let model = model.ok_or_else(|| ActiveError::InvalidParameter {
+                    parameter: "stopping rule",
+                    reason: format!(
+                        "the {} rule needs the object's model points and symmetries",
+                        rule.metric.name()
+                    ),
+                })?;
+                let estimate = rule.estimate(covariance, model)?;
+                (estimate.interval.lower >= rule.min_probability).then_some(
+                    StopReason::PoseErrorReached {
+                        metric: rule.metric,
+                        max_error: rule.max_error,
+                        lower_probability: estimate.interval.lower,
+                        p_hat: estimate.p_hat,
+                        min_probability: rule.min_probability,
+                    },
+                )
+            }
             Self::DirectionStd(rule) => {
                 let groups = rule.evaluate(covariance);
                 groups
@@ -1045,7 +1127,7 @@ impl StoppingRule {
             }
             Self::AnyOf { rules } => {
                 for r in rules {
-                    if let Some(reason) = r.check(covariance, progress)? {
+                    if let Some(reason) = r.check_with_model(covariance, progress, model)? {
                         return Ok(Some(reason));
                     }
                 }

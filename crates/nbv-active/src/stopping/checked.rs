@@ -6,8 +6,8 @@ use nalgebra::{Matrix6, Vector6};
 use serde::Deserialize;
 
 use super::{
-    DirectionGroup, DirectionStdRule, IntervalKind, MonteCarloSettings, StoppingRule,
-    SuccessEstimator, SuccessRegion, SuccessRule, fixed_serde,
+    DirectionGroup, DirectionStdRule, IntervalKind, MonteCarloSettings, PoseErrorRule, PoseMetric,
+    StoppingRule, SuccessEstimator, SuccessRegion, SuccessRule, fixed_serde,
 };
 use crate::ActiveError;
 
@@ -104,12 +104,30 @@ impl TryFrom<SuccessRuleFile> for SuccessRule {
     }
 }
 
+/// [`PoseErrorRule`] as written in a file.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PoseErrorRuleFile {
+    metric: PoseMetric,
+    max_error: f64,
+    min_probability: f64,
+    monte_carlo: MonteCarloSettings,
+}
+
+impl TryFrom<PoseErrorRuleFile> for PoseErrorRule {
+    type Error = ActiveError;
+    fn try_from(f: PoseErrorRuleFile) -> Result<Self, ActiveError> {
+        Self::try_new(f.metric, f.max_error, f.min_probability, f.monte_carlo)
+    }
+}
+
 /// [`StoppingRule`] as written in a file.
 #[derive(Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub(super) enum StoppingRuleFile {
     DirectionStd(DirectionStdRule),
     SuccessProbability(Box<SuccessRule>),
+    PoseError(Box<PoseErrorRule>),
     MaxViews { views: usize },
     MaxCost { cost: f64 },
     AnyOf { rules: Vec<StoppingRule> },
@@ -121,6 +139,7 @@ impl TryFrom<StoppingRuleFile> for StoppingRule {
         match f {
             StoppingRuleFile::DirectionStd(rule) => Ok(Self::DirectionStd(rule)),
             StoppingRuleFile::SuccessProbability(rule) => Ok(Self::SuccessProbability(rule)),
+            StoppingRuleFile::PoseError(rule) => Ok(Self::PoseError(rule)),
             StoppingRuleFile::MaxViews { views } => Ok(Self::MaxViews { views }),
             StoppingRuleFile::MaxCost { cost } => Self::try_max_cost(cost),
             StoppingRuleFile::AnyOf { rules } => Self::try_any_of(rules),
