@@ -108,6 +108,8 @@ pub fn assemble_scene(
             belief,
             points_object,
             normals_object,
+
+            symmetries: nbv::symmetry::ObjectSymmetries::none(),
         },
         current_view,
         candidates: views.candidates,

@@ -206,6 +206,8 @@ pub fn generate_scene(options: &GenerateOptions) -> Result<Scene, SceneError> {
             })?,
             points_object,
             normals_object: Some(normals_object),
+
+            symmetries: nbv::symmetry::ObjectSymmetries::none(),
         },
         current_view,
         candidates,

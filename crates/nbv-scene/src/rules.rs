@@ -9,8 +9,8 @@
 use nalgebra::{Matrix6, Vector6};
 use nbv_active::policy::PolicySpec;
 use nbv_active::stopping::{
-    DirectionGroup, DirectionStdRule, StoppingRule, SuccessEstimator, SuccessRegion, SuccessRule,
-    d_gripper_d_object,
+    DirectionGroup, DirectionStdRule, IntervalKind, MonteCarloSettings, PoseErrorRule, PoseMetric,
+    StoppingRule, SuccessEstimator, SuccessRegion, SuccessRule, d_gripper_d_object,
 };
 use pose_belief::Se3;
 
@@ -100,10 +100,23 @@ pub fn parse_policy(s: &str) -> Result<PolicySpec, SceneError> {
     }
 }
 
+/// Belief samples of a `mssd:` or `adds:` rule when the text does not say.
+pub const DEFAULT_POSE_ERROR_SAMPLES: u64 = 400;
+
+/// Seed of the sample stream of a `mssd:` or `adds:` rule (fixed, so a run repeats).
+const POSE_ERROR_SEED: u64 = 13;
+
+/// Confidence of the Wilson interval of a `mssd:` or `adds:` rule.
+const POSE_ERROR_CONFIDENCE: f64 = 0.95;
+
 /// Parses `--stop`: one or more of `views:N`, `cost:C`, `std:T_M,R_RAD` (every translation
 /// std ≤ `T_M` metres and every rotation std ≤ `R_RAD`), `psucc:RHO:H1,...,H6` (Gaussian lower
-/// bound of P(|ξ_i| ≤ H_i for all i) ≥ RHO, box in the object tangent), joined by `+`
-/// (stop when any holds). Same as [`parse_stop_in_gripper`] without a gripper.
+/// bound of P(|ξ_i| ≤ H_i for all i) ≥ RHO, box in the object tangent),
+/// `mssd:TAU_M:RHO[:SAMPLES]` and `adds:TAU_M:RHO[:SAMPLES]` (the lower end of the 95 % Wilson
+/// interval of P(MSSD ≤ TAU_M), or of P(ADD-S ≤ TAU_M), over SAMPLES seeded belief draws,
+/// default [`DEFAULT_POSE_ERROR_SAMPLES`], at least RHO; symmetry-aware with the scene's
+/// `object.symmetries`), joined by `+` (stop when any holds). Same as
+/// [`parse_stop_in_gripper`] without a gripper.
 ///
 /// ```
 /// use nbv_scene::rules::parse_stop;
@@ -113,6 +126,9 @@ pub fn parse_policy(s: &str) -> Result<PolicySpec, SceneError> {
 /// assert!(matches!(r, StoppingRule::AnyOf { ref rules } if rules.len() == 2));
 /// assert!(parse_stop("psucc:0.9:0.002,0.002,0.002,0.02,0.02,0.02").is_ok());
 /// assert!(parse_stop("views:x").is_err());
+/// let StoppingRule::PoseError(mssd) = parse_stop("mssd:0.005:0.9")? else { panic!("not mssd") };
+/// assert_eq!(mssd.monte_carlo.samples, nbv_scene::rules::DEFAULT_POSE_ERROR_SAMPLES);
+/// assert!(parse_stop("adds:0.002:0.95:500").is_ok());
 /// # Ok::<(), nbv_scene::SceneError>(())
 /// ```
 pub fn parse_stop(s: &str) -> Result<StoppingRule, SceneError> {
@@ -207,11 +223,43 @@ pub fn parse_stop_in_gripper(
                     SuccessEstimator::GaussianLowerBound,
                 )?))
             }
+            "mssd" | "adds" => {
+                let metric = if head == "mssd" {
+                    PoseMetric::Mssd
+                } else {
+                    PoseMetric::AddS
+                };
+                let fields: Vec<&str> = tail.split(':').collect();
+                if !(2..=3).contains(&fields.len()) {
+                    return Err(bad(P, format!("`{head}:` needs TAU_M:RHO[:SAMPLES]")));
+                }
+                let tau = positive(P, part, "TAU_M", fields[0])?;
+                let rho = number(P, fields[1])?;
+                if !(rho > 0.0 && rho < 1.0) {
+                    return Err(bad(
+                        P,
+                        format!("`{part}`: RHO must lie strictly between 0 and 1, got {rho}"),
+                    ));
+                }
+                let samples = match fields.get(2) {
+                    None => DEFAULT_POSE_ERROR_SAMPLES,
+                    Some(n) => n.trim().parse().ok().filter(|n| *n > 0).ok_or_else(|| {
+                        bad(P, format!("`{part}`: SAMPLES must be a positive whole number"))
+                    })?,
+                };
+                let mc = MonteCarloSettings::try_new(
+                    samples,
+                    POSE_ERROR_SEED,
+                    POSE_ERROR_CONFIDENCE,
+                    IntervalKind::Wilson,
+                )?;
+                StoppingRule::PoseError(Box::new(PoseErrorRule::try_new(metric, tau, rho, mc)?))
+            }
             _ => {
                 return Err(bad(
                     P,
                     format!(
-                        "unknown rule `{part}` (use views:N, cost:C, std:T,R or psucc:RHO:H1..H6)"
+                        "unknown rule `{part}` (use views:N, cost:C, std:T,R, psucc:RHO:H1..H6, mssd:TAU:RHO or adds:TAU:RHO)"
                     ),
                 ));
             }

@@ -62,10 +62,14 @@ use pose_belief::{PoseGaussian, Se3};
 use crate::SceneError;
 use camera::json::CameraJson;
 use camera::{Camera, PixelNoise};
-use file::{CandidateFile, CostFile, ObjectFile, SceneFile};
+use file::{
+    CandidateFile, ContinuousSymmetryFile, CostFile, ObjectFile, SceneFile, SymmetriesFile,
+};
+use nbv::symmetry::ObjectSymmetries;
 
-/// The scene format version this build writes: every scene it can hold fits
-/// version 1 (a version-2 file's `viewpoints` are written inline as `candidates`).
+/// The scene format version this build writes when a scene uses no version-2 field (a
+/// version-2 file's `viewpoints` are written inline as `candidates`); a scene with
+/// `object.symmetries` is written as version 2 ([`NEWEST_SCENE_FORMAT_VERSION`]).
 pub const SCENE_FORMAT_VERSION: u32 = 1;
 
 /// The newest scene format version this build reads (it reads 1 and 2).
@@ -138,6 +142,10 @@ pub struct SceneObject {
     /// Unit outward normals in the object frame, one per point; `None`
     /// disables the facing test.
     pub normals_object: Option<Vec<Vector3<f64>>>,
+    /// The object's symmetries (version 2's `object.symmetries`), object frame, metres;
+    /// [`ObjectSymmetries::none`] when absent. A continuous symmetry makes ranking, selection
+    /// and the loop score views modulo it.
+    pub symmetries: ObjectSymmetries,
 }
 
 /// One candidate view.
@@ -343,7 +351,11 @@ impl Scene {
 
     fn to_file(&self) -> SceneFile {
         SceneFile {
-            version: SCENE_FORMAT_VERSION,
+            version: if self.object.symmetries.is_empty() {
+                SCENE_FORMAT_VERSION
+            } else {
+                NEWEST_SCENE_FORMAT_VERSION
+            },
             camera: Some(CameraJson::from_camera(
                 &self.camera.model,
                 self.camera.noise,
@@ -362,6 +374,7 @@ impl Scene {
                     .normals_object
                     .as_ref()
                     .map(|ns| ns.iter().map(|n| [n.x, n.y, n.z]).collect()),
+                symmetries: symmetries_to_file(&self.object.symmetries),
             },
             current_view: self.current_view.as_ref().map(pose_to_file),
             candidates: Some(candidates_to_file(&self.candidates)),
@@ -395,6 +408,31 @@ pub(crate) fn candidates_to_file(candidates: &[SceneCandidate]) -> Vec<Candidate
             pose: pose_to_file(&c.t_world_camera),
         })
         .collect()
+}
+
+/// `object.symmetries` as written: `None` without a symmetry.
+fn symmetries_to_file(symmetries: &ObjectSymmetries) -> Option<SymmetriesFile> {
+    if symmetries.is_empty() {
+        return None;
+    }
+    Some(SymmetriesFile {
+        continuous: symmetries
+            .continuous()
+            .iter()
+            .map(|c| ContinuousSymmetryFile {
+                axis: (*c.axis_object().as_ref()).into(),
+                offset: Some((*c.offset_object()).into()),
+            })
+            .collect(),
+        discrete: symmetries
+            .discrete()
+            .iter()
+            .map(|t| {
+                let m = t.to_homogeneous();
+                std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+            })
+            .collect(),
+    })
 }
 
 pub(crate) fn pose_to_file(t: &Se3) -> PoseJson {

@@ -44,6 +44,7 @@ impl Scene {
             sigma_px: self.camera.noise.sigma_px(),
             motion_cost: Some(motion_cost),
             t_world_camera_start: self.current_view,
+            symmetries: self.object.symmetries.clone(),
         })
     }
 

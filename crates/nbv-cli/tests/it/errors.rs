@@ -305,7 +305,7 @@ fn cases() -> Vec<(Vec<String>, &'static str, i32, String)> {
             "",
             1,
             flag(
-                "--stop: unknown rule `bogus:1` (use views:N, cost:C, std:T,R or psucc:RHO:H1..H6)",
+                "--stop: unknown rule `bogus:1` (use views:N, cost:C, std:T,R, psucc:RHO:H1..H6, mssd:TAU:RHO or adds:TAU:RHO)",
             ),
         ),
         (

@@ -1,5 +1,7 @@
 //! Files that carry one part of a scene, and other tools' files.
 //!
+//! - [`bop`]: BOP's `models_info.json`, each model's symmetries (offsets and translations
+//!   from mm to metres);
 //! - [`belief`]: belief files, `{"version": 1, "pose": ..., "covariance": ...}`, the
 //!   scene's `object.pose` and `object.covariance` on their own;
 //! - [`colmap`]: COLMAP sparse models (text and binary) to and from a viewpoint set;
@@ -13,6 +15,7 @@
 //! conversion it applies; `docs/formats.md` lists each format's fields.
 
 pub mod belief;
+pub mod bop;
 pub mod colmap;
 pub mod estimators;
 pub mod nerfstudio;

@@ -9,7 +9,8 @@ use pose_belief::serde_types::matrix6_from_json;
 use pose_belief::{PoseError, PoseGaussian, Se3};
 
 use super::file::{
-    CameraFile, CandidateFile, CostFile, ObjectFile, PoseFile, SceneFile, ViewpointSetFile,
+    CameraFile, CandidateFile, CostFile, ObjectFile, PoseFile, SceneFile, SymmetriesFile,
+    ViewpointSetFile,
 };
 use super::{
     DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, NEWEST_SCENE_FORMAT_VERSION, Scene,
@@ -17,6 +18,8 @@ use super::{
 };
 use super::{VIEWPOINT_SET_FORMAT_VERSION, ViewpointSet};
 use crate::SceneError;
+use nbv::symmetry::{ContinuousSymmetry, FisherError, ObjectSymmetries};
+use pose_belief::{FILE_ROTATION_MATRIX_TOLERANCE, So3};
 
 /// A normal whose norm is within this of 1 is stored as given (a few ulps:
 /// renormalising would only move its last bits).
@@ -134,6 +137,16 @@ pub(crate) fn object_shapes(doc: &serde_json::Value) -> Result<(), SceneError> {
     let object = doc.get("object");
     object_at(object, "object")?;
     pose_at(object.and_then(|o| o.get("pose")), "object.pose")?;
+    let symmetries = object.and_then(|o| o.get("symmetries"));
+    object_at(symmetries, "object.symmetries")?;
+    if let Some(continuous) = symmetries
+        .and_then(|s| s.get("continuous"))
+        .and_then(|c| c.as_array())
+    {
+        for (i, c) in continuous.iter().enumerate() {
+            object_at(Some(c), &format!("object.symmetries.continuous[{i}]"))?;
+        }
+    }
     pose_at(doc.get("current_view"), "current_view")?;
     candidate_shapes(doc.get("candidates"), "candidates")?;
     if let Some(inline) = doc.get("viewpoints").filter(|v| v.is_object()) {
@@ -224,6 +237,12 @@ pub(crate) fn scene(file: &SceneFile, base_dir: BaseDir<'_>) -> Result<Scene, Sc
             (set.camera, set.candidates)
         }
     };
+    if version == 1 && file.object.symmetries.is_some() {
+        return Err(field(
+            "object.symmetries",
+            "needs scene format version 2 (this file says version 1)",
+        ));
+    }
     let object = object(&file.object)?;
     let current_view = file
         .current_view
@@ -376,11 +395,84 @@ fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
             Some(out)
         }
     };
+    let symmetries = match &file.symmetries {
+        None => ObjectSymmetries::none(),
+        Some(s) => symmetries(s, "object.symmetries")?,
+    };
     Ok(SceneObject {
         belief,
         points_object,
         normals_object,
+        symmetries,
     })
+}
+
+/// Largest deviation of a discrete symmetry's bottom row from `[0, 0, 0, 1]` (the rigidity
+/// tolerance of the rotation block, `FILE_ROTATION_MATRIX_TOLERANCE`, is the same 1e-6).
+const HOMOGENEOUS_ROW_TOL: f64 = 1e-6;
+
+/// `object.symmetries` (also BOP's `models_info.json` entries, converted to metres, with
+/// their own `path`): axes finite and non-zero, discrete symmetries rigid to 1e-6, axes
+/// that a bounded object can have together.
+pub(crate) fn symmetries(
+    file: &SymmetriesFile,
+    path: &str,
+) -> Result<ObjectSymmetries, SceneError> {
+    let mut continuous = Vec::with_capacity(file.continuous.len());
+    for (i, c) in file.continuous.iter().enumerate() {
+        let at = format!("{path}.continuous[{i}]");
+        let axis = finite3(&format!("{at}.axis"), &c.axis)?;
+        let offset = match &c.offset {
+            Some(o) => finite3(&format!("{at}.offset"), o)?,
+            None => Vector3::zeros(),
+        };
+        continuous.push(
+            ContinuousSymmetry::try_new(axis, offset).map_err(|e| match e {
+                FisherError::InvalidSymmetry {
+                    field: f, reason, ..
+                } => field(format!("{at}.{f}"), reason),
+                other => field(at.clone(), other.to_string()),
+            })?,
+        );
+    }
+    let mut discrete = Vec::with_capacity(file.discrete.len());
+    for (i, m) in file.discrete.iter().enumerate() {
+        discrete.push(rigid(m, &format!("{path}.discrete[{i}]"))?);
+    }
+    ObjectSymmetries::try_new(continuous, discrete).map_err(|e| match e {
+        FisherError::IncompatibleSymmetries { index, reason } => {
+            field(format!("{path}.continuous[{index}]"), reason)
+        }
+        other => field(path, other.to_string()),
+    })
+}
+
+/// A row-major 4×4 `T_object_object'` as a rigid transform: finite, bottom row `[0, 0, 0, 1]`
+/// and an orthonormal rotation block with determinant +1, each to 1e-6.
+pub(crate) fn rigid(m: &[[f64; 4]; 4], path: &str) -> Result<Se3, SceneError> {
+    for (r, row) in m.iter().enumerate() {
+        for (c, &x) in row.iter().enumerate() {
+            finite(&format!("{path}[{r}][{c}]"), x)?;
+        }
+    }
+    for (c, want) in [0.0, 0.0, 0.0, 1.0].iter().enumerate() {
+        let got = m[3][c];
+        if (got - want).abs() > HOMOGENEOUS_ROW_TOL {
+            return Err(field(
+                format!("{path}[3][{c}]"),
+                format!(
+                    "not a rigid transform: the bottom row must be [0, 0, 0, 1] (to {HOMOGENEOUS_ROW_TOL:e}), got {got} here"
+                ),
+            ));
+        }
+    }
+    let r = nalgebra::Matrix3::from_fn(|i, j| m[i][j]);
+    let rotation = So3::try_from_matrix_within(&r, FILE_ROTATION_MATRIX_TOLERANCE)
+        .map_err(|e| field(path, format!("not a rigid transform: {e}")))?;
+    Ok(Se3::from_parts(
+        rotation,
+        Vector3::new(m[0][3], m[1][3], m[2][3]),
+    ))
 }
 
 /// The Euclidean norm of `v` without overflow or underflow: the squares are summed after

@@ -54,6 +54,30 @@ pub(crate) struct ObjectFile {
     pub(crate) points: Vec<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) normals: Option<Vec<[f64; 3]>>,
+    /// Version 2: the object's symmetries, object frame, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) symmetries: Option<SymmetriesFile>,
+}
+
+/// `object.symmetries` (version 2): BOP's `models_info.json` fields in metres, with
+/// discrete symmetries as nested row-major 4×4 matrices `T_object_object'`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SymmetriesFile {
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(crate) continuous: Vec<ContinuousSymmetryFile>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(crate) discrete: Vec<[[f64; 4]; 4]>,
+}
+
+/// One entry of `object.symmetries.continuous`: a rotation axis through `offset`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ContinuousSymmetryFile {
+    pub(crate) axis: [f64; 3],
+    /// A point on the axis, metres; absent: the object origin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) offset: Option<[f64; 3]>,
 }
 
 /// One entry of `candidates`.

@@ -64,6 +64,7 @@ impl Scene {
             points,
         )
         .map_err(|e| self.explain(e))?
+        .with_symmetries(&self.object.symmetries)?
         .with_current_view(self.current_view)?
         .with_lambda(self.lambda)?
         .with_cost_model(cost);

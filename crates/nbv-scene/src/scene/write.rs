@@ -113,6 +113,9 @@ pub(crate) fn scene_to_string(file: &SceneFile) -> Result<String, serde_json::Er
     if let Some(normals) = &file.object.normals {
         object.raw("normals", list(normals, 6)?)?;
     }
+    if let Some(symmetries) = &file.object.symmetries {
+        object.value("symmetries", symmetries)?;
+    }
     let mut doc = Members::new(2);
     doc.value("version", &file.version)?;
     if let Some(c) = &file.camera {

@@ -5,6 +5,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
 
+mod bop;
 mod formats;
 mod json_schema;
 mod one_scorer;
@@ -12,4 +13,5 @@ mod scene_errors;
 mod scene_mutations;
 mod scene_roundtrip;
 mod scene_schema;
+mod scene_symmetry;
 mod scene_v2;

@@ -446,10 +446,16 @@ fn version_2_and_viewpoint_sets_agree_with_the_parser() {
     v2_with_camera["camera"] = demo()["camera"].clone();
     let mut v2_candidates = demo();
     v2_candidates["version"] = json!(2);
+    let mut v2_symmetric = v2_candidates.clone();
+    v2_symmetric["object"]["symmetries"] = json!({
+        "continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0.01]}],
+        "discrete": [[[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, -1, 0], [0, 0, 0, 1]]]
+    });
     let accepted = [
         ("v2 inline viewpoints", v2.clone()),
         ("v2 inline viewpoints and the same camera", v2_with_camera),
         ("v2 with candidates", v2_candidates.clone()),
+        ("v2 with object.symmetries", v2_symmetric.clone()),
     ];
     for (what, doc) in &accepted {
         let parsed = Scene::from_json_str(&doc.to_string());
@@ -481,7 +487,20 @@ fn version_2_and_viewpoint_sets_agree_with_the_parser() {
         .remove("camera");
     let mut number = v2.clone();
     number["viewpoints"] = json!(7);
+    let mut v1_symmetric = v2_symmetric.clone();
+    v1_symmetric["version"] = json!(1);
+    let mut symmetric_3x4 = v2_symmetric.clone();
+    symmetric_3x4["object"]["symmetries"]["discrete"] =
+        json!([[[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]]);
+    let mut symmetric_unknown = v2_symmetric.clone();
+    symmetric_unknown["object"]["symmetries"]["planes"] = json!([]);
+    let mut symmetric_no_axis = v2_symmetric.clone();
+    symmetric_no_axis["object"]["symmetries"]["continuous"] = json!([{"offset": [0, 0, 0]}]);
     let rejected = [
+        ("v1 with object.symmetries", v1_symmetric),
+        ("a 3x4 discrete symmetry", symmetric_3x4),
+        ("an unknown symmetries field", symmetric_unknown),
+        ("a continuous symmetry without an axis", symmetric_no_axis),
         ("v1 with viewpoints", v1_viewpoints),
         ("candidates and viewpoints", both),
         ("neither candidates nor viewpoints", neither),
