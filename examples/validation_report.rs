@@ -442,6 +442,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         md,
         "\nThe realised success rate is the honest check of P_succ itself: if the beliefs are calibrated it matches the mean predicted probability."
     )?;
+    writeln!(md)?;
+    md.push_str(&nbv_examples::symmetric_validation::symmetry_section()?);
     std::fs::write("docs/validation.md", md)?;
     eprintln!("wrote docs/validation.md, docs/validation_error.svg, docs/validation_nees.svg");
     Ok(())
