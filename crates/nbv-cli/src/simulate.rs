@@ -39,7 +39,8 @@ pub(crate) struct SimulateArgs {
     /// Trade-off of the `score` policy instead of the scene's (nats per unit cost).
     #[arg(long, value_name = "LAMBDA", allow_negative_numbers = true)]
     lambda: Option<f64>,
-    /// Stopping rule(s), joined by '+': views:N, cost:C, std:T_M,R_RAD, psucc:RHO:H1,..,H6
+    /// Stopping rule(s), joined by '+': views:N, cost:C, std:T_M,R_RAD, psucc:RHO:H1,..,H6,
+    /// mssd:TAU_M:RHO[:SAMPLES], adds:TAU_M:RHO[:SAMPLES] (symmetry-aware, Monte Carlo)
     /// [default: std:0.001,0.01+views:10].
     #[arg(long, conflicts_with = "stop_file")]
     stop: Option<String>,
