@@ -20,6 +20,14 @@
 //! view. Derivation: `docs/derivations/projection.md`.
 
 use core::fmt::Debug;
+
+use crate::{BoundingSphere, Visibility};
+
+/// Relative margin of [`PinholeView::cull`]: a sphere is culled only if it clears the
+/// near plane or a side plane by this fraction of the view's scale (the norms of the
+/// sphere's centre, the translation, the radius and the near distance), many orders
+/// above the kernel's rounding (about 1e-15 relative) and far below any real margin.
+pub const CULL_MARGIN: f64 = 1e-7;
 use core::ops::{Add, BitAnd, Div, Mul, Neg, Not, Sub};
 
 /// The arithmetic of the pinhole kernel, for one point (`f64`, masks are `bool`) or
@@ -310,8 +318,14 @@ pub fn pixel<T: Lanes>(focal_px: f64, centre_px: f64, normalized: T) -> T {
 /// ```
 #[inline(always)]
 pub fn in_image<T: Lanes>(u: T, v: T, width_px: f64, height_px: f64) -> T::Mask {
+    in_image_lanes(u, v, u.splat(width_px), u.splat(height_px))
+}
+
+/// [`in_image`] with the image size already in lanes.
+#[inline(always)]
+fn in_image_lanes<T: Lanes>(u: T, v: T, width_px: T, height_px: T) -> T::Mask {
     let zero = u.splat(0.0);
-    u.ge(zero) & u.lt(u.splat(width_px)) & v.ge(zero) & v.lt(u.splat(height_px))
+    u.ge(zero) & u.lt(width_px) & v.ge(zero) & v.lt(height_px)
 }
 
 /// Whether a surface normal faces the camera: $n \cdot (c - p) > 0$, all three in
@@ -324,7 +338,13 @@ pub fn in_image<T: Lanes>(u: T, v: T, width_px: f64, height_px: f64) -> T::Mask 
 /// ```
 #[inline(always)]
 pub fn faces_camera<T: Lanes>(centre: [f64; 3], p: [T; 3], n: [T; 3]) -> T::Mask {
-    let d = |i: usize| p[i].splat(centre[i]) - p[i];
+    faces_camera_lanes(centre.map(|c| p[0].splat(c)), p, n)
+}
+
+/// [`faces_camera`] with the centre already in lanes.
+#[inline(always)]
+fn faces_camera_lanes<T: Lanes>(centre: [T; 3], p: [T; 3], n: [T; 3]) -> T::Mask {
+    let d = |i: usize| centre[i] - p[i];
     let dot = n[2].mul_add(d(2), n[1].mul_add(d(1), n[0] * d(0)));
     dot.gt(dot.splat(0.0))
 }
@@ -444,6 +464,60 @@ impl PinholeView {
         self.r_camera_object
     }
 
+    /// Whether every point inside `sphere` (object frame) fails the same visibility
+    /// test at this view, and which: [`Visibility::BehindNear`] when the whole sphere
+    /// is at or behind the near plane, [`Visibility::OutsideImage`] when it is wholly
+    /// in front of the near plane and wholly outside one side of the image's frustum;
+    /// otherwise `None` (the points must be tested one by one). Conservative: a
+    /// sphere within [`CULL_MARGIN`] (relative to the view's scale) of a plane is not
+    /// culled, so a culled view's points would all have failed that test in the kernel
+    /// too. Derivation: `docs/derivations/projection.md`, section "Culling".
+    ///
+    /// ```
+    /// # use camera::{BoundingSphere, Camera, PinholeIntrinsics, ViewProjector, Visibility};
+    /// # use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity())?;
+    /// let cull = |centre, radius_m| view.pinhole_view().and_then(|v| v.cull(&BoundingSphere { centre, radius_m }));
+    /// assert_eq!(cull([0.0, 0.0, -1.0], 0.5), Some(Visibility::BehindNear));
+    /// assert_eq!(cull([5.0, 0.0, 2.0], 0.5), Some(Visibility::OutsideImage)); // u ≥ 1190 at best
+    /// assert_eq!(cull([0.0, 0.0, 2.0], 0.5), None);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn cull(&self, sphere: &BoundingSphere) -> Option<Visibility> {
+        let r = &self.r_camera_object;
+        let t = &self.t_camera_object;
+        let c = sphere.centre;
+        let centre: [f64; 3] =
+            core::array::from_fn(|i| r[i][0] * c[0] + r[i][1] * c[1] + r[i][2] * c[2] + t[i]);
+        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        // Everything the kernel's rounding can move a depth or a plane side by is far
+        // below this (scale: the sizes of the numbers involved).
+        let margin =
+            CULL_MARGIN * (norm(c) + norm(*t) + sphere.radius_m + self.near_m + norm(centre));
+        let radius = sphere.radius_m + margin;
+        if centre[2] + radius < self.near_m {
+            return Some(Visibility::BehindNear);
+        }
+        if centre[2] - radius <= self.near_m {
+            return None;
+        }
+        // The image's four side planes through the camera centre, n · p_c < 0 outside
+        // (for z_c > 0): u < 0, u ≥ w, v < 0, v ≥ h.
+        let (fx, fy, cx, cy) = (self.fx, self.fy, self.cx, self.cy);
+        let planes = [
+            [fx, 0.0, cx],
+            [-fx, 0.0, self.width_px - cx],
+            [0.0, fy, cy],
+            [0.0, -fy, self.height_px - cy],
+        ];
+        let outside = planes.iter().any(|n| {
+            let side = n[0] * centre[0] + n[1] * centre[1] + n[2] * centre[2];
+            side + radius * norm(*n) < 0.0
+        });
+        outside.then_some(Visibility::OutsideImage)
+    }
+
     /// Projects an object-frame point: rotation, translation, depth test, pixel.
     ///
     /// ```
@@ -461,29 +535,40 @@ impl PinholeView {
     /// ```
     #[inline(always)]
     pub fn point<T: Lanes>(&self, p_object: [T; 3]) -> PinholePoint<T> {
-        let r = &self.r_camera_object;
-        let [x, y, z] = p_object;
-        let c = |v: f64| x.splat(v);
-        let row = |i: usize| z.mul_add(c(r[i][2]), y.mul_add(c(r[i][1]), x * c(r[i][0])));
-        let q = [row(0), row(1), row(2)];
-        let t = &self.t_camera_object;
-        let depth_m = q[2] + c(t[2]);
-        let in_front = depth_m.gt(c(self.near_m));
-        // A select, not a branch: lanes behind `near` get a harmless depth of 1.
-        let one = c(1.0);
-        let inv_depth = one / T::select(in_front, depth_m, one);
-        let normalized = [(q[0] + c(t[0])) * inv_depth, (q[1] + c(t[1])) * inv_depth];
-        let uv = [
-            pixel(self.fx, self.cx, normalized[0]),
-            pixel(self.fy, self.cy, normalized[1]),
-        ];
-        PinholePoint {
-            q,
-            depth_m,
-            in_front,
-            inv_depth,
-            normalized,
-            uv,
+        self.lanes(p_object[0]).point(p_object)
+    }
+
+    /// The view's constants splatted into lanes like `like` (once per view, so that a
+    /// kernel's loop does not broadcast them per register); every method of
+    /// [`PinholeLanes`] computes exactly what the method of the same name here does.
+    ///
+    /// ```
+    /// # use camera::{Camera, PinholeIntrinsics, ViewProjector};
+    /// # use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity())?;
+    /// if let Some(v) = view.pinhole_view() {
+    ///     let lanes = v.lanes(0.0_f64);
+    ///     approx::assert_relative_eq!(lanes.point([0.2, -0.1, 2.0]).uv[0], 370.0);
+    /// }
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline(always)]
+    pub fn lanes<T: Lanes>(&self, like: T) -> PinholeLanes<T> {
+        let c = |v: f64| like.splat(v);
+        PinholeLanes {
+            r: self.r_camera_object.map(|row| row.map(c)),
+            t: self.t_camera_object.map(c),
+            centre: self.centre_object.map(c),
+            fx: c(self.fx),
+            fy: c(self.fy),
+            cx: c(self.cx),
+            cy: c(self.cy),
+            width_px: c(self.width_px),
+            height_px: c(self.height_px),
+            near_m: c(self.near_m),
+            zero: c(0.0),
+            one: c(1.0),
         }
     }
 
@@ -500,7 +585,7 @@ impl PinholeView {
     /// ```
     #[inline(always)]
     pub fn faces_camera<T: Lanes>(&self, p_object: [T; 3], n_object: [T; 3]) -> T::Mask {
-        faces_camera(self.centre_object, p_object, n_object)
+        self.lanes(p_object[0]).faces_camera(p_object, n_object)
     }
 
     /// Whether a projected point lies in the image.
@@ -516,7 +601,7 @@ impl PinholeView {
     /// ```
     #[inline(always)]
     pub fn in_image<T: Lanes>(&self, p: &PinholePoint<T>) -> T::Mask {
-        in_image(p.uv[0], p.uv[1], self.width_px, self.height_px)
+        self.lanes(p.depth_m).in_image(p)
     }
 
     /// The reduced Jacobian rows $w G$ of a projected point: with
@@ -539,30 +624,147 @@ impl PinholeView {
     /// ```
     #[inline(always)]
     pub fn reduced_rows<T: Lanes>(&self, p: &PinholePoint<T>, weight: T) -> PinholeRows<T> {
-        let a_uu = weight * weight.splat(self.fx) * p.inv_depth;
-        let a_uz = -a_uu * p.normalized[0];
-        let a_vv = weight * weight.splat(self.fy) * p.inv_depth;
-        let a_vz = -a_vv * p.normalized[1];
+        self.lanes(weight).reduced_rows(p, weight)
+    }
+}
+
+/// A [`PinholeView`]'s constants in lanes ([`PinholeView::lanes`]): the same
+/// projection, visibility and reduced rows, with nothing broadcast per call.
+#[derive(Debug, Clone, Copy)]
+pub struct PinholeLanes<T: Lanes> {
+    r: [[T; 3]; 3],
+    t: [T; 3],
+    centre: [T; 3],
+    fx: T,
+    fy: T,
+    cx: T,
+    cy: T,
+    width_px: T,
+    height_px: T,
+    near_m: T,
+    zero: T,
+    one: T,
+}
+
+impl<T: Lanes> PinholeLanes<T> {
+    /// As [`PinholeView::point`].
+    ///
+    /// ```
+    /// # use camera::{Camera, PinholeIntrinsics, ViewProjector};
+    /// # use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity())?;
+    /// if let Some(v) = view.pinhole_view() {
+    ///     let p = v.lanes(0.0_f64).point([0.2, -0.1, 2.0]);
+    ///     approx::assert_relative_eq!(p.uv[1], 215.0);
+    /// }
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline(always)]
+    pub fn point(&self, p_object: [T; 3]) -> PinholePoint<T> {
+        let r = &self.r;
+        let [x, y, z] = p_object;
+        let row = |i: usize| z.mul_add(r[i][2], y.mul_add(r[i][1], x * r[i][0]));
+        let q = [row(0), row(1), row(2)];
+        let t = &self.t;
+        let depth_m = q[2] + t[2];
+        let in_front = depth_m.gt(self.near_m);
+        // A select, not a branch: lanes behind `near` get a harmless depth of 1.
+        let inv_depth = self.one / T::select(in_front, depth_m, self.one);
+        let normalized = [(q[0] + t[0]) * inv_depth, (q[1] + t[1]) * inv_depth];
+        let uv = [
+            normalized[0].mul_add(self.fx, self.cx),
+            normalized[1].mul_add(self.fy, self.cy),
+        ];
+        PinholePoint {
+            q,
+            depth_m,
+            in_front,
+            inv_depth,
+            normalized,
+            uv,
+        }
+    }
+
+    /// As [`PinholeView::faces_camera`].
+    ///
+    /// ```
+    /// # use camera::{Camera, PinholeIntrinsics, ViewProjector};
+    /// # use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity())?;
+    /// let faces = view.pinhole_view().is_some_and(|v| v.lanes(0.0_f64).faces_camera([0.0, 0.0, 2.0], [0.0, 0.0, 1.0]));
+    /// assert!(!faces);
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline(always)]
+    pub fn faces_camera(&self, p_object: [T; 3], n_object: [T; 3]) -> T::Mask {
+        faces_camera_lanes(self.centre, p_object, n_object)
+    }
+
+    /// As [`PinholeView::in_image`].
+    ///
+    /// ```
+    /// # use camera::{Camera, PinholeIntrinsics, ViewProjector};
+    /// # use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity())?;
+    /// let seen = view.pinhole_view().is_some_and(|v| {
+    ///     let lanes = v.lanes(0.0_f64);
+    ///     lanes.in_image(&lanes.point([0.5, 0.0, 2.0]))
+    /// });
+    /// assert!(seen); // u = 445
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline(always)]
+    pub fn in_image(&self, p: &PinholePoint<T>) -> T::Mask {
+        in_image_lanes(p.uv[0], p.uv[1], self.width_px, self.height_px)
+    }
+
+    /// As [`PinholeView::reduced_rows`]: with $\alpha = w f_x / z$, $\beta = w f_y / z$
+    /// and the normalized $(x, y)$, rows $\alpha [1, 0, -x, -x q_y, q_z + x q_x, -q_y]$
+    /// and $\beta [0, 1, -y, -(q_z + y q_y), y q_x, q_x]$
+    /// (`docs/derivations/projection.md`).
+    ///
+    /// ```
+    /// # use camera::{Camera, PinholeIntrinsics, ViewProjector};
+    /// # use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity())?;
+    /// if let Some(v) = view.pinhole_view() {
+    ///     let lanes = v.lanes(0.0_f64);
+    ///     let g = lanes.reduced_rows(&lanes.point([0.0, 0.0, 2.0]), 1.0);
+    ///     approx::assert_relative_eq!(g.v[3], -500.0); // -(q_z + y q_y) f / z
+    /// }
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline(always)]
+    pub fn reduced_rows(&self, p: &PinholePoint<T>, weight: T) -> PinholeRows<T> {
         let [qx, qy, qz] = p.q;
-        let zero = weight.splat(0.0);
+        let [x, y] = p.normalized;
+        let alpha = weight * (self.fx * p.inv_depth);
+        let beta = weight * (self.fy * p.inv_depth);
+        let neg_alpha_x = -alpha * x;
+        let neg_beta = -beta;
+        let zero = self.zero;
         PinholeRows {
-            // [a_u, q × a_u] with a_u = (a_uu, 0, a_uz).
+            // alpha [1, 0, -x, -x q_y, q_z + x q_x, -q_y]
             u: [
-                a_uu,
+                alpha,
                 zero,
-                a_uz,
-                qy * a_uz,
-                qz * a_uu - qx * a_uz,
-                -qy * a_uu,
+                neg_alpha_x,
+                neg_alpha_x * qy,
+                alpha * x.mul_add(qx, qz),
+                -alpha * qy,
             ],
-            // [a_v, q × a_v] with a_v = (0, a_vv, a_vz).
+            // beta [0, 1, -y, -(q_z + y q_y), y q_x, q_x]
             v: [
                 zero,
-                a_vv,
-                a_vz,
-                qy * a_vz - qz * a_vv,
-                -qx * a_vz,
-                qx * a_vv,
+                beta,
+                neg_beta * y,
+                neg_beta * y.mul_add(qy, qz),
+                beta * (y * qx),
+                beta * qx,
             ],
         }
     }

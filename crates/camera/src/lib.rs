@@ -48,5 +48,7 @@ pub use error::CameraError;
 pub use intrinsics::PinholeIntrinsics;
 pub use model::Camera;
 pub use noise::PixelNoise;
-pub use points::{NORMAL_UNIT_TOLERANCE, NormalColumns, ObjectPoints};
+pub use points::{
+    BOUND_RADIUS_MARGIN, BoundingSphere, NORMAL_UNIT_TOLERANCE, NormalColumns, ObjectPoints,
+};
 pub use projector::{PointJacobians, PointProjection, ViewProjector, Visibility};

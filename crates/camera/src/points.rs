@@ -29,6 +29,63 @@ pub struct ObjectPoints {
     ys: Vec<f64>,
     zs: Vec<f64>,
     normals: Option<[Vec<f64>; 3]>,
+    /// A sphere holding every point (`None` when there are none), for culling.
+    bound: Option<BoundingSphere>,
+}
+
+/// A sphere (object frame, metres) that holds every point of an [`ObjectPoints`] set:
+/// centred on the middle of the points' axis-aligned box, with a radius a little more
+/// than the farthest point's distance (by [`BOUND_RADIUS_MARGIN`], relative, so
+/// rounding cannot put a point outside it).
+///
+/// ```
+/// use camera::ObjectPoints;
+/// use nalgebra::Point3;
+/// let points = ObjectPoints::try_new(&[Point3::new(-1.0, 0.0, 0.0), Point3::new(1.0, 2.0, 0.0)], None)?;
+/// let sphere = points.bounding_sphere().ok_or("no points")?;
+/// approx::assert_relative_eq!(sphere.centre[1], 1.0);
+/// approx::assert_relative_eq!(sphere.radius_m, 2f64.sqrt(), max_relative = 1e-6);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundingSphere {
+    /// The centre, object frame, metres.
+    pub centre: [f64; 3],
+    /// The radius, metres (at least the farthest point's distance from `centre`).
+    pub radius_m: f64,
+}
+
+/// Relative amount by which a [`BoundingSphere`]'s radius exceeds the farthest
+/// point's computed distance (the distance's rounding error is about 1e-16 relative).
+pub const BOUND_RADIUS_MARGIN: f64 = 1e-9;
+
+impl BoundingSphere {
+    /// The sphere of a set of coordinate columns (equal lengths, finite); `None` when empty.
+    fn of(xs: &[f64], ys: &[f64], zs: &[f64]) -> Option<Self> {
+        let range = |c: &[f64]| {
+            c.iter()
+                .fold(None, |acc: Option<(f64, f64)>, &v| match acc {
+                    None => Some((v, v)),
+                    Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+                })
+                .map(|(lo, hi)| 0.5 * (lo + hi))
+        };
+        let centre = [range(xs)?, range(ys)?, range(zs)?];
+        let farthest = xs
+            .iter()
+            .zip(ys)
+            .zip(zs)
+            .map(|((x, y), z)| {
+                let d = [x - centre[0], y - centre[1], z - centre[2]];
+                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+            })
+            .fold(0.0, f64::max);
+        let scale = farthest.max(centre.iter().fold(0.0, |m, c| m.max(c.abs())));
+        Some(Self {
+            centre,
+            radius_m: farthest + BOUND_RADIUS_MARGIN * scale,
+        })
+    }
 }
 
 /// Borrowed coordinate arrays of the normals of an [`ObjectPoints`] set.
@@ -128,11 +185,13 @@ impl ObjectPoints {
                 }
             }
         }
+        let bound = BoundingSphere::of(&xs, &ys, &zs);
         Ok(Self {
             xs,
             ys,
             zs,
             normals,
+            bound,
         })
     }
 
@@ -152,6 +211,20 @@ impl ObjectPoints {
     /// ```
     pub fn is_empty(&self) -> bool {
         self.xs.is_empty()
+    }
+
+    /// A sphere holding every point, `None` for an empty set (see [`BoundingSphere`]).
+    ///
+    /// ```
+    /// use camera::ObjectPoints;
+    /// use nalgebra::Point3;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 3.0)], None)?;
+    /// approx::assert_relative_eq!(points.bounding_sphere().map_or(0.0, |s| s.centre[2]), 3.0);
+    /// assert!(ObjectPoints::default().bounding_sphere().is_none());
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    pub fn bounding_sphere(&self) -> Option<&BoundingSphere> {
+        self.bound.as_ref()
     }
 
     /// x coordinates, metres.

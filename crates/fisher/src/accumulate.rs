@@ -48,7 +48,7 @@
 //! # Ok::<(), camera::CameraError>(())
 //! ```
 
-use camera::kernel::{Lanes, PinholeView, SimdLanes};
+use camera::kernel::{Lanes, PinholeLanes, PinholeView, SimdLanes};
 use camera::{ObjectPoints, PixelNoise, ViewProjector, Visibility};
 use nalgebra::{Matrix2, Matrix2x6, Matrix3, Matrix6};
 use std::sync::LazyLock;
@@ -313,14 +313,15 @@ pub fn view_information_per_point(
 }
 
 /// Per-lane running sums of the fused kernel: the 21 unique entries of
-/// $\sum G^\top G$ and the visibility counts (as `f64` sums of 0/1 lane weights,
-/// exact below $2^{53}$ points per lane).
+/// $\sum G^\top G$ and the visibility tallies (as `f64` sums of 0/1 lane weights,
+/// exact below $2^{53}$ points per lane): points in front of the near plane, in
+/// front and in the image, and seen (all tests passed).
 #[derive(Clone, Copy)]
 struct LaneSums<S: pulp::Simd> {
     s: [S::f64s; UNIQUE],
     seen: S::f64s,
-    behind: S::f64s,
-    outside: S::f64s,
+    front: S::f64s,
+    framed: S::f64s,
 }
 
 /// The kernel's per-view totals after the lanes are summed.
@@ -340,6 +341,9 @@ struct PinholeKernel<'a> {
 /// Lane indices `0, 1, 2, ...` for the remainder mask (enough for 8-lane registers).
 const IOTA: [f64; 8] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
 
+/// One register's staged row entries (see [`STAGED`]).
+type Staged<S> = [<S as pulp::Simd>::f64s; STAGED];
+
 impl pulp::WithSimd for PinholeKernel<'_> {
     type Output = KernelTotals;
 
@@ -349,55 +353,93 @@ impl pulp::WithSimd for PinholeKernel<'_> {
         let mut sums = LaneSums::<S> {
             s: [zero; UNIQUE],
             seen: zero,
-            behind: zero,
-            outside: zero,
+            front: zero,
+            framed: zero,
         };
         let p = self.points;
+        let lanes = |v: S::f64s| SimdLanes::new(simd, v);
+        // The view's constants in registers (or as memory operands), once per view.
+        let view = self.view.lanes(lanes(zero));
+        let all = lanes(zero).splat(1.0);
         let (xs, x_tail) = S::as_simd_f64s(p.xs());
         let (ys, y_tail) = S::as_simd_f64s(p.ys());
         let (zs, z_tail) = S::as_simd_f64s(p.zs());
-        let normals = p.normals().map(|n| {
-            let (nx, nx_tail) = S::as_simd_f64s(n.nx);
-            let (ny, ny_tail) = S::as_simd_f64s(n.ny);
-            let (nz, nz_tail) = S::as_simd_f64s(n.nz);
-            ([nx, ny, nz], [nx_tail, ny_tail, nz_tail])
-        });
-        let lanes = |v: S::f64s| SimdLanes::new(simd, v);
-        let all = lanes(zero).splat(1.0);
-        let mut staged = [[zero; STAGED]; CHUNK_BLOCKS];
-        let blocks = xs.len().min(ys.len()).min(zs.len());
-        let mut start = 0;
-        while start < blocks {
-            let end = (start + CHUNK_BLOCKS).min(blocks);
-            for (slot, b) in staged.iter_mut().zip(start..end) {
-                let pts = [lanes(xs[b]), lanes(ys[b]), lanes(zs[b])];
-                let n = normals
-                    .as_ref()
-                    .map(|(n, _)| [lanes(n[0][b]), lanes(n[1][b]), lanes(n[2][b])]);
-                stage(self.view, pts, n, all, slot, &mut sums);
+        // Without normals the normal columns are stand-ins (the coordinates, same
+        // lengths, so the six columns zip without bounds checks) and never read.
+        let has_normals = p.normals().is_some();
+        let (nxs, nys, nzs, n_tails) = match p.normals() {
+            Some(n) => {
+                let (nx, nx_tail) = S::as_simd_f64s(n.nx);
+                let (ny, ny_tail) = S::as_simd_f64s(n.ny);
+                let (nz, nz_tail) = S::as_simd_f64s(n.nz);
+                (nx, ny, nz, Some([nx_tail, ny_tail, nz_tail]))
             }
-            accumulate(simd, &staged[..end - start], &mut sums);
-            start = end;
+            None => (xs, ys, zs, None),
+        };
+        // Whole chunks of CHUNK_BLOCKS registers: staged straight into an array
+        // (nothing to zero first), then accumulated with the sums in registers.
+        let (xc, x_rest) = xs.as_chunks::<CHUNK_BLOCKS>();
+        let (yc, y_rest) = ys.as_chunks::<CHUNK_BLOCKS>();
+        let (zc, z_rest) = zs.as_chunks::<CHUNK_BLOCKS>();
+        let (nxc, nx_rest) = nxs.as_chunks::<CHUNK_BLOCKS>();
+        let (nyc, ny_rest) = nys.as_chunks::<CHUNK_BLOCKS>();
+        let (nzc, nz_rest) = nzs.as_chunks::<CHUNK_BLOCKS>();
+        let chunks = xc.iter().zip(yc).zip(zc).zip(nxc).zip(nyc).zip(nzc);
+        for (((((x, y), z), nx), ny), nz) in chunks {
+            // Written out, not `array::from_fn`: a closure called through `from_fn`
+            // is not inlined into this function and so loses its target features
+            // (every intrinsic becomes a call; 5x the instructions).
+            let b = |i: usize| Block {
+                p: [x[i], y[i], z[i]],
+                n: [nx[i], ny[i], nz[i]],
+            };
+            let staged: [Staged<S>; CHUNK_BLOCKS] = [
+                stage_block(&view, b(0), has_normals, all, &mut sums),
+                stage_block(&view, b(1), has_normals, all, &mut sums),
+                stage_block(&view, b(2), has_normals, all, &mut sums),
+                stage_block(&view, b(3), has_normals, all, &mut sums),
+                stage_block(&view, b(4), has_normals, all, &mut sums),
+                stage_block(&view, b(5), has_normals, all, &mut sums),
+                stage_block(&view, b(6), has_normals, all, &mut sums),
+                stage_block(&view, b(7), has_normals, all, &mut sums),
+            ];
+            accumulate(simd, &staged, &mut sums);
+        }
+        // The remaining whole registers, one at a time.
+        let rest = x_rest
+            .iter()
+            .zip(y_rest)
+            .zip(z_rest)
+            .zip(nx_rest)
+            .zip(ny_rest)
+            .zip(nz_rest);
+        for (((((&x, &y), &z), &nx), &ny), &nz) in rest {
+            let block = Block {
+                p: [x, y, z],
+                n: [nx, ny, nz],
+            };
+            let staged = [stage_block(&view, block, has_normals, all, &mut sums)];
+            accumulate(simd, &staged, &mut sums);
         }
         if !x_tail.is_empty() {
             let load = |t: &[f64]| lanes(simd.partial_load_f64s(t));
             let pts = [load(x_tail), load(y_tail), load(z_tail)];
-            let n = normals
-                .as_ref()
-                .map(|(_, t)| [load(t[0]), load(t[1]), load(t[2])]);
+            let n = n_tails.map(|t| [load(t[0]), load(t[1]), load(t[2])]);
             // 1 in the lanes holding real points, 0 in the zero padding.
             let iota = load(&IOTA);
             let valid =
                 SimdLanes::select(iota.lt(iota.splat(x_tail.len() as f64)), all, lanes(zero));
-            let slot = &mut staged[0];
-            stage(self.view, pts, n, valid, slot, &mut sums);
-            accumulate(simd, &staged[..1], &mut sums);
+            let staged = [stage(&view, pts, n, valid, &mut sums)];
+            accumulate(simd, &staged, &mut sums);
         }
+        let seen = simd.reduce_sum_f64s(sums.seen);
+        let front = simd.reduce_sum_f64s(sums.front);
+        let framed = simd.reduce_sum_f64s(sums.framed);
         KernelTotals {
             upper: sums.s.map(|lanes| simd.reduce_sum_f64s(lanes)),
-            seen: simd.reduce_sum_f64s(sums.seen),
-            behind: simd.reduce_sum_f64s(sums.behind),
-            outside: simd.reduce_sum_f64s(sums.outside),
+            seen,
+            behind: p.len() as f64 - front,
+            outside: front - framed,
         }
     }
 }
@@ -411,18 +453,49 @@ const CHUNK_BLOCKS: usize = 8;
 /// Nonzero entries of the two reduced rows: `u[0], u[2..6], v[1..6]`.
 const STAGED: usize = 10;
 
-/// Projects one register of points, tests visibility, counts, and stages the
+/// One register of points and of their normals (stand-ins without normals).
+#[derive(Clone, Copy)]
+struct Block<V> {
+    p: [V; 3],
+    n: [V; 3],
+}
+
+/// [`stage`] of a whole register, with or without its normals.
+#[inline(always)]
+fn stage_block<S: pulp::Simd>(
+    view: &PinholeLanes<SimdLanes<S>>,
+    block: Block<S::f64s>,
+    has_normals: bool,
+    all: SimdLanes<S>,
+    sums: &mut LaneSums<S>,
+) -> Staged<S> {
+    let simd = all.simd();
+    let lanes = |[x, y, z]: [S::f64s; 3]| {
+        [
+            SimdLanes::new(simd, x),
+            SimdLanes::new(simd, y),
+            SimdLanes::new(simd, z),
+        ]
+    };
+    let n = if has_normals {
+        Some(lanes(block.n))
+    } else {
+        None
+    };
+    stage(view, lanes(block.p), n, all, sums)
+}
+
+/// Projects one register of points, tests visibility, tallies, and returns the
 /// weighted nonzero reduced-row entries (weight 0 for unseen lanes). `valid` is 1
 /// in lanes that hold a point and 0 in padding.
 #[inline(always)]
 fn stage<S: pulp::Simd>(
-    view: &PinholeView,
+    view: &PinholeLanes<SimdLanes<S>>,
     p: [SimdLanes<S>; 3],
     n: Option<[SimdLanes<S>; 3]>,
     valid: SimdLanes<S>,
-    slot: &mut [S::f64s; STAGED],
     sums: &mut LaneSums<S>,
-) {
+) -> Staged<S> {
     let zero = valid.splat(0.0);
     let pt = view.point(p);
     let in_image = view.in_image(&pt);
@@ -434,13 +507,22 @@ fn stage<S: pulp::Simd>(
     };
     let rows = view.reduced_rows(&pt, seen);
     let (u, v) = (rows.u, rows.v);
-    let entries = [u[0], u[2], u[3], u[4], u[5], v[1], v[2], v[3], v[4], v[5]];
-    for (dst, e) in slot.iter_mut().zip(entries) {
-        *dst = e.raw();
-    }
-    sums.seen = (SimdLanes::new(valid.simd(), sums.seen) + seen).raw();
-    sums.behind = (SimdLanes::new(valid.simd(), sums.behind) + valid - front).raw();
-    sums.outside = (SimdLanes::new(valid.simd(), sums.outside) + front - framed).raw();
+    let simd = valid.simd();
+    sums.seen = simd.add_f64s(sums.seen, seen.raw());
+    sums.front = simd.add_f64s(sums.front, front.raw());
+    sums.framed = simd.add_f64s(sums.framed, framed.raw());
+    [
+        u[0].raw(),
+        u[2].raw(),
+        u[3].raw(),
+        u[4].raw(),
+        u[5].raw(),
+        v[1].raw(),
+        v[2].raw(),
+        v[3].raw(),
+        v[4].raw(),
+        v[5].raw(),
+    ]
 }
 
 /// Adds $g_u^\top g_u + g_v^\top g_v$ of staged blocks to the lane sums, in two
@@ -499,7 +581,33 @@ fn accumulate<S: pulp::Simd>(simd: S, staged: &[[S::f64s; STAGED]], sums: &mut L
     }
 }
 
+/// The pinhole path: a view whose bounding-sphere test ([`PinholeView::cull`]) shows
+/// that every point fails the same test costs no per-point work and reports them all
+/// under that reason, exactly as the kernel would; other views run the kernel.
 fn pinhole_information(
+    view: &PinholeView,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+) -> ViewInformation {
+    let culled = points.bounding_sphere().and_then(|s| view.cull(s));
+    let m = points.len();
+    let nothing = |behind_near, outside_image| ViewInformation {
+        information: Matrix6::zeros(),
+        seen: 0,
+        behind_near,
+        outside_lens_domain: 0,
+        outside_image,
+        back_facing: 0,
+    };
+    match culled {
+        Some(Visibility::BehindNear) => nothing(m, 0),
+        Some(Visibility::OutsideImage) => nothing(0, m),
+        _ => pinhole_information_unculled(view, points, noise),
+    }
+}
+
+/// The fused kernel on every point (no culling).
+fn pinhole_information_unculled(
     view: &PinholeView,
     points: &ObjectPoints,
     noise: PixelNoise,
@@ -794,6 +902,77 @@ mod tests {
         }
         assert_eq!(rows.u[1], 0.0);
         assert_eq!(rows.v[0], 0.0);
+    }
+
+    /// A random object (a cluster of points, with or without normals, some near the
+    /// camera) seen from a random camera anywhere around it, often behind it or
+    /// looking away, so that many views are culled.
+    fn cull_scene(
+        t: [f64; 3],
+        phi: [f64; 3],
+        pts: &[[f64; 3]],
+        normals: bool,
+    ) -> (ViewProjector, ObjectPoints) {
+        let camera = Camera::pinhole(intrinsics(), 0.2).unwrap();
+        let t_wo = Se3::from_parts(
+            So3::exp(&Vector3::new(phi[0], phi[1], phi[2])),
+            Vector3::new(t[0], t[1], t[2]),
+        );
+        let view = ViewProjector::try_new(&camera, &Se3::identity(), &t_wo).unwrap();
+        let p: Vec<Point3<f64>> = pts.iter().map(|p| Point3::new(p[0], p[1], p[2])).collect();
+        let n: Vec<Vector3<f64>> = pts
+            .iter()
+            .map(|p| Vector3::new(p[0], p[1], p[2] + 0.01).normalize())
+            .collect();
+        let points = ObjectPoints::try_new(&p, normals.then_some(&n[..])).unwrap();
+        (view, points)
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config {
+            cases: 512,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0xc011),
+            failure_persistence: None,
+            ..proptest::test_runner::Config::default()
+        })]
+
+        /// Culling never changes a result: the culled path gives exactly (bit for bit)
+        /// the kernel's information and counts.
+        #[test]
+        fn culling_never_changes_a_result(
+            t in proptest::array::uniform3(-3.0..3.0f64),
+            phi in proptest::array::uniform3(-3.2..3.2f64),
+            pts in proptest::collection::vec(proptest::array::uniform3(-0.3..0.3f64), 1..40),
+            normals in proptest::bool::ANY,
+        ) {
+            let (view, points) = cull_scene(t, phi, &pts, normals);
+            let pv = view.pinhole_view().unwrap();
+            let noise = PixelNoise::try_new(0.9).unwrap();
+            let culled = pinhole_information(pv, &points, noise);
+            let unculled = pinhole_information_unculled(pv, &points, noise);
+            proptest::prop_assert_eq!(culled, unculled);
+        }
+    }
+
+    /// The random scenes of `culling_never_changes_a_result` really cull both ways
+    /// (and the sphere test is not vacuous: some views are not culled).
+    #[test]
+    fn cull_scenes_cull_for_both_reasons() {
+        let mut rng = StdRng::seed_from_u64(0xc011);
+        let mut tally = [0usize; 3];
+        for _ in 0..400 {
+            let mut r3 = |a: f64| std::array::from_fn(|_| rng.random_range(-a..a));
+            let (t, phi) = (r3(3.0), r3(3.2));
+            let pts: Vec<[f64; 3]> = (0..20).map(|_| r3(0.3)).collect();
+            let (view, points) = cull_scene(t, phi, &pts, true);
+            let sphere = points.bounding_sphere().unwrap();
+            match view.pinhole_view().unwrap().cull(sphere) {
+                Some(Visibility::BehindNear) => tally[0] += 1,
+                Some(Visibility::OutsideImage) => tally[1] += 1,
+                _ => tally[2] += 1,
+            }
+        }
+        assert!(tally.iter().all(|&c| c > 40), "{tally:?}");
     }
 
     /// Information is additive over disjoint point sets and independent of order.

@@ -92,8 +92,16 @@ impl Information6 {
     /// ```
     pub fn try_from_sum_of_outer_products(j: &Matrix6<f64>) -> Result<Self, FisherError> {
         check_finite("information", DIM6, DIM6, |r, c| j[(r, c)])?;
+        // The fused kernel's J is exactly symmetric already; midpoint(a, a) = a, so
+        // skipping the symmetrisation then changes nothing (and saves ~500 instructions
+        // per view).
+        let exactly_symmetric = (0..DIM6).all(|r| (r + 1..DIM6).all(|c| j[(r, c)] == j[(c, r)]));
         Ok(Self {
-            matrix: symmetrize6(j),
+            matrix: if exactly_symmetric {
+                *j
+            } else {
+                symmetrize6(j)
+            },
         })
     }
 
