@@ -122,6 +122,10 @@ struct RankArgs {
     /// overhead).
     #[arg(long, value_name = "N", value_parser = parse_threads)]
     threads: Option<u16>,
+    /// Print the wall time of each phase (read and parse, rank, format and write) to
+    /// stderr.
+    #[arg(long)]
+    timings: bool,
 }
 
 /// Set-selection algorithm.

@@ -163,7 +163,9 @@ fn to_table(name: &str, ranking: &Ranking, top: usize) -> String {
 }
 
 pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
+    let start = Instant::now();
     let (name, scene, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
+    let parsed = Instant::now();
     let options = RankOptions::with_threads(threads(args.threads));
     let ranking = with_progress(
         "ranking",
@@ -172,13 +174,27 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
         |progress| problem.rank_with_progress(&options, progress),
     )
     .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
+    let ranked = Instant::now();
     CliError::check_finite(&name, &ranking)?;
     let top = args.top.unwrap_or(usize::MAX);
     let text = match args.format {
         Format::Json => to_json(&ranking, top)?,
         Format::Table => to_table(&name, &ranking, top),
     };
-    write_stdout(&text)
+    write_stdout(&text)?;
+    if args.timings {
+        let done = Instant::now();
+        let s = |a: Instant, b: Instant| b.duration_since(a).as_secs_f64();
+        eprintln!(
+            "timings: parse {:.6} s, rank {:.6} s, write {:.6} s ({} views × {} points)",
+            s(start, parsed),
+            s(parsed, ranked),
+            s(ranked, done),
+            views(&problem),
+            problem.points().len(),
+        );
+    }
+    Ok(())
 }
 
 /// `nbv select --format json`: the output version, method and lambda, then the library's

@@ -111,8 +111,14 @@ fn camera_shapes(camera: Option<&serde_json::Value>, path: &str) -> Result<(), S
 fn candidate_shapes(candidates: Option<&serde_json::Value>, path: &str) -> Result<(), SceneError> {
     if let Some(candidates) = candidates.and_then(|c| c.as_array()) {
         for (i, c) in candidates.iter().enumerate() {
-            object_at(Some(c), &format!("{path}[{i}]"))?;
-            pose_at(c.get("pose"), &format!("{path}[{i}].pose"))?;
+            // The paths are built only for a candidate that fails (10 000 candidates
+            // would otherwise cost 20 000 formatted strings).
+            let pose = c.get("pose");
+            let array = |v: Option<&serde_json::Value>| v.is_some_and(serde_json::Value::is_array);
+            if c.is_array() || array(pose) || array(pose.and_then(|p| p.get("quaternion"))) {
+                object_at(Some(c), &format!("{path}[{i}]"))?;
+                pose_at(pose, &format!("{path}[{i}].pose"))?;
+            }
         }
     }
     Ok(())
@@ -159,9 +165,13 @@ fn non_negative(path: &str, value: f64) -> Result<f64, SceneError> {
     }
 }
 
-fn finite3(path: &str, v: &[f64; 3]) -> Result<Vector3<f64>, SceneError> {
+/// Three finite numbers; `path` (built only on error: a scene has tens of thousands
+/// of these) names the array.
+fn finite3(path: impl Fn() -> String, v: &[f64; 3]) -> Result<Vector3<f64>, SceneError> {
     for (i, &x) in v.iter().enumerate() {
-        finite(&format!("{path}[{i}]"), x)?;
+        if !x.is_finite() {
+            finite(&format!("{}[{i}]", path()), x)?;
+        }
     }
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
@@ -343,7 +353,7 @@ fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
     }
     let mut points_object = Vec::with_capacity(file.points.len());
     for (i, p) in file.points.iter().enumerate() {
-        points_object.push(Point3::from(finite3(&format!("object.points[{i}]"), p)?));
+        points_object.push(Point3::from(finite3(|| format!("object.points[{i}]"), p)?));
     }
     let normals_object = match &file.normals {
         None => None,
@@ -360,11 +370,11 @@ fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
             }
             let mut out = Vec::with_capacity(normals.len());
             for (i, n) in normals.iter().enumerate() {
-                let path = format!("object.normals[{i}]");
-                let n = finite3(&path, n)?;
+                let path = || format!("object.normals[{i}]");
+                let n = finite3(path, n)?;
                 let norm = scaled_norm(&n);
                 if norm < super::MIN_NORMAL_NORM {
-                    return Err(field(path, format!("zero-length normal (norm {norm:e})")));
+                    return Err(field(path(), format!("zero-length normal (norm {norm:e})")));
                 }
                 // Already-unit normals are kept bit-exact so files round-trip.
                 out.push(if (norm - 1.0).abs() <= UNIT_KEEP_TOL {
@@ -427,20 +437,20 @@ fn candidates(files: &[CandidateFile], path: &str) -> Result<Vec<SceneCandidate>
     let mut first_use: HashMap<&str, usize> = HashMap::with_capacity(files.len());
     let mut out = Vec::with_capacity(files.len());
     for (i, c) in files.iter().enumerate() {
-        let id_path = format!("{path}[{i}].id");
+        let id_path = || format!("{path}[{i}].id");
         if c.id.trim().is_empty() {
-            return Err(field(id_path, "empty id"));
+            return Err(field(id_path(), "empty id"));
         }
         if let Some(&first) = first_use.get(c.id.as_str()) {
             return Err(field(
-                id_path,
+                id_path(),
                 format!("duplicate id {:?} (first used by {path}[{first}])", c.id),
             ));
         }
         first_use.insert(&c.id, i);
         out.push(SceneCandidate {
             id: c.id.clone(),
-            t_world_camera: pose(&c.pose, &format!("{path}[{i}].pose"))?,
+            t_world_camera: pose_in(&c.pose, || format!("{path}[{i}].pose"))?,
         });
     }
     Ok(out)
@@ -466,7 +476,12 @@ fn cost(file: Option<&CostFile>) -> Result<SceneCost, SceneError> {
 /// (unit quaternion within 1e-6, orthonormal rotation with det +1, exactly
 /// one of the two); the error names the sub-field at fault.
 pub(crate) fn pose(file: &PoseFile, path: &str) -> Result<Se3, SceneError> {
-    finite3(&format!("{path}.translation"), &file.translation)?;
+    pose_in(file, || path.to_owned())
+}
+
+/// [`pose`] with its path built only on error.
+fn pose_in(file: &PoseFile, path: impl Fn() -> String) -> Result<Se3, SceneError> {
+    finite3(|| format!("{}.translation", path()), &file.translation)?;
     Se3::try_from(*file).map_err(|e| {
         let sub = match &e {
             PoseError::RotationFieldCount { .. } => "",
@@ -475,7 +490,7 @@ pub(crate) fn pose(file: &PoseFile, path: &str) -> Result<Se3, SceneError> {
             _ if file.quaternion.is_some() => ".quaternion",
             _ => "",
         };
-        field(format!("{path}{sub}"), e.to_string())
+        field(format!("{}{sub}", path()), e.to_string())
     })
 }
 
