@@ -13,7 +13,6 @@
 //! left out when the error is not about a file and FIELD a flag (`--policy`) when a flag
 //! is at fault.
 
-mod finite;
 mod flags;
 mod formats;
 mod generate;
@@ -247,7 +246,7 @@ impl CliError {
         source: &str,
         doc: &T,
     ) -> Result<(), Self> {
-        match finite::first_non_finite(doc) {
+        match nbv_scene::output::first_non_finite(doc) {
             None => Ok(()),
             Some((path, value)) => Err(Self::new(
                 source,

@@ -9,8 +9,9 @@ use serde::Serialize;
 
 use super::CliError;
 
-/// Version of the JSON documents the CLI prints.
-pub(crate) const OUTPUT_VERSION: u32 = 1;
+/// Version of the JSON documents the CLI prints (the library's, shared with the Python
+/// package).
+pub(crate) use nbv_scene::output::OUTPUT_VERSION;
 
 /// Millimetres per metre: tables show lengths in mm.
 pub(crate) const MM_PER_M: f64 = 1000.0;
@@ -25,12 +26,9 @@ pub(crate) fn max_std_mm_mrad(std: &[f64; 6]) -> (f64, f64) {
     (max3(&std[..3]) * MM_PER_M, max3(&std[3..]) * MRAD_PER_RAD)
 }
 
-/// Pretty JSON with a trailing newline.
+/// Pretty JSON with a trailing newline ([`nbv_scene::output::json_text`]).
 pub(crate) fn json_text<T: Serialize>(doc: &T) -> Result<String, CliError> {
-    let mut text = serde_json::to_string_pretty(doc)
-        .map_err(|e| CliError::new("<stdout>", format!("cannot serialise: {e}")))?;
-    text.push('\n');
-    Ok(text)
+    nbv_scene::output::json_text(doc).map_err(|e| CliError::new("<stdout>", e))
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nbv::problem::ViewProblem;
 use nbv::rank::{Progress, RankOptions, Ranking};
 use nbv::select::{SelectOptions, Selection, SelectionAlgorithm};
+use nbv_scene::output::{RankingDocument, SelectionDocument};
 use nbv_scene::scene::Scene;
 use serde::Serialize;
 
@@ -106,17 +107,9 @@ fn stderr_is_terminal() -> bool {
     std::io::stderr().is_terminal()
 }
 
-/// `nbv rank --format json`: the output version, then the library's [`Ranking`] as it
-/// serialises itself.
-#[derive(Serialize)]
-struct RankingJson<'a> {
-    version: u32,
-    #[serde(flatten)]
-    ranking: &'a Ranking,
-}
-
+/// `nbv rank --format json` (the document shared with the Python package).
 fn to_json(ranking: &Ranking, top: usize) -> Result<String, CliError> {
-    json_text(&RankingJson {
+    json_text(&RankingDocument {
         version: OUTPUT_VERSION,
         ranking: &ranking.top(top),
     })
@@ -181,17 +174,6 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
     write_stdout(&text)
 }
 
-/// `nbv select --format json`: the output version, method and lambda, then the library's
-/// [`Selection`] as it serialises itself.
-#[derive(Serialize)]
-struct SelectionJson<'a> {
-    version: u32,
-    method: &'static str,
-    lambda: f64,
-    #[serde(flatten)]
-    selection: &'a Selection,
-}
-
 pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
     if args.path && args.method == Method::Distorted {
         return Err(CliError::flag("--path", nbv::NbvError::PathNeedsGreedy));
@@ -213,7 +195,7 @@ pub(crate) fn select(args: &SelectArgs) -> Result<(), CliError> {
         |progress| problem.select_with_progress(&options, progress),
     )
     .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
-    let doc = SelectionJson {
+    let doc = SelectionDocument {
         version: OUTPUT_VERSION,
         method,
         lambda: problem.lambda(),

@@ -10,6 +10,8 @@
 //! - [`assemble`]: a scene from a viewpoint set, a belief and a mesh sampled into model points;
 //! - [`formats`]: belief files and other tools' files (ROS);
 //! - [`generate`]: seeded benchmark scenes (box, cylinder, sphere);
+//! - [`output`]: the JSON documents the commands print (`nbv rank`, `nbv select`), for
+//!   every front end;
 //! - [`rules`]: stopping rules and policies as text (`--stop`, `--policy`) and
 //!   JSON files, and gripper poses.
 //!
@@ -27,8 +29,10 @@
 
 pub mod assemble;
 pub mod error;
+mod finite;
 pub mod formats;
 pub mod generate;
+pub mod output;
 pub mod rules;
 pub mod scene;
 mod to_loop;

@@ -1,4 +1,5 @@
-//! The last guard before printing: no output holds a NaN or an infinity.
+//! The last guard before printing: no output holds a NaN or an infinity (used through
+//! [`crate::output::first_non_finite`]).
 //!
 //! serde_json writes a non-finite number as `null`, so a result that overflowed would print
 //! as `"score": null` with exit 0. The libraries refuse the inputs that produce such numbers
