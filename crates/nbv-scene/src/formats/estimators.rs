@@ -63,7 +63,7 @@ pub fn foundationpose_belief(
     t_world_camera: &Se3,
     prior: PriorStd,
 ) -> Result<PoseGaussian, SceneError> {
-    let mut rows = Vec::with_capacity(4);
+    let mut rows: Vec<[f64; 4]> = Vec::with_capacity(4);
     for (n, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() {
@@ -79,32 +79,66 @@ pub fn foundationpose_belief(
                     .ok_or_else(|| field(&at, format!("not a finite number: {t:?}")))
             })
             .collect::<Result<Vec<f64>, _>>()?;
-        if row.len() != 4 {
-            return Err(field(
-                at,
-                format!("expected 4 numbers, found {}", row.len()),
-            ));
+        match <[f64; 4]>::try_from(row.as_slice()) {
+            Ok(row) => rows.push(row),
+            Err(_) => {
+                return Err(field(
+                    at,
+                    format!("expected 4 numbers, found {}", row.len()),
+                ));
+            }
         }
-        rows.push(row);
     }
+    foundationpose_belief_from_rows(&rows, file, t_world_camera, prior)
+}
+
+/// The belief from a FoundationPose pose already in memory: the rows of `ob_in_cam`
+/// (`T_camera_object`, metres; 4 rows, or the top 3 `[R | t]`), as the estimator returns it
+/// (float32 rotations are accepted within [`ESTIMATOR_ROTATION_TOLERANCE`] and
+/// re-orthonormalised). `at` names the pose in errors. [`foundationpose_belief`] reads
+/// the file and calls this.
+///
+/// ```
+/// # use nbv_scene::formats::{estimators, ros::PriorStd};
+/// let prior = PriorStd { translation_m: 0.01, rotation_rad: 0.05 };
+/// // A float32 rotation about z by 0.1 rad, 0.6 m in front of the camera.
+/// let (c, s) = (0.1f32.cos() as f64, 0.1f32.sin() as f64);
+/// let rows = [[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.6], [0.0, 0.0, 0.0, 1.0]];
+/// let b = estimators::foundationpose_belief_from_rows(&rows, "ob_in_cam", &pose_belief::Se3::identity(), prior)?;
+/// approx::assert_relative_eq!(b.mean().translation().z, 0.6);
+/// approx::assert_relative_eq!(b.std_per_axis()[5], 0.05, max_relative = 1e-12);
+/// let skew = [[1.0, 0.1, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.6]];
+/// let err = estimators::foundationpose_belief_from_rows(&skew, "ob_in_cam", &pose_belief::Se3::identity(), prior).unwrap_err();
+/// assert!(err.to_string().starts_with("ob_in_cam: matrix is not a rotation"), "{err}");
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn foundationpose_belief_from_rows(
+    rows: &[[f64; 4]],
+    at: &str,
+    t_world_camera: &Se3,
+    prior: PriorStd,
+) -> Result<PoseGaussian, SceneError> {
     if !(rows.len() == 4 || rows.len() == 3) {
         return Err(field(
-            file,
+            at,
             format!("expected a 4x4 matrix, found {} rows", rows.len()),
         ));
     }
+    if let Some(v) = rows.iter().flatten().find(|v| !v.is_finite()) {
+        return Err(field(at, format!("not a finite number: {v}")));
+    }
     if rows.len() == 4 && rows[3] != [0.0, 0.0, 0.0, 1.0] {
         return Err(field(
-            file,
+            at,
             format!("last row must be 0 0 0 1, got {:?}", rows[3]),
         ));
     }
     let r = Matrix3::from_fn(|i, j| rows[i][j]);
     let rotation = So3::try_from_matrix_within(&r, ESTIMATOR_ROTATION_TOLERANCE)
-        .map_err(|e| field(file, e.to_string()))?;
+        .map_err(|e| field(at, e.to_string()))?;
     let t_camera_object =
         Se3::from_parts(rotation, Vector3::new(rows[0][3], rows[1][3], rows[2][3]));
-    belief(t_camera_object, t_world_camera, prior, file)
+    belief(t_camera_object, t_world_camera, prior, at)
 }
 
 /// The belief from a MegaPose `object_data.json`: the entry with `label`, or the
