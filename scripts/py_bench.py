@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""What a ranking costs from Python on top of the Rust work (issue 14's speed goal: < 5 %).
+
+Times, on the same generated scene and thread count:
+
+- ``nbv bench SCENE --threads T``: the ranking in Rust alone (parsing excluded), its
+  median over ``--repeat`` runs;
+- ``Scene.rank(threads=T)``: the same ranking called from Python (the scene read once,
+  outside the timing, as ``nbv bench`` reads it once);
+- ``nbv.rank(...)`` from numpy arrays: reading and checking the arrays and building the
+  problem each call, then the ranking;
+- ``Scene.rank`` plus reading every column (ids, gain, cost, score, seen,
+  posterior_std) into numpy.
+
+and prints each median and its overhead over ``nbv bench``'s median, as JSON lines and
+a table. Run it on a quiet machine, with a release build of both:
+
+    cargo build --release -p nbv-cli
+    pip install ./crates/nbv-py            # release build of the extension
+    python scripts/py_bench.py             # 10 000 views x 1000 points, 1 and 2 threads
+
+``--views 40 --points 30 --repeat 3`` checks that the script runs (seconds). The scene is
+``nbv generate --shape box --points M --views N --seed 0`` unless ``--scene`` is given.
+"""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import nbv
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def default_nbv():
+    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    return target / "release" / "nbv"
+
+
+def median_seconds(f, repeat):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--nbv", type=Path, default=default_nbv(), help="the nbv binary (default: target/release/nbv)")
+    parser.add_argument("--scene", type=Path, help="scene file (default: generate one)")
+    parser.add_argument("--views", type=int, default=10_000)
+    parser.add_argument("--points", type=int, default=1000)
+    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--repeat", type=int, default=11, help="timed repetitions (median)")
+    args = parser.parse_args()
+    if not args.nbv.is_file():
+        sys.exit(f"no nbv binary at {args.nbv}: cargo build --release -p nbv-cli, or pass --nbv")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        scene_path = args.scene
+        if scene_path is None:
+            scene_path = Path(tmp) / "scene.json"
+            subprocess.run(
+                [str(args.nbv), "generate", "--shape", "box", "--points", str(args.points),
+                 "--views", str(args.views), "--seed", "0", "-o", str(scene_path)],
+                check=True,
+            )
+        scene = nbv.Scene.from_file(scene_path)
+        arrays = dict(
+            camera=scene.camera, belief=scene.belief, points=scene.points,
+            candidates=scene.candidates, sigma_px=scene.sigma_px, normals=scene.normals,
+            ids=scene.ids, lam=scene.lam, current_view=scene.current_view,
+            translation_weight=scene.translation_weight, rotation_weight=scene.rotation_weight,
+        )
+        rows = []
+        for threads in args.threads:
+            out = subprocess.run(
+                [str(args.nbv), "bench", str(scene_path), "--threads", str(threads),
+                 "--repeat", str(args.repeat), "--format", "json"],
+                check=True, capture_output=True, text=True,
+            )
+            rust = json.loads(out.stdout)["median_time"]
+            # One untimed call each, as `nbv bench` warms nothing either but the first
+            # call from Python also builds the thread pool's stacks and pages the code.
+            scene.rank(threads=threads)
+
+            def with_columns():
+                r = scene.rank(threads=threads)
+                return r.ids, r.gain, r.cost, r.score, r.seen, r.posterior_std
+
+            timed = {
+                "Scene.rank": lambda: scene.rank(threads=threads),
+                "nbv.rank (arrays)": lambda: nbv.rank(**arrays, threads=threads),
+                "Scene.rank + columns": with_columns,
+            }
+            for name, f in timed.items():
+                py = median_seconds(f, args.repeat)
+                row = {
+                    "call": name,
+                    "threads": threads,
+                    "views": len(scene),
+                    "points": scene.points.shape[0],
+                    "repeat": args.repeat,
+                    "rust_median_s": rust,
+                    "python_median_s": py,
+                    "overhead_percent": 100.0 * (py / rust - 1.0),
+                }
+                rows.append(row)
+                print(json.dumps(row), flush=True)
+    print()
+    print(f"{'call':<22} {'threads':>7} {'nbv bench/s':>12} {'python/s':>10} {'overhead':>9}")
+    for r in rows:
+        print(f"{r['call']:<22} {r['threads']:>7} {r['rust_median_s']:>12.6f} "
+              f"{r['python_median_s']:>10.6f} {r['overhead_percent']:>8.2f}%")
+
+
+if __name__ == "__main__":
+    main()
