@@ -29,6 +29,9 @@ const COMMANDS: &[&[&str]] = &[
     &["export", "nerfstudio"],
     &["export", "ros"],
     &["scene"],
+    &["eval"],
+    &["plot", "gain-map"],
+    &["plot", "loop"],
     &["completions"],
     &["man"],
 ];
