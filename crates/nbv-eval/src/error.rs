@@ -27,6 +27,14 @@ pub enum EvalError {
         /// What is wrong with it.
         message: String,
     },
+    /// An [`EvalSpec`](crate::EvalSpec) built in code (not read from a file) is not valid.
+    #[error("{field}: {message}")]
+    Spec {
+        /// The field at fault.
+        field: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A suite folder holds no scene files.
     #[error("{}: no scene files (*.json) in the folder", path.display())]
     EmptyFolder {

@@ -152,18 +152,23 @@ pub struct EvalSpec {
 impl EvalSpec {
     /// Every policy, `k` views, one trial, seed 0, the stopping rule [`DEFAULT_STOP`].
     ///
-    /// Errors: `k` = 0 ([`EvalError::Manifest`] on the field `k`).
+    /// Errors: `k` = 0 ([`EvalError::Spec`] on the field `k`).
+    ///
+    /// ```
+    /// let spec = nbv_eval::EvalSpec::new(4)?;
+    /// assert_eq!(spec.oracle_max_sets, 100_000);
+    /// assert_eq!(nbv_eval::EvalSpec::new(0).unwrap_err().to_string(), "k: must be at least 1");
+    /// # Ok::<(), nbv_eval::EvalError>(())
+    /// ```
     pub fn new(k: usize) -> Result<Self, EvalError> {
         if k == 0 {
-            return Err(EvalError::Manifest {
-                path: PathBuf::new(),
-                field: "k".into(),
+            return Err(EvalError::Spec {
+                field: "k",
                 message: "must be at least 1".into(),
             });
         }
-        let stop = nbv_scene::rules::parse_stop(DEFAULT_STOP).map_err(|e| EvalError::Manifest {
-            path: PathBuf::new(),
-            field: "stop".into(),
+        let stop = nbv_scene::rules::parse_stop(DEFAULT_STOP).map_err(|e| EvalError::Spec {
+            field: "stop",
             message: e.to_string(),
         })?;
         Ok(Self {
