@@ -2,7 +2,7 @@
 //!
 //! Every number comes from the Rust crates: scenes are read and checked by `nbv-scene`,
 //! rankings and selections are `nbv`'s, the information and gain `fisher`'s, conversions
-//! `pose-belief`'s and the loop's update `nbv-active`'s. The JSON a ranking or selection
+//! `pose-belief`'s, the loop's update `nbv-active`'s and a suite's records `nbv-eval`'s. The JSON a ranking or selection
 //! writes is `nbv_scene::output`'s, the text `nbv rank --format json` prints. Nothing is
 //! re-implemented here: this crate reads numpy arrays, calls the libraries without the
 //! GIL, and turns their errors into Python exceptions.
@@ -38,6 +38,7 @@ pub(crate) mod errors;
 mod model;
 mod results;
 mod scene;
+mod suite;
 
 use pyo3::prelude::*;
 
@@ -56,6 +57,7 @@ fn nbv_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::rank, m)?)?;
     m.add_function(wrap_pyfunction!(model::view_information, m)?)?;
     m.add_function(wrap_pyfunction!(model::gain_nats, m)?)?;
+    m.add_function(wrap_pyfunction!(suite::evaluate_scene, m)?)?;
     m.add_submodule(&convert::se3_module(py)?)?;
     m.add_submodule(&convert::covariance_module(py)?)?;
     Ok(())

@@ -37,7 +37,7 @@ DELETE = object()
 BAD = [
     (("camera", "intrinsics", "fx"), -600.0, "camera.intrinsics.fx: must be positive, got -600"),
     (("camera", "pixel_sigma"), 0.0, "camera.pixel_sigma: "),
-    (("camera", "near"), float("nan"), "."),  # NaN is not JSON: a syntax error
+    (("camera", "near"), float("nan"), "camera.near: expected value at line 1"),  # NaN is not JSON
     (("object", "covariance", 0, 0), -1.0, "object.covariance: "),
     (("object", "points"), [], "object.points: "),
     (("object", "pose", "quaternion", "w"), 3.0, "object.pose.quaternion: "),

@@ -86,7 +86,7 @@ def test_loop_rejects_bad_input(demo_path):
         active.update(scene.ids[0], [0, 1], np.zeros((1, 2)))
     with pytest.raises(ValueError, match=r"^uv: expected shape \(N, 2\)"):
         active.update(scene.ids[0], [0], np.zeros((1, 3)))
-    with pytest.raises(ValueError, match="out of range|index"):
+    with pytest.raises(ValueError, match="^measurement 0 names point 10000, but the object has 200 points$"):
         active.update(scene.ids[0], [10_000], np.full((1, 2), 300.0))
     active.update(scene.ids[0], [], np.zeros((0, 2)))
     with pytest.raises(ValueError, match="taken already"):

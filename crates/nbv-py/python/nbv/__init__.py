@@ -24,7 +24,7 @@ Modules: :mod:`nbv.se3` (exp, log, adjoint), :mod:`nbv.covariance`
 :mod:`nbv.suite` (many scenes, serially or on Dask).
 """
 
-from . import covariance, se3
+from . import covariance, se3, suite
 from ._nbv import (
     ActiveLoop,
     Camera,
@@ -50,5 +50,6 @@ __all__ = [
     "gain_nats",
     "rank",
     "se3",
+    "suite",
     "view_information",
 ]

@@ -239,5 +239,17 @@ def view_information(
 def gain_nats(covariance: ArrayIn, information: ArrayIn) -> float:
     """1/2 logdet(I + covariance @ information), nats."""
 
+def evaluate_scene(
+    path: Union[str, PathLike[str]],
+    label: str,
+    scene_index: int,
+    k: int,
+    policies: Optional[Sequence[str]] = None,
+    trials: int = 1,
+    seed: int = 0,
+    stop: Optional[str] = None,
+) -> dict[str, Any]:
+    """nbv-eval on one scene file: {"records": [...], "not_computed": [...]} (use nbv.suite)."""
+
 se3: ModuleType
 covariance: ModuleType
