@@ -16,7 +16,7 @@
 //! **Contract.** Arrays are float64 numpy arrays, C- or Fortran-ordered (any strides); a
 //! wrong type, dtype or shape, or a NaN, raises `ValueError` naming the argument and the
 //! expected shape. A Rust error becomes `ValueError` when the input is at fault and
-//! `RuntimeError` for a numerical failure, with the Rust message ([`errors`]).
+//! `RuntimeError` for a numerical failure, with the Rust message (module `errors`).
 //!
 //! The extension module is `nbv._nbv`; the package `nbv` (`python/nbv/`) re-exports it,
 //! with `nbv.se3` and `nbv.covariance` as modules and type stubs in `_nbv.pyi`. Built by
