@@ -21,6 +21,12 @@ a table. Run it on a quiet machine, with a release build of both:
 
 ``--views 40 --points 30 --repeat 3`` checks that the script runs (seconds). The scene is
 ``nbv generate --shape box --points M --views N --seed 0`` unless ``--scene`` is given.
+
+``--suite [SCENE ...]`` measures ``nbv.suite`` instead (docs/python.md's "scenes per
+second per core"): the scenes (default: benchmarks/suites/standard/scenes/*.json) run
+serially, then on a Dask ``LocalCluster`` of ``--workers`` single-threaded worker
+processes, with ``--k`` and ``--trials``; it prints scenes/s and scenes/s per core, and
+checks that both runs gave the same records.
 """
 
 import argparse
@@ -60,7 +66,14 @@ def main():
     parser.add_argument("--points", type=int, default=1000)
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--repeat", type=int, default=11, help="timed repetitions (median)")
+    parser.add_argument("--suite", nargs="*", type=Path, help="time nbv.suite on these scenes instead")
+    parser.add_argument("--workers", type=int, default=2, help="--suite: Dask worker processes")
+    parser.add_argument("--k", type=int, default=3, help="--suite: views per set")
+    parser.add_argument("--trials", type=int, default=1, help="--suite: loop trials per policy")
     args = parser.parse_args()
+    if args.suite is not None:
+        suite_bench(args)
+        return
     if not args.nbv.is_file():
         sys.exit(f"no nbv binary at {args.nbv}: cargo build --release -p nbv-cli, or pass --nbv")
 
@@ -120,6 +133,36 @@ def main():
     for r in rows:
         print(f"{r['call']:<22} {r['threads']:>7} {r['rust_median_s']:>12.6f} "
               f"{r['python_median_s']:>10.6f} {r['overhead_percent']:>8.2f}%")
+
+
+def suite_bench(args):
+    import nbv.suite
+
+    scenes = args.suite or sorted((REPO / "benchmarks" / "suites" / "standard" / "scenes").glob("*.json"))
+    spec = dict(k=args.k, trials=args.trials, dataframe=False)
+    start = time.perf_counter()
+    serial = nbv.suite.run(scenes, **spec)
+    serial_s = time.perf_counter() - start
+    rows = [{"run": "serial", "cores": 1, "scenes": len(scenes), "seconds": serial_s}]
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        print("dask.distributed is not installed: serial only", file=sys.stderr)
+    else:
+        with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+            with Client(cluster) as client:
+                nbv.suite.run(scenes[:1], client=client, **spec)  # start-up, untimed
+                start = time.perf_counter()
+                parallel = nbv.suite.run(scenes, client=client, **spec)
+                dask_s = time.perf_counter() - start
+        strip = lambda records: [{k: v for k, v in r.items() if k != "seconds"} for r in records]
+        if strip(parallel) != strip(serial):
+            sys.exit("the Dask records differ from the serial ones")
+        rows.append({"run": f"dask LocalCluster x{args.workers}", "cores": args.workers, "scenes": len(scenes), "seconds": dask_s})
+    for r in rows:
+        r["scenes_per_s"] = r["scenes"] / r["seconds"]
+        r["scenes_per_s_per_core"] = r["scenes_per_s"] / r["cores"]
+        print(json.dumps(r), flush=True)
 
 
 if __name__ == "__main__":
