@@ -16,7 +16,6 @@
 
 mod eval;
 mod eval_plots;
-mod finite;
 mod flags;
 mod formats;
 mod generate;
@@ -264,7 +263,7 @@ impl CliError {
         source: &str,
         doc: &T,
     ) -> Result<(), Self> {
-        match finite::first_non_finite(doc) {
+        match nbv_scene::output::first_non_finite(doc) {
             None => Ok(()),
             Some((path, value)) => Err(Self::new(
                 source,

@@ -431,9 +431,9 @@ pub(crate) fn symmetries(
     let mut continuous = Vec::with_capacity(file.continuous.len());
     for (i, c) in file.continuous.iter().enumerate() {
         let at = format!("{path}.continuous[{i}]");
-        let axis = finite3(&format!("{at}.axis"), &c.axis)?;
+        let axis = finite3(|| format!("{at}.axis"), &c.axis)?;
         let offset = match &c.offset {
-            Some(o) => finite3(&format!("{at}.offset"), o)?,
+            Some(o) => finite3(|| format!("{at}.offset"), o)?,
             None => Vector3::zeros(),
         };
         continuous.push(
