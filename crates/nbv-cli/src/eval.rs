@@ -43,6 +43,10 @@ pub(crate) struct EvalArgs {
     /// views-to-stop.svg, ratio-to-bound.svg.
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
+    /// Nats per unit cost for every scene of the suite, in place of each scene's own
+    /// lambda (as `rank --lambda`).
+    #[arg(long, value_name = "LAMBDA")]
+    lambda: Option<f64>,
     /// Write the output to FILE instead of stdout.
     #[arg(long, short, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -71,7 +75,8 @@ struct EvalJson<'a> {
 
 /// Runs the subcommand.
 pub(crate) fn run(args: &EvalArgs) -> Result<(), CliError> {
-    let suite = Suite::from_path(&args.suite).map_err(CliError::bare)?;
+    let mut suite = Suite::from_path(&args.suite).map_err(CliError::bare)?;
+    suite.spec.lambda = super::flags::lambda_override(args.lambda)?;
     let threads = match args.threads {
         Some(n) => usize::from(n),
         None => std::thread::available_parallelism().map_or(1, usize::from),

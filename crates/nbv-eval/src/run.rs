@@ -75,7 +75,14 @@ pub fn evaluate_scene(
         path: path.to_owned(),
         source: Box::new(source),
     };
-    let scene = Scene::from_path(path).map_err(scene_err)?;
+    let mut scene = Scene::from_path(path).map_err(scene_err)?;
+    if let Some(lambda) = spec.lambda {
+        nbv::cost::validate_lambda(lambda).map_err(|e| EvalError::Spec {
+            field: "lambda",
+            message: e.to_string(),
+        })?;
+        scene.lambda = lambda;
+    }
     let problem = scene.to_problem().map_err(scene_err)?;
     let information = problem
         .information_problem(Parallelism::Serial)

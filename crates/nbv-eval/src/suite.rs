@@ -147,6 +147,9 @@ pub struct EvalSpec {
     pub max_steps: usize,
     /// The oracle runs when C(n, k) is at most this.
     pub oracle_max_sets: u64,
+    /// Replaces every scene's `lambda` (nats per unit cost) when set; checked as a scene's
+    /// is (finite, ≥ 0) when a scene is evaluated. `None`: each scene's own.
+    pub lambda: Option<f64>,
 }
 
 impl EvalSpec {
@@ -179,6 +182,7 @@ impl EvalSpec {
             stop,
             max_steps: nbv_active::active_loop::DEFAULT_LOOP_MAX_STEPS,
             oracle_max_sets: ORACLE_MAX_SETS,
+            lambda: None,
         })
     }
 }

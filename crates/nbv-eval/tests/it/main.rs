@@ -305,3 +305,32 @@ fn the_standard_suite_s_committed_results_are_current() {
         }
     }
 }
+
+#[test]
+fn a_lambda_override_replaces_every_scene_s_and_is_checked() {
+    let dir = temp_dir("lambda");
+    let names = write_scenes(&dir, &[small(Shape::Box, 12, 3)]);
+    let path = dir.join(&names[0]);
+    let greedy = |lambda: Option<f64>| {
+        let spec = EvalSpec {
+            policies: vec![Policy::Greedy],
+            lambda,
+            ..EvalSpec::new(2).unwrap_or_else(|e| panic!("{e}"))
+        };
+        nbv_eval::evaluate_scene(&path, "s0", &spec, 0)
+    };
+    let own = greedy(None).unwrap_or_else(|e| panic!("{e}")).records[0].clone();
+    // The generated scene's lambda is 0.5: its score is the gain less half the cost.
+    assert!(own.total_cost > 0.0);
+    approx::assert_relative_eq!(
+        own.total_score,
+        own.total_gain - 0.5 * own.total_cost,
+        max_relative = 1e-12
+    );
+    let free = greedy(Some(0.0)).unwrap_or_else(|e| panic!("{e}")).records[0].clone();
+    assert_eq!(free.total_score, free.total_gain);
+    // With cost free, greedy's set gains at least as much as under lambda 0.5.
+    assert!(free.total_gain >= own.total_gain);
+    let err = greedy(Some(-1.0)).unwrap_err().to_string();
+    assert!(err.starts_with("lambda: "), "{err}");
+}
