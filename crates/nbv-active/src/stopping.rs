@@ -787,7 +787,11 @@ pub(crate) fn monte_carlo_success_with(
 
 /// How a [`SuccessRule`] decides $P_{\mathrm{succ}} \ge \rho$.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    expecting = "an estimator object {\"kind\": \"gaussian_lower_bound\" | \"monte_carlo\", ...}"
+)]
 pub enum SuccessEstimator {
     /// Stop when the closed-form Gaussian lower bound reaches $\rho$ (conservative, no sampling).
     GaussianLowerBound,

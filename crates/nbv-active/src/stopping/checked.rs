@@ -44,7 +44,11 @@ impl TryFrom<DirectionStdRuleFile> for DirectionStdRule {
 
 /// [`SuccessRegion`] as written in a file.
 #[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    expecting = "a success region object {\"kind\": \"box\" | \"ellipsoid\", ...}"
+)]
 pub(super) enum SuccessRegionFile {
     Box {
         #[serde(with = "fixed_serde::mat6")]
@@ -123,7 +127,11 @@ impl TryFrom<PoseErrorRuleFile> for PoseErrorRule {
 
 /// [`StoppingRule`] as written in a file.
 #[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(
+    tag = "kind",
+    rename_all = "snake_case",
+    expecting = "a stop rule object {\"kind\": \"max_views\" | \"max_cost\" | \"direction_std\" | \"success_probability\" | \"pose_error\" | \"any_of\", ...}"
+)]
 pub(super) enum StoppingRuleFile {
     DirectionStd(DirectionStdRule),
     SuccessProbability(Box<SuccessRule>),

@@ -970,6 +970,20 @@ fn stop_rule_file_errors_name_the_innermost_tagged_value() {
     assert_eq!(path, ".");
     assert!(reason.contains("min_probability"), "{reason}");
 
+    // The wrong kind of document says what it expected, in the file's words (serde's
+    // default named the internal type, `StoppingRuleFile`; found by fuzzing).
+    let (path, reason) = err(r#""""#);
+    assert_eq!(path, ".");
+    assert!(
+        reason.starts_with(
+            "invalid type: string \"\", expected a stop rule object {\"kind\": \"max_views\""
+        ),
+        "{reason}"
+    );
+    let (path, reason) = err(&psucc("[0.01, 0.01, 0.01, 0.1, 0.1, 0.1]", "7"));
+    assert_eq!(path, "estimator");
+    assert!(reason.contains("expected an estimator object"), "{reason}");
+
     // Syntax errors keep serde's path and position.
     let (path, reason) = err(r#"{"kind": "max_views", "views": }"#);
     assert_eq!(path, "views");
