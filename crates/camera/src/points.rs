@@ -25,10 +25,10 @@ pub const NORMAL_UNIT_TOLERANCE: f64 = 1e-3;
 /// ```
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ObjectPoints {
-    xs: Vec<f64>,
-    ys: Vec<f64>,
-    zs: Vec<f64>,
-    normals: Option<[Vec<f64>; 3]>,
+    xs: Column,
+    ys: Column,
+    zs: Column,
+    normals: Option<[Column; 3]>,
     /// A sphere holding every point (`None` when there are none), for culling.
     bound: Option<BoundingSphere>,
 }
@@ -85,6 +85,46 @@ impl BoundingSphere {
             centre,
             radius_m: farthest + BOUND_RADIUS_MARGIN * scale,
         })
+    }
+}
+
+/// One coordinate column, stored in whole 64-byte cache lines (zero-padded past the
+/// end) so that every column starts on a line boundary.
+///
+/// The kernel loads a column a SIMD register at a time. From a plain `Vec<f64>`, which
+/// the allocator aligns to 16 bytes, a column starting at 16 mod 32 splits every other
+/// 32-byte load across two cache lines, and whether a run got that case depended on the
+/// heap's state: the same ranking then took 6–9 % longer from one process to the next.
+#[derive(Clone, PartialEq, Default)]
+struct Column {
+    lines: Vec<CacheLine>,
+    len: usize,
+}
+
+/// Eight `f64`s on one 64-byte cache line.
+#[derive(Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C, align(64))]
+struct CacheLine([f64; 8]);
+
+impl Column {
+    fn from_slice(values: &[f64]) -> Self {
+        let mut lines = vec![CacheLine([0.0; 8]); values.len().div_ceil(8)];
+        bytemuck::cast_slice_mut::<CacheLine, f64>(&mut lines)[..values.len()]
+            .copy_from_slice(values);
+        Self {
+            lines,
+            len: values.len(),
+        }
+    }
+
+    fn as_slice(&self) -> &[f64] {
+        &bytemuck::cast_slice::<CacheLine, f64>(&self.lines)[..self.len]
+    }
+}
+
+impl std::fmt::Debug for Column {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.as_slice()).finish()
     }
 }
 
@@ -187,10 +227,10 @@ impl ObjectPoints {
         }
         let bound = BoundingSphere::of(&xs, &ys, &zs);
         Ok(Self {
-            xs,
-            ys,
-            zs,
-            normals,
+            xs: Column::from_slice(&xs),
+            ys: Column::from_slice(&ys),
+            zs: Column::from_slice(&zs),
+            normals: normals.map(|n| n.map(|c| Column::from_slice(&c))),
             bound,
         })
     }
@@ -201,7 +241,7 @@ impl ObjectPoints {
     /// assert_eq!(camera::ObjectPoints::default().len(), 0);
     /// ```
     pub fn len(&self) -> usize {
-        self.xs.len()
+        self.xs.len
     }
 
     /// Whether there are no points.
@@ -210,7 +250,7 @@ impl ObjectPoints {
     /// assert!(camera::ObjectPoints::default().is_empty());
     /// ```
     pub fn is_empty(&self) -> bool {
-        self.xs.is_empty()
+        self.xs.len == 0
     }
 
     /// A sphere holding every point, `None` for an empty set (see [`BoundingSphere`]).
@@ -235,7 +275,7 @@ impl ObjectPoints {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     pub fn xs(&self) -> &[f64] {
-        &self.xs
+        self.xs.as_slice()
     }
 
     /// y coordinates, metres.
@@ -246,7 +286,7 @@ impl ObjectPoints {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     pub fn ys(&self) -> &[f64] {
-        &self.ys
+        self.ys.as_slice()
     }
 
     /// z coordinates, metres.
@@ -257,7 +297,7 @@ impl ObjectPoints {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     pub fn zs(&self) -> &[f64] {
-        &self.zs
+        self.zs.as_slice()
     }
 
     /// The normal arrays, if the set has normals.
@@ -268,9 +308,11 @@ impl ObjectPoints {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     pub fn normals(&self) -> Option<NormalColumns<'_>> {
-        self.normals
-            .as_ref()
-            .map(|[nx, ny, nz]| NormalColumns { nx, ny, nz })
+        self.normals.as_ref().map(|[nx, ny, nz]| NormalColumns {
+            nx: nx.as_slice(),
+            ny: ny.as_slice(),
+            nz: nz.as_slice(),
+        })
     }
 
     /// Point `index`, or `None` past the end.
@@ -283,9 +325,9 @@ impl ObjectPoints {
     /// ```
     pub fn point(&self, index: usize) -> Option<Point3<f64>> {
         Some(Point3::new(
-            *self.xs.get(index)?,
-            *self.ys.get(index)?,
-            *self.zs.get(index)?,
+            *self.xs().get(index)?,
+            *self.ys().get(index)?,
+            *self.zs().get(index)?,
         ))
     }
 
@@ -298,11 +340,40 @@ impl ObjectPoints {
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     pub fn normal(&self, index: usize) -> Option<Vector3<f64>> {
-        let [nx, ny, nz] = self.normals.as_ref()?;
+        let n = self.normals()?;
         Some(Vector3::new(
-            *nx.get(index)?,
-            *ny.get(index)?,
-            *nz.get(index)?,
+            *n.nx.get(index)?,
+            *n.ny.get(index)?,
+            *n.nz.get(index)?,
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_start_on_cache_lines_and_keep_their_length() {
+        for m in [1usize, 7, 8, 9, 1000] {
+            let xs: Vec<f64> = (0..m).map(|i| i as f64).collect();
+            let ys: Vec<f64> = xs.iter().map(|x| -x).collect();
+            let zs: Vec<f64> = xs.iter().map(|x| 2.0 * x).collect();
+            let normals = [vec![1.0; m], vec![0.0; m], vec![0.0; m]];
+            let p = ObjectPoints::from_columns(xs.clone(), ys.clone(), zs.clone(), Some(normals))
+                .unwrap_or_default();
+            assert_eq!(p.len(), m);
+            assert_eq!((p.xs(), p.ys(), p.zs()), (&xs[..], &ys[..], &zs[..]));
+            let n = p.normals().map_or(0, |n| n.nx.len());
+            assert_eq!(n, m);
+            let columns = [p.xs(), p.ys(), p.zs()];
+            for column in columns {
+                assert_eq!(column.as_ptr() as usize % 64, 0, "m = {m}");
+            }
+        }
+        assert_eq!(
+            format!("{:?}", Column::from_slice(&[1.0, 2.5])),
+            "[1.0, 2.5]"
+        );
     }
 }

@@ -316,7 +316,12 @@ pub fn view_information_per_point(
 /// $\sum G^\top G$ and the visibility tallies (as `f64` sums of 0/1 lane weights,
 /// exact below $2^{53}$ points per lane): points in front of the near plane, in
 /// front and in the image, and seen (all tests passed).
+///
+/// Aligned to a cache line: there are more sums than registers, so some live on the
+/// stack, and pulp's vector types are aligned only to their `f64` lanes (see
+/// [`CacheAligned`]).
 #[derive(Clone, Copy)]
+#[repr(C, align(64))]
 struct LaneSums<S: pulp::Simd> {
     s: [S::f64s; UNIQUE],
     seen: S::f64s,
@@ -393,7 +398,7 @@ impl pulp::WithSimd for PinholeKernel<'_> {
                 p: [x[i], y[i], z[i]],
                 n: [nx[i], ny[i], nz[i]],
             };
-            let staged: [Staged<S>; CHUNK_BLOCKS] = [
+            let staged: CacheAligned<[Staged<S>; CHUNK_BLOCKS]> = CacheAligned([
                 stage_block(&view, b(0), has_normals, all, &mut sums),
                 stage_block(&view, b(1), has_normals, all, &mut sums),
                 stage_block(&view, b(2), has_normals, all, &mut sums),
@@ -402,8 +407,8 @@ impl pulp::WithSimd for PinholeKernel<'_> {
                 stage_block(&view, b(5), has_normals, all, &mut sums),
                 stage_block(&view, b(6), has_normals, all, &mut sums),
                 stage_block(&view, b(7), has_normals, all, &mut sums),
-            ];
-            accumulate(simd, &staged, &mut sums);
+            ]);
+            accumulate(simd, &staged.0, &mut sums);
         }
         // The remaining whole registers, one at a time.
         let rest = x_rest
@@ -418,8 +423,8 @@ impl pulp::WithSimd for PinholeKernel<'_> {
                 p: [x, y, z],
                 n: [nx, ny, nz],
             };
-            let staged = [stage_block(&view, block, has_normals, all, &mut sums)];
-            accumulate(simd, &staged, &mut sums);
+            let staged = CacheAligned([stage_block(&view, block, has_normals, all, &mut sums)]);
+            accumulate(simd, &staged.0, &mut sums);
         }
         if !x_tail.is_empty() {
             let load = |t: &[f64]| lanes(simd.partial_load_f64s(t));
@@ -429,8 +434,8 @@ impl pulp::WithSimd for PinholeKernel<'_> {
             let iota = load(&IOTA);
             let valid =
                 SimdLanes::select(iota.lt(iota.splat(x_tail.len() as f64)), all, lanes(zero));
-            let staged = [stage(&view, pts, n, valid, &mut sums)];
-            accumulate(simd, &staged, &mut sums);
+            let staged = CacheAligned([stage(&view, pts, n, valid, &mut sums)]);
+            accumulate(simd, &staged.0, &mut sums);
         }
         let seen = simd.reduce_sum_f64s(sums.seen);
         let front = simd.reduce_sum_f64s(sums.front);
@@ -443,6 +448,17 @@ impl pulp::WithSimd for PinholeKernel<'_> {
         }
     }
 }
+
+/// A value aligned to a 64-byte cache line (and so to any SIMD register width here).
+///
+/// pulp's `f64x4`/`f64x8` are `#[repr(C)]` structs of `f64`s, aligned to 8 bytes, so a
+/// stack array of them lands wherever the frame puts it: at 16 mod 32, every other
+/// 32-byte load and store of the staged rows splits a cache line. Which case a run got
+/// depended on the stack's ASLR offset; on a Zen 3 (AMD EPYC, family 25) the split case
+/// ranked 10 000 × 1000 in 79.8 ms instead of 62.4 ms on one thread.
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct CacheAligned<T>(T);
 
 /// Blocks of lanes whose reduced rows are staged on the stack before accumulation.
 /// Staging lets the accumulation loops keep their sums in registers (there are more
