@@ -4,7 +4,7 @@
 Times, on the same generated scene and thread count:
 
 - ``nbv bench SCENE --threads T``: the ranking in Rust alone (parsing excluded), its
-  median over ``--repeat`` runs;
+  best of ``--repeat`` runs;
 - ``Scene.rank(threads=T)``: the same ranking called from Python (the scene read once,
   outside the timing, as ``nbv bench`` reads it once);
 - ``nbv.rank(...)`` from numpy arrays: reading and checking the arrays and building the
@@ -12,14 +12,15 @@ Times, on the same generated scene and thread count:
 - ``Scene.rank`` plus reading every column (ids, gain, cost, score, seen,
   posterior_std) into numpy.
 
-and prints each median and its overhead over ``nbv bench``'s median, as JSON lines and
-a table. Run it on a quiet machine, with a release build of both:
+in ``--rounds`` interleaved rounds, and prints each side's best time and the Python
+overhead over ``nbv bench`` (best against best, and the median over rounds of the
+same-round ratio), as JSON lines and a table. Run it on a quiet machine, with a release build of both:
 
     cargo build --release -p nbv-cli
     pip install ./crates/nbv-py            # release build of the extension
     python scripts/py_bench.py             # 10 000 views x 1000 points, 1 and 2 threads
 
-``--views 40 --points 30 --repeat 3`` checks that the script runs (seconds). The scene is
+``--views 40 --points 30 --repeat 2 --rounds 2`` checks that the script runs (seconds). The scene is
 ``nbv generate --shape box --points M --views N --seed 0`` unless ``--scene`` is given.
 
 ``--suite [SCENE ...]`` measures ``nbv.suite`` instead (docs/python.md's "scenes per
@@ -49,13 +50,13 @@ def default_nbv():
     return target / "release" / "nbv"
 
 
-def median_seconds(f, repeat):
-    times = []
+def min_seconds(f, repeat):
+    best = float("inf")
     for _ in range(repeat):
         start = time.perf_counter()
         f()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
 def main():
@@ -65,7 +66,8 @@ def main():
     parser.add_argument("--views", type=int, default=10_000)
     parser.add_argument("--points", type=int, default=1000)
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    parser.add_argument("--repeat", type=int, default=11, help="timed repetitions (median)")
+    parser.add_argument("--repeat", type=int, default=5, help="timed calls per round (best kept)")
+    parser.add_argument("--rounds", type=int, default=9, help="interleaved Rust/Python rounds")
     parser.add_argument("--suite", nargs="*", type=Path, help="time nbv.suite on these scenes instead")
     parser.add_argument("--workers", type=int, default=2, help="--suite: Dask worker processes")
     parser.add_argument("--k", type=int, default=3, help="--suite: views per set")
@@ -95,12 +97,6 @@ def main():
         )
         rows = []
         for threads in args.threads:
-            out = subprocess.run(
-                [str(args.nbv), "bench", str(scene_path), "--threads", str(threads),
-                 "--repeat", str(args.repeat), "--format", "json"],
-                check=True, capture_output=True, text=True,
-            )
-            rust = json.loads(out.stdout)["median_time"]
             # One untimed call each, as `nbv bench` warms nothing either but the first
             # call from Python also builds the thread pool's stacks and pages the code.
             scene.rank(threads=threads)
@@ -114,25 +110,43 @@ def main():
                 "nbv.rank (arrays)": lambda: nbv.rank(**arrays, threads=threads),
                 "Scene.rank + columns": with_columns,
             }
-            for name, f in timed.items():
-                py = median_seconds(f, args.repeat)
+            # This machine's speed drifts by tens of per cent over seconds, more than the
+            # overhead being measured. So the Rust and Python timings are interleaved in
+            # `--rounds` rounds of `--repeat` calls each, and each side keeps its best call
+            # per round: the overhead is the median over rounds of best Python / best Rust
+            # in the same round, and the best over all rounds of each side.
+            rust_best, py_best = [], {name: [] for name in timed}
+            for _ in range(args.rounds):
+                out = subprocess.run(
+                    [str(args.nbv), "bench", str(scene_path), "--threads", str(threads),
+                     "--repeat", str(args.repeat), "--format", "json"],
+                    check=True, capture_output=True, text=True,
+                )
+                rust_best.append(json.loads(out.stdout)["min_time"])
+                for name, f in timed.items():
+                    py_best[name].append(min_seconds(f, args.repeat))
+            for name in timed:
+                ratios = [py / rust for py, rust in zip(py_best[name], rust_best)]
                 row = {
                     "call": name,
                     "threads": threads,
                     "views": len(scene),
                     "points": scene.points.shape[0],
+                    "rounds": args.rounds,
                     "repeat": args.repeat,
-                    "rust_median_s": rust,
-                    "python_median_s": py,
-                    "overhead_percent": 100.0 * (py / rust - 1.0),
+                    "rust_best_s": min(rust_best),
+                    "python_best_s": min(py_best[name]),
+                    "overhead_best_percent": 100.0 * (min(py_best[name]) / min(rust_best) - 1.0),
+                    "overhead_median_round_percent": 100.0 * (statistics.median(ratios) - 1.0),
                 }
                 rows.append(row)
                 print(json.dumps(row), flush=True)
     print()
-    print(f"{'call':<22} {'threads':>7} {'nbv bench/s':>12} {'python/s':>10} {'overhead':>9}")
+    print(f"{'call':<22} {'threads':>7} {'nbv bench/s':>12} {'python/s':>10} {'best/best':>10} {'median round':>13}")
     for r in rows:
-        print(f"{r['call']:<22} {r['threads']:>7} {r['rust_median_s']:>12.6f} "
-              f"{r['python_median_s']:>10.6f} {r['overhead_percent']:>8.2f}%")
+        print(f"{r['call']:<22} {r['threads']:>7} {r['rust_best_s']:>12.6f} "
+              f"{r['python_best_s']:>10.6f} {r['overhead_best_percent']:>9.2f}% "
+              f"{r['overhead_median_round_percent']:>12.2f}%")
 
 
 def suite_bench(args):

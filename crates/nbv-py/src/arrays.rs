@@ -103,8 +103,23 @@ pub(crate) fn read(
     let readonly = array
         .try_readonly()
         .map_err(|e| value_error(format!("{name}: cannot read the array: {e}")))?;
-    let data: Vec<f64> = readonly.as_array().iter().copied().collect();
-    if let Some((at, value)) = first_non_finite(&data, &shape) {
+    // A C-contiguous array (what numpy makes by default) is one copy; any other layout
+    // (Fortran order, strided views) is walked in logical order, which costs about 40
+    // instructions an entry. `as_slice` alone is not the test: it also accepts a
+    // Fortran-contiguous array, whose memory order is not the logical order.
+    let contiguous = if array.is_c_contiguous() {
+        readonly.as_slice().ok()
+    } else {
+        None
+    };
+    let data: Vec<f64> = match contiguous {
+        Some(slice) => slice.to_vec(),
+        None => readonly.as_array().iter().copied().collect(),
+    };
+    // The branch-free test first (it vectorises); the position only on failure.
+    if !data.iter().fold(true, |ok, v| ok & v.is_finite())
+        && let Some((at, value)) = first_non_finite(&data, &shape)
+    {
         return Err(value_error(format!(
             "{name}: entry {at} is {value}; every entry must be finite"
         )));
@@ -122,15 +137,6 @@ pub(crate) fn read_pose(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Se3> {
 /// A pose from 16 row-major entries.
 pub(crate) fn pose_from_row_major(data: &[f64]) -> Result<Se3, pose_belief::PoseError> {
     Se3::try_from_homogeneous(&Matrix4::from_row_slice(data))
-}
-
-/// A stack of 4×4 transforms, shape (K, 4, 4); an error names the pose (`candidates[3]`).
-pub(crate) fn read_poses(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Se3>> {
-    let (data, _) = read(obj, name, &[Dim::Any("K"), Dim::Fixed(4), Dim::Fixed(4)])?;
-    data.chunks_exact(16)
-        .enumerate()
-        .map(|(i, m)| pose_from_row_major(m).map_err(|e| value_error(format!("{name}[{i}]: {e}"))))
-        .collect()
 }
 
 /// A 6×6 matrix over ξ = [ρ; φ] (row-major as numpy holds it).

@@ -4,15 +4,17 @@
 use camera::{BrownConrady, Distortion, ObjectPoints, PinholeIntrinsics, PixelNoise};
 use fisher::{GaussianPrior6, Information6};
 use nbv::cost::{DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, WeightedMotionCost};
+use nbv::parallel::Parallelism;
 use nbv::problem::{Candidate, ViewProblem};
 use nbv::rank::RankOptions;
 use nbv::scorer::ViewScorer;
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
+use rayon::prelude::*;
 
 use crate::arrays::{
-    Dim, matrix6_array, pose_array, read, read_matrix6, read_points, read_pose, read_poses,
-    read_vectors, vector_array,
+    Dim, matrix6_array, pose_array, pose_from_row_major, read, read_matrix6, read_points,
+    read_pose, read_vectors, vector_array,
 };
 use crate::errors::{arg_error, nbv_error, numerical};
 use crate::results::Ranking;
@@ -362,43 +364,89 @@ pub(crate) fn rank(
 ) -> PyResult<Ranking> {
     let threads = check_threads(threads)?;
     let points = object_points(points, normals)?;
-    let poses = read_poses(candidates, "candidates")?;
+    // Only the copy needs the GIL; the 4×4s are checked and converted (about half of
+    // what building the problem costs) in the ranking's own pool, below.
+    let (pose_data, _) = read(
+        candidates,
+        "candidates",
+        &[Dim::Any("K"), Dim::Fixed(4), Dim::Fixed(4)],
+    )?;
+    let k = pose_data.len() / 16;
     let ids = match ids {
-        Some(ids) if ids.len() != poses.len() => {
+        Some(ids) if ids.len() != k => {
             return Err(arg_error(
                 "ids",
-                format!(
-                    "expected {} ids (one per candidate), got {}",
-                    poses.len(),
-                    ids.len()
-                ),
+                format!("expected {k} ids (one per candidate), got {}", ids.len()),
             ));
         }
         Some(ids) => ids,
-        None => default_ids(poses.len()),
+        None => default_ids(k),
     };
     let current_view = current_view
         .map(|t| read_pose(t, "current_view"))
         .transpose()?;
     let cost = WeightedMotionCost::new(translation_weight, rotation_weight).map_err(nbv_error)?;
-    let candidates: Vec<Candidate> = ids
-        .into_iter()
-        .zip(poses)
-        .map(|(id, t)| Candidate::new(id, t))
-        .collect();
     let noise = noise(sigma_px)?;
     let camera = camera.camera;
     let belief = belief.belief;
+    let parallelism = Parallelism::from_count(threads);
     let ranking = py.detach(move || {
-        ViewProblem::try_new(candidates, camera, noise, belief, points)?
-            .with_current_view(current_view)?
-            .with_lambda(lam)?
-            .with_cost_model(cost)
-            .rank(&RankOptions::with_threads(threads))
+        parallelism
+            .install(move || {
+                let candidates = candidates_from_row_major(ids, &pose_data, parallelism)?;
+                ViewProblem::try_new(candidates, camera, noise, belief, points)
+                    .and_then(|p| p.with_current_view(current_view))
+                    .and_then(|p| p.with_lambda(lam))
+                    .map(|p| p.with_cost_model(cost))
+                    // The pool (if any) is the one `install` built.
+                    .and_then(|p| p.rank(&RankOptions::new(in_pool(parallelism))))
+                    .map_err(nbv_error)
+            })
+            .map_err(nbv_error)?
     });
-    Ok(Ranking {
-        ranking: ranking.map_err(nbv_error)?,
-    })
+    Ok(Ranking { ranking: ranking? })
+}
+
+/// The parallelism to ask for inside [`Parallelism::install`]: the installed pool
+/// (`Available`), or serial when serial was asked for.
+fn in_pool(parallelism: Parallelism) -> Parallelism {
+    if parallelism.is_serial() {
+        Parallelism::Serial
+    } else {
+        Parallelism::Available
+    }
+}
+
+/// Candidates from ids and their row-major 4×4 `T_world_camera`s (16 entries each), on
+/// the current pool unless `parallelism` is serial; an error names the first bad pose
+/// (`candidates[3]`).
+fn candidates_from_row_major(
+    ids: Vec<String>,
+    data: &[f64],
+    parallelism: Parallelism,
+) -> PyResult<Vec<Candidate>> {
+    let convert = |(i, (id, m)): (usize, (String, &[f64]))| {
+        pose_from_row_major(m)
+            .map(|t| Candidate::new(id, t))
+            .map_err(|e| arg_error(&format!("candidates[{i}]"), e))
+    };
+    if parallelism.is_serial() {
+        ids.into_iter()
+            .zip(data.chunks_exact(16))
+            .enumerate()
+            .map(convert)
+            .collect()
+    } else {
+        // Collected in full, then the first error in input order is reported, as on
+        // the serial path (a parallel `collect` into a `Result` may return any one).
+        let all: Vec<PyResult<Candidate>> = ids
+            .into_par_iter()
+            .zip(data.par_chunks_exact(16))
+            .enumerate()
+            .map(convert)
+            .collect();
+        all.into_iter().collect()
+    }
 }
 
 /// Default ids: the input positions, zero-padded to one width so that the id tie rule

@@ -102,15 +102,37 @@ pub(crate) fn with_threads<R: Send>(
     parallelism: Parallelism,
     f: impl FnOnce() -> R + Send,
 ) -> Result<R, NbvError> {
-    match parallelism.pool_size() {
-        Some(n) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(|source| NbvError::ThreadPool { threads: n, source })?;
-            Ok(pool.install(f))
+    parallelism.install(f)
+}
+
+impl Parallelism {
+    /// Runs `f` in a local rayon pool of this many threads when this asks for two or
+    /// more ([`Parallelism::pool_size`]), otherwise directly on the caller's thread (so
+    /// rayon work inside `f` uses the current pool). Inside `f`, rank or select with
+    /// [`Parallelism::Available`] to use the pool built here instead of a second one:
+    /// that is how a caller runs its own parallel preparation and the ranking in one
+    /// pool.
+    ///
+    /// Errors: [`NbvError::ThreadPool`] when the pool cannot be built.
+    ///
+    /// ```
+    /// use nbv::parallel::Parallelism;
+    /// let threads = Parallelism::threads(2).install(rayon::current_num_threads)?;
+    /// assert_eq!(threads, 2);
+    /// assert_eq!(Parallelism::Serial.install(|| 7)?, 7);
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn install<R: Send>(self, f: impl FnOnce() -> R + Send) -> Result<R, NbvError> {
+        match self.pool_size() {
+            Some(n) => {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(|source| NbvError::ThreadPool { threads: n, source })?;
+                Ok(pool.install(f))
+            }
+            None => Ok(f()),
         }
-        None => Ok(f()),
     }
 }
 
