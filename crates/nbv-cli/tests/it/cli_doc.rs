@@ -142,3 +142,56 @@ fn no_color_turns_colours_off_on_a_terminal() {
     );
     assert!(!on_tty(true).contains('\u{1b}'));
 }
+
+/// The commands that write a file of a fixed format (a scene, a viewpoint set, a belief,
+/// HTML, SVG, COLMAP/nerfstudio/ROS files, a completion script, a man page) and so take
+/// no `--format`; docs/cli.md says the same.
+const FILE_WRITERS: &[&str] = &[
+    "generate",
+    "import colmap",
+    "import nerfstudio",
+    "import ros",
+    "import foundationpose",
+    "import megapose",
+    "export colmap",
+    "export nerfstudio",
+    "export ros",
+    "scene",
+    "view",
+    "plot gain-map",
+    "plot loop",
+    "completions",
+    "man",
+];
+
+#[test]
+fn every_reporting_command_takes_format_table_or_json_defaulting_to_table() {
+    let mut reporting = Vec::new();
+    for args in COMMANDS.iter().filter(|a| !a.is_empty()) {
+        let name = args.join(" ");
+        let text = help(args);
+        let Some(at) = text.find("--format <FORMAT>") else {
+            assert!(
+                FILE_WRITERS.contains(&name.as_str()),
+                "`nbv {name}` has no --format and is not a file writer"
+            );
+            continue;
+        };
+        assert!(!FILE_WRITERS.contains(&name.as_str()), "`nbv {name}` takes --format");
+        let option: String = text[at..]
+            .lines()
+            .skip(1)
+            .take_while(|l| !l.trim_start().starts_with("--") && !l.trim_start().starts_with("-h"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        for want in ["- json:", "- table:", "[default: table]"] {
+            assert!(option.contains(want), "`nbv {name} --format`: no {want:?} in\n{option}");
+        }
+        reporting.push(name);
+    }
+    assert_eq!(
+        reporting,
+        ["rank", "select", "simulate", "check", "bench", "eval"],
+        "the reporting commands"
+    );
+}
