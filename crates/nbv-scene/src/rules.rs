@@ -276,9 +276,10 @@ pub fn parse_stop_in_gripper(
 /// Parses a stopping rule from JSON (the serialised [`StoppingRule`], e.g. a file given to
 /// `--stop-file`), through the same validated constructors as code; errors are
 /// [`SceneError::Field`]s that name the place in the document (`.` for the document itself).
-/// An error inside a tagged value (a rule of `any_of`, a `region`, an `estimator`) names the
-/// innermost such value that fails on its own (`rules[1]`, `rules[0].estimator`): serde
-/// reports no path or position inside them.
+/// Serde reports no path or position inside a tagged value (a rule, a `region`, an
+/// `estimator`), so such an error names the innermost tagged value that fails on its own
+/// (`rules[1]`, `rules[0].estimator`) and, when one of its fields is wrong by itself, that
+/// field (`rules[1].cost`, `monte_carlo.samples`); a check across fields names the value.
 ///
 /// ```
 /// use nbv_scene::rules::parse_stop_json;
@@ -290,6 +291,8 @@ pub fn parse_stop_in_gripper(
 /// assert!(err.contains("max_cost cost"), "{err}");
 /// let err = parse_stop_json(r#"{"kind": "any_of", "rules": [{"kind": "max_cost", "cost": -1}]}"#);
 /// assert!(err.unwrap_err().to_string().starts_with("rules[0]: "));
+/// let err = parse_stop_json(r#"{"kind": "max_cost", "cost": "2"}"#).unwrap_err().to_string();
+/// assert!(err.starts_with("cost: invalid type: string"), "{err}");
 /// # Ok::<(), nbv_scene::SceneError>(())
 /// ```
 pub fn parse_stop_json(text: &str) -> Result<StoppingRule, SceneError> {
@@ -303,18 +306,34 @@ pub fn parse_stop_json(text: &str) -> Result<StoppingRule, SceneError> {
         // Rules, regions and estimators are internally tagged (`"kind"`): serde buffers
         // such a value before it reads it, and an error inside it loses both the path
         // and the file position. The document is valid JSON then (a syntax error keeps
-        // its position), so find the innermost tagged value that fails on its own.
+        // its position), so find the innermost tagged value that fails on its own. The
+        // first value is re-read alone: trailing text after it is reported only once the
+        // value has read, so the value's own error comes first.
+        let first = || {
+            let mut values = serde_json::Deserializer::from_str(text).into_iter();
+            values.next().and_then(Result::ok)
+        };
         if path == "."
-            && let Ok(value) = serde_json::from_str::<serde_json::Value>(text)
-            && let Some((path, reason)) = innermost_failure(&value, String::new(), Tagged::Rule)
+            && let Some(value) = first()
         {
-            return SceneError::Field {
-                path: if path.is_empty() {
-                    ".".to_owned()
-                } else {
-                    path
+            return match innermost_failure(&value, String::new(), Tagged::Rule) {
+                Some((path, reason)) => SceneError::Field {
+                    path: if path.is_empty() {
+                        ".".to_owned()
+                    } else {
+                        path
+                    },
+                    reason,
                 },
-                reason,
+                // The value reads once each repeated key keeps only its last value (as
+                // a JSON object does); the tagged read saw every copy.
+                None => SceneError::Field {
+                    path,
+                    reason: format!(
+                        "{reason}; a key is repeated inside a rule, region or estimator \
+                         (the document reads when each repeated key keeps its last value)"
+                    ),
+                },
             };
         }
         SceneError::Field { path, reason }
@@ -383,7 +402,64 @@ fn innermost_failure(
             return Some(found);
         }
     }
-    Some((path, reason))
+    Some(match field_failure(ty, value) {
+        Some((field, why)) if path.is_empty() => (field, why),
+        Some((field, why)) => (format!("{path}.{field}"), why),
+        None => (path, reason),
+    })
+}
+
+/// Where inside a tagged value that fails (and whose tagged children read) the error lies:
+/// the value without its `"kind"`, read as that kind's fields with the path tracked, gives
+/// the field (`cost`, `groups[0]`, `monte_carlo.samples`) and its error. `None` when the
+/// fields read on their own: the failure is then the kind itself or a check across fields
+/// (`min_probability` of a success rule), which the value's own message names.
+fn field_failure(ty: Tagged, value: &serde_json::Value) -> Option<(String, String)> {
+    fn read<T: serde::de::DeserializeOwned>(
+        fields: &serde_json::Value,
+    ) -> Option<(String, String)> {
+        let e = serde_path_to_error::deserialize::<_, T>(fields).err()?;
+        let path = e.path().to_string();
+        (!matches!(path.as_str(), "" | "." | "?")).then(|| (path, e.into_inner().to_string()))
+    }
+    // The fields of the kinds that have no public type, as nbv-active's file shapes
+    // (`MaxViewsFile`, `MaxCostFile`, `AnyOfFile`) declare them: like those, these
+    // ignore unknown fields.
+    #[derive(Deserialize)]
+    struct MaxViews {
+        #[allow(dead_code)]
+        views: usize,
+    }
+    #[derive(Deserialize)]
+    struct MaxCost {
+        #[allow(dead_code)]
+        cost: f64,
+    }
+    #[derive(Deserialize)]
+    struct AnyOf {
+        #[allow(dead_code)]
+        rules: Vec<serde::de::IgnoredAny>,
+    }
+    let kind = match value.get("kind")? {
+        serde_json::Value::String(kind) => kind.as_str(),
+        other => {
+            let why = format!("expected the kind's name, a string, got {other}");
+            return Some(("kind".to_owned(), why));
+        }
+    };
+    let mut fields = value.as_object()?.clone();
+    fields.remove("kind");
+    let fields = serde_json::Value::Object(fields);
+    match (ty, kind) {
+        (Tagged::Rule, "max_views") => read::<MaxViews>(&fields),
+        (Tagged::Rule, "max_cost") => read::<MaxCost>(&fields),
+        (Tagged::Rule, "any_of") => read::<AnyOf>(&fields),
+        (Tagged::Rule, "direction_std") => read::<DirectionStdRule>(&fields),
+        (Tagged::Rule, "success_probability") => read::<SuccessRule>(&fields),
+        (Tagged::Rule, "pose_error") => read::<PoseErrorRule>(&fields),
+        (Tagged::Estimator, "monte_carlo") => read::<MonteCarloSettings>(&fields),
+        _ => None,
+    }
 }
 
 /// Parses a gripper pose `T_object_gripper` written `TX,TY,TZ,QW,QX,QY,QZ`: translation in

@@ -13,7 +13,10 @@ use crate::ActiveError;
 
 /// [`DirectionGroup`] as written in a file.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a direction group {\"name\": ..., \"directions\": [[6 numbers], ...], \"max_std\": ...}"
+)]
 pub(super) struct DirectionGroupFile {
     name: String,
     #[serde(with = "fixed_serde::vec_of_vec6")]
@@ -30,7 +33,10 @@ impl TryFrom<DirectionGroupFile> for DirectionGroup {
 
 /// [`DirectionStdRule`] as written in a file.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a direction_std rule {\"kind\": \"direction_std\", \"groups\": [...]}"
+)]
 pub(super) struct DirectionStdRuleFile {
     groups: Vec<DirectionGroup>,
 }
@@ -50,34 +56,49 @@ impl TryFrom<DirectionStdRuleFile> for DirectionStdRule {
     expecting = "a success region object {\"kind\": \"box\" | \"ellipsoid\", ...}"
 )]
 pub(super) enum SuccessRegionFile {
-    Box {
-        #[serde(with = "fixed_serde::mat6")]
-        d_box_d_xi: Matrix6<f64>,
-        #[serde(with = "fixed_serde::vec6_or_inf")]
-        half_widths: Vector6<f64>,
-    },
-    Ellipsoid {
-        #[serde(with = "fixed_serde::mat6")]
-        a: Matrix6<f64>,
-    },
+    Box(BoxRegionFile),
+    Ellipsoid(EllipsoidRegionFile),
+}
+
+/// A `box` region's fields (a struct, so that a message says what the region looks like).
+#[derive(Deserialize)]
+#[serde(
+    expecting = "a box region {\"kind\": \"box\", \"d_box_d_xi\": [6 rows of 6], \"half_widths\": [6 numbers]}"
+)]
+pub(super) struct BoxRegionFile {
+    #[serde(with = "fixed_serde::mat6")]
+    d_box_d_xi: Matrix6<f64>,
+    #[serde(with = "fixed_serde::vec6_or_inf")]
+    half_widths: Vector6<f64>,
+}
+
+/// An `ellipsoid` region's fields.
+#[derive(Deserialize)]
+#[serde(expecting = "an ellipsoid region {\"kind\": \"ellipsoid\", \"a\": [6 rows of 6]}")]
+pub(super) struct EllipsoidRegionFile {
+    #[serde(with = "fixed_serde::mat6")]
+    a: Matrix6<f64>,
 }
 
 impl TryFrom<SuccessRegionFile> for SuccessRegion {
     type Error = ActiveError;
     fn try_from(f: SuccessRegionFile) -> Result<Self, ActiveError> {
         match f {
-            SuccessRegionFile::Box {
+            SuccessRegionFile::Box(BoxRegionFile {
                 d_box_d_xi,
                 half_widths,
-            } => Self::try_box(d_box_d_xi, half_widths),
-            SuccessRegionFile::Ellipsoid { a } => Self::try_ellipsoid(a),
+            }) => Self::try_box(d_box_d_xi, half_widths),
+            SuccessRegionFile::Ellipsoid(EllipsoidRegionFile { a }) => Self::try_ellipsoid(a),
         }
     }
 }
 
 /// [`MonteCarloSettings`] as written in a file.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "Monte Carlo settings {\"samples\": ..., \"seed\": ..., \"confidence\": ..., \"interval\": ...}"
+)]
 pub(super) struct MonteCarloSettingsFile {
     samples: u64,
     seed: u64,
@@ -94,7 +115,10 @@ impl TryFrom<MonteCarloSettingsFile> for MonteCarloSettings {
 
 /// [`SuccessRule`] as written in a file.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a success_probability rule {\"kind\": \"success_probability\", \"region\": ..., \"min_probability\": ..., \"estimator\": ...}"
+)]
 pub(super) struct SuccessRuleFile {
     region: SuccessRegion,
     min_probability: f64,
@@ -110,7 +134,10 @@ impl TryFrom<SuccessRuleFile> for SuccessRule {
 
 /// [`PoseErrorRule`] as written in a file.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a pose_error rule {\"kind\": \"pose_error\", \"metric\": ..., \"max_error\": ..., \"min_probability\": ..., \"monte_carlo\": ...}"
+)]
 pub(super) struct PoseErrorRuleFile {
     metric: PoseMetric,
     max_error: f64,
@@ -136,9 +163,35 @@ pub(super) enum StoppingRuleFile {
     DirectionStd(DirectionStdRule),
     SuccessProbability(Box<SuccessRule>),
     PoseError(Box<PoseErrorRule>),
-    MaxViews { views: usize },
-    MaxCost { cost: f64 },
-    AnyOf { rules: Vec<StoppingRule> },
+    MaxViews(MaxViewsFile),
+    MaxCost(MaxCostFile),
+    AnyOf(AnyOfFile),
+}
+
+// The fields of the rules that have no struct of their own, as structs so that a
+// message says what the rule looks like (a struct variant's says
+// `struct variant StoppingRuleFile::MaxViews`). Like the variants they replace, they
+// ignore unknown fields.
+
+/// `max_views`'s fields.
+#[derive(Deserialize)]
+#[serde(expecting = "a max_views rule {\"kind\": \"max_views\", \"views\": N}")]
+pub(super) struct MaxViewsFile {
+    views: usize,
+}
+
+/// `max_cost`'s fields.
+#[derive(Deserialize)]
+#[serde(expecting = "a max_cost rule {\"kind\": \"max_cost\", \"cost\": C}")]
+pub(super) struct MaxCostFile {
+    cost: f64,
+}
+
+/// `any_of`'s fields.
+#[derive(Deserialize)]
+#[serde(expecting = "an any_of rule {\"kind\": \"any_of\", \"rules\": [...]}")]
+pub(super) struct AnyOfFile {
+    rules: Vec<StoppingRule>,
 }
 
 impl TryFrom<StoppingRuleFile> for StoppingRule {
@@ -148,9 +201,9 @@ impl TryFrom<StoppingRuleFile> for StoppingRule {
             StoppingRuleFile::DirectionStd(rule) => Ok(Self::DirectionStd(rule)),
             StoppingRuleFile::SuccessProbability(rule) => Ok(Self::SuccessProbability(rule)),
             StoppingRuleFile::PoseError(rule) => Ok(Self::PoseError(rule)),
-            StoppingRuleFile::MaxViews { views } => Ok(Self::MaxViews { views }),
-            StoppingRuleFile::MaxCost { cost } => Self::try_max_cost(cost),
-            StoppingRuleFile::AnyOf { rules } => Self::try_any_of(rules),
+            StoppingRuleFile::MaxViews(MaxViewsFile { views }) => Ok(Self::MaxViews { views }),
+            StoppingRuleFile::MaxCost(MaxCostFile { cost }) => Self::try_max_cost(cost),
+            StoppingRuleFile::AnyOf(AnyOfFile { rules }) => Self::try_any_of(rules),
         }
     }
 }

@@ -984,6 +984,74 @@ fn stop_rule_file_errors_name_the_innermost_tagged_value() {
     assert_eq!(path, "estimator");
     assert!(reason.contains("expected an estimator object"), "{reason}");
 
+    // A field that is wrong by itself is named, at the top level and inside.
+    let (path, reason) = err(r#"{"kind": "max_cost", "cost": "2"}"#);
+    assert_eq!(path, "cost");
+    assert!(
+        reason.contains("invalid type: string \"2\", expected f64"),
+        "{reason}"
+    );
+    let (path, reason) = err(r#"{"kind": "max_views", "views": -1}"#);
+    assert_eq!(path, "views");
+    assert!(reason.contains("-1"), "{reason}");
+    let (path, reason) = err(
+        r#"{"kind": "any_of", "rules": [{"kind": "max_views", "views": 2}, {"kind": "max_views", "views": 2.5}]}"#,
+    );
+    assert_eq!(path, "rules[1].views");
+    assert!(reason.contains("2.5"), "{reason}");
+    let (path, reason) = err(
+        r#"{"kind": "direction_std", "groups": [{"name": "t", "directions": [[1,0,0,0,0,0]], "max_std": "x"}]}"#,
+    );
+    assert_eq!(path, "groups[0].max_std");
+    assert!(reason.contains("expected f64"), "{reason}");
+    let pose_error = r#"{"kind": "pose_error", "metric": "mssd", "max_error": 0.01, "min_probability": 0.9,
+        "monte_carlo": {"samples": "many", "seed": 1, "confidence": 0.95, "interval": "wilson"}}"#;
+    let (path, reason) = err(pose_error);
+    assert_eq!(path, "monte_carlo.samples");
+    assert!(reason.contains("invalid type: string \"many\""), "{reason}");
+    let bad_seed = r#"{"kind": "monte_carlo", "samples": 10, "seed": -1, "confidence": 0.95, "interval": "wilson"}"#;
+    let (path, reason) = err(&psucc("[0.01, 0.01, 0.01, 0.1, 0.1, 0.1]", bad_seed));
+    assert_eq!(path, "estimator.seed");
+    assert!(reason.contains("-1"), "{reason}");
+
+    // Text after the rule does not hide the rule's own error (found by fuzzing).
+    let (path, reason) = err(r#"{"kind": "any_of", "rules": "max_views"} trailing"#);
+    assert_eq!(path, "rules");
+    assert!(reason.contains("expected a sequence"), "{reason}");
+
+    // A key given twice inside a tagged value: the JSON object keeps the last copy and
+    // reads, so the message says a key is repeated (found by fuzzing).
+    let (path, reason) = err(r#"{"kind": "max_cost", "cost": [1], "cost": 2}"#);
+    assert_eq!(path, ".");
+    assert!(reason.contains("a key is repeated"), "{reason}");
+
+    // serde also reads a tagged value written as a sequence, `["max_views", 3]`; a wrong
+    // one says what the rule looks like, not the internal type (`DirectionStdRuleFile`,
+    // `struct variant StoppingRuleFile::MaxViews`; found by fuzzing).
+    for (json, want) in [
+        (r#"["direction_std"]"#, "expected a direction_std rule {"),
+        (r#"["max_views"]"#, "expected a max_views rule {"),
+        (r#"["any_of"]"#, "expected an any_of rule {"),
+    ] {
+        let (path, reason) = err(json);
+        assert_eq!(path, ".", "{json}");
+        assert!(
+            reason.contains(want) && !reason.contains("File"),
+            "{json}: {reason}"
+        );
+    }
+    let (path, reason) =
+        err(&psucc("[0.01]", gauss)
+            .replace(r#"{"kind": "box", "d_box_d_xi""#, r#"["box"], "x": {"d""#));
+    assert_eq!(path, "region", "{reason}");
+    assert!(reason.contains("expected a box region {"), "{reason}");
+
+    let (path, reason) = err(r#"{"kind": "any_of", "kind": []}"#);
+    assert_eq!(
+        (path.as_str(), reason.as_str()),
+        ("kind", "expected the kind's name, a string, got []")
+    );
+
     // Syntax errors keep serde's path and position.
     let (path, reason) = err(r#"{"kind": "max_views", "views": }"#);
     assert_eq!(path, "views");
