@@ -177,7 +177,10 @@ fn every_reporting_command_takes_format_table_or_json_defaulting_to_table() {
             );
             continue;
         };
-        assert!(!FILE_WRITERS.contains(&name.as_str()), "`nbv {name}` takes --format");
+        assert!(
+            !FILE_WRITERS.contains(&name.as_str()),
+            "`nbv {name}` takes --format"
+        );
         let option: String = text[at..]
             .lines()
             .skip(1)
@@ -185,7 +188,10 @@ fn every_reporting_command_takes_format_table_or_json_defaulting_to_table() {
             .collect::<Vec<_>>()
             .join("\n");
         for want in ["- json:", "- table:", "[default: table]"] {
-            assert!(option.contains(want), "`nbv {name} --format`: no {want:?} in\n{option}");
+            assert!(
+                option.contains(want),
+                "`nbv {name} --format`: no {want:?} in\n{option}"
+            );
         }
         reporting.push(name);
     }
