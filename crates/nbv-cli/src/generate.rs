@@ -50,6 +50,11 @@ pub(crate) struct GenerateArgs {
     /// Trade-off written to the scene (score = gain − lambda · cost).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     lambda: f64,
+    /// Declare the shape's symmetries in the scene (version 2): a cylinder's axis and
+    /// cap flip, a box's three half-turns, a sphere's centre; rankings then score views
+    /// modulo them.
+    #[arg(long)]
+    symmetries: bool,
     /// Write to FILE instead of stdout.
     #[arg(long, short, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -85,6 +90,7 @@ pub(crate) fn run(args: &GenerateArgs) -> Result<(), CliError> {
             LayoutArg::Hemisphere => Coverage::Hemisphere,
         },
         lambda: args.lambda,
+        symmetries: args.symmetries,
         ..GenerateOptions::default()
     };
     // The flags are checked above; what is left would be a generator's own error.

@@ -89,6 +89,9 @@ pub struct GenerateOptions {
     pub rotation_std_rad: f64,
     /// Pixel noise written to the scene, px.
     pub pixel_sigma_px: f64,
+    /// Declare the shape's symmetries in the scene ([`shape_symmetries`]; the scene is
+    /// then version 2), so that rankings score views modulo them.
+    pub symmetries: bool,
 }
 
 impl Default for GenerateOptions {
@@ -106,8 +109,61 @@ impl Default for GenerateOptions {
             translation_std_m: 0.01,
             rotation_std_rad: 2f64.to_radians(),
             pixel_sigma_px: 1.0,
+            symmetries: false,
         }
     }
+}
+
+/// The symmetries of a generated shape, object frame (the shapes are centred on the
+/// object origin, the cylinder's axis along z):
+/// - cylinder: the continuous rotation about z, and the half-turn about x that swaps
+///   its caps;
+/// - box (three distinct extents): the half-turns about x, y and z;
+/// - sphere: continuous rotations about x, y and z (any rotation about the centre).
+///
+/// ```
+/// use nbv_scene::generate::{shape_symmetries, Shape};
+/// let can = shape_symmetries(Shape::Cylinder)?;
+/// assert_eq!((can.continuous().len(), can.discrete().len()), (1, 1));
+/// let names = can.quotient()?.map(|q| q.coordinate_names().len());
+/// assert_eq!(names, Some(5));
+/// assert_eq!(shape_symmetries(Shape::Box)?.discrete().len(), 3);
+/// assert_eq!(shape_symmetries(Shape::Sphere)?.quotient()?.map(|q| q.dim()), Some(3));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn shape_symmetries(shape: Shape) -> Result<nbv::symmetry::ObjectSymmetries, SceneError> {
+    use nbv::symmetry::{ContinuousSymmetry, ObjectSymmetries};
+    // The unit quaternion (0, axis): a half-turn with exact 0 and ±1 matrix entries.
+    let half_turn = |axis: Vector3<f64>| {
+        let q = nalgebra::Quaternion::new(0.0, axis.x, axis.y, axis.z);
+        let rotation = So3::from_unit_quaternion(nalgebra::UnitQuaternion::new_unchecked(q));
+        Se3::from_parts(rotation, Vector3::zeros())
+    };
+    let about = |axis: Vector3<f64>| ContinuousSymmetry::try_new(axis, Vector3::zeros());
+    // Fixed axes through the origin: these cannot fail, but say so if they ever did.
+    let symmetries = || match shape {
+        Shape::Cylinder => {
+            ObjectSymmetries::try_new(vec![about(Vector3::z())?], vec![half_turn(Vector3::x())])
+        }
+        Shape::Box => ObjectSymmetries::try_new(
+            vec![],
+            [Vector3::x(), Vector3::y(), Vector3::z()]
+                .map(half_turn)
+                .to_vec(),
+        ),
+        Shape::Sphere => ObjectSymmetries::try_new(
+            vec![
+                about(Vector3::x())?,
+                about(Vector3::y())?,
+                about(Vector3::z())?,
+            ],
+            vec![],
+        ),
+    };
+    symmetries().map_err(|e| SceneError::InvalidParameter {
+        parameter: "--symmetries",
+        reason: e.to_string(),
+    })
 }
 
 /// Builds the scene described by `options` (see the module docs).
@@ -207,7 +263,11 @@ pub fn generate_scene(options: &GenerateOptions) -> Result<Scene, SceneError> {
             points_object,
             normals_object: Some(normals_object),
 
-            symmetries: nbv::symmetry::ObjectSymmetries::none(),
+            symmetries: if options.symmetries {
+                shape_symmetries(options.shape)?
+            } else {
+                nbv::symmetry::ObjectSymmetries::none()
+            },
         },
         current_view,
         candidates,

@@ -160,3 +160,64 @@ fn bundled_scenes_parse() {
     }
     assert!(count >= 2, "found {count} bundled scenes");
 }
+
+/// `--symmetries`: the scene declares the shape's symmetries (version 2), reads back
+/// equal, and its gains are those of the pose modulo the symmetry: never above the plain
+/// gains (information about a function of the pose is at most that about the pose), and
+/// the same for the box, whose half-turns are discrete (they do not change a Gaussian
+/// gain).
+#[test]
+fn generated_symmetries_read_back_and_lower_the_gain() {
+    use nbv::rank::RankOptions;
+    for shape in [Shape::Cylinder, Shape::Box, Shape::Sphere] {
+        let options = GenerateOptions {
+            shape,
+            points: 60,
+            views: 12,
+            ..GenerateOptions::default()
+        };
+        let plain = generate_scene(&options).expect("valid");
+        let symmetric = generate_scene(&GenerateOptions {
+            symmetries: true,
+            ..options
+        })
+        .expect("valid");
+        let text = symmetric.to_json_string().expect("writes");
+        assert!(text.contains("\"version\": 2"), "{shape:?}");
+        let back = Scene::from_json_str(&text).expect("reads");
+        assert_scenes_close(&back, &symmetric);
+        assert_eq!(back.object.symmetries, symmetric.object.symmetries);
+        let (continuous, discrete) = match shape {
+            Shape::Cylinder => (1, 1),
+            Shape::Box => (0, 3),
+            Shape::Sphere => (3, 0),
+        };
+        let s = &symmetric.object.symmetries;
+        assert_eq!(
+            (s.continuous().len(), s.discrete().len()),
+            (continuous, discrete)
+        );
+
+        let rank = |scene: &Scene| {
+            let ranking = scene
+                .to_problem()
+                .expect("problem")
+                .rank(&RankOptions::default())
+                .expect("ranks");
+            let mut gains: Vec<(String, f64)> = ranking
+                .views
+                .iter()
+                .map(|v| (v.id.clone(), v.gain_nats))
+                .collect();
+            gains.sort_by(|a, b| a.0.cmp(&b.0));
+            gains
+        };
+        for ((id, with), (_, without)) in rank(&symmetric).into_iter().zip(rank(&plain)) {
+            match shape {
+                Shape::Box => assert_eq!(with, without, "{id}"),
+                // A can's roll and a ball's three angles are worth 2 and 6 nats here.
+                _ => assert!(with < without - 1.0, "{shape:?} {id}: {with} vs {without}"),
+            }
+        }
+    }
+}
