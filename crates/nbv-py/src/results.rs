@@ -109,6 +109,14 @@ impl Ranking {
         vector_array(py, &self.ranking.prior_std)
     }
 
+    /// The name of each ``prior_std`` and ``posterior_std`` column: ``rho_x`` …
+    /// ``phi_z``, or with a continuous symmetry the quotient's coordinates
+    /// (``axis_point_x`` … ``tilt_c``) and ``None`` for the zero padding.
+    #[getter]
+    fn std_axes(&self) -> Vec<Option<&'static str>> {
+        self.ranking.std_axes.to_vec()
+    }
+
     /// The trade-off of the scores, ``score = gain - lam * cost`` (nats per unit cost).
     #[getter]
     fn lam(&self) -> f64 {
@@ -223,6 +231,12 @@ impl Selection {
     #[getter]
     fn posterior_std<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         vector_array(py, &self.selection.posterior_std)
+    }
+
+    /// The name of each ``posterior_std`` entry (as :attr:`Ranking.std_axes`).
+    #[getter]
+    fn std_axes(&self) -> Vec<Option<&'static str>> {
+        self.selection.std_axes.to_vec()
     }
 
     /// Ids in visiting order.

@@ -32,6 +32,7 @@ def test_ranking_columns_equal_the_cli_numbers(path, cli):
     assert ranking.posterior_std.shape == (len(views), 6)
     assert ranking.prior_entropy == doc["prior_entropy"]
     assert np.array_equal(ranking.prior_std, doc["prior_std"])
+    assert ranking.std_axes == doc["std_axes"] == ["rho_x", "rho_y", "rho_z", "phi_x", "phi_y", "phi_z"]
     assert ranking.lam == doc["lambda"]
     translations = ranking.t_world_camera[:, :3, 3]
     assert np.array_equal(translations, [v["pose"]["translation"] for v in views])

@@ -79,6 +79,7 @@ mod symmetric;
 pub mod viewpoints;
 
 pub use error::NbvError;
+pub use symmetric::TANGENT_AXES;
 
 /// Object symmetries and the quotient gain (the `fisher` crate's module, re-exported for the
 /// crates that build scorers).

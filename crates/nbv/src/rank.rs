@@ -101,15 +101,20 @@ pub struct RankedView {
 /// The full ranking of a problem's candidates.
 ///
 /// Serialised (serde) in the `nbv rank --format json` shape: `prior_entropy`, `prior_std`,
-/// `lambda` and `views`.
+/// `std_axes`, `lambda` and `views`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Ranking {
     /// Differential entropy of the prior belief,
     /// $\tfrac12 \log((2\pi e)^6 \det \Sigma)$, nats.
     #[serde(rename = "prior_entropy")]
     pub prior_entropy_nats: f64,
-    /// Prior standard deviation per tangent axis (metres, radians).
+    /// Prior standard deviation per tangent axis (metres, radians), or per coordinate of
+    /// the pose modulo a continuous symmetry, zero-padded (as each view's
+    /// `posterior_std`); `std_axes` names the entries.
     pub prior_std: [f64; DIM],
+    /// The name of each `prior_std` and `posterior_std` entry: `rho_x` … `phi_z`, or the
+    /// symmetry quotient's coordinates and `None` for the padding.
+    pub std_axes: [Option<&'static str>; DIM],
     /// The trade-off the scores use, `score = gain − lambda · cost` (nats per unit cost).
     pub lambda: f64,
     /// Every candidate, best score first (ties: smaller id first).
@@ -157,7 +162,8 @@ impl Ranking {
     ///     posterior_std: [0.0; 6], t_world_camera: Se3::identity(), not_seen: None,
     /// };
     /// let ranking = Ranking {
-    ///     prior_entropy_nats: 0.0, prior_std: [1.0; 6], lambda: 0.0, views: vec![view("a", 1), view("b", 2)],
+    ///     prior_entropy_nats: 0.0, prior_std: [1.0; 6], std_axes: nbv::TANGENT_AXES.map(Some),
+    ///     lambda: 0.0, views: vec![view("a", 1), view("b", 2)],
     /// };
     /// assert_eq!(ranking.top(1).views.len(), 1);
     /// assert_eq!(ranking.top(5), ranking);
@@ -166,6 +172,7 @@ impl Ranking {
         Self {
             prior_entropy_nats: self.prior_entropy_nats,
             prior_std: self.prior_std,
+            std_axes: self.std_axes,
             lambda: self.lambda,
             views: self.views.iter().take(n).cloned().collect(),
         }
@@ -256,6 +263,7 @@ impl ViewProblem {
         Ok(Ranking {
             prior_entropy_nats: self.belief().entropy_nats(),
             prior_std,
+            std_axes: belief.std_axes(),
             lambda: self.lambda(),
             views,
         })

@@ -221,6 +221,21 @@ impl PreparedBelief {
     pub fn prior_std(&self) -> [f64; DIM] {
         reported_std(self.quotient.as_ref(), self.prior.std())
     }
+
+    /// The names of [`PreparedBelief::prior_std`]'s entries (and of every posterior
+    /// standard deviation scored against this belief): `rho_x` … `phi_z`, or the symmetry
+    /// quotient's coordinates followed by `None`.
+    ///
+    /// ```
+    /// use nbv::scorer::PreparedBelief;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-2)?;
+    /// assert_eq!(PreparedBelief::try_new(&belief)?.std_axes()[3], Some("phi_x"));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn std_axes(&self) -> [Option<&'static str>; DIM] {
+        crate::symmetric::reported_axes(self.quotient.as_ref())
+    }
 }
 
 /// The one view scorer: candidates, camera, pixel noise, object points and a

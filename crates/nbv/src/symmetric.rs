@@ -52,6 +52,27 @@ pub(crate) fn scoring_information(
     Information6::try_new(&efficient).map_err(invalid)
 }
 
+/// Names of the tangent axes, in the order of ξ = [ρ; φ]: what `std_axes` holds in the
+/// JSON of a ranking or selection without a continuous symmetry.
+///
+/// ```
+/// assert_eq!(nbv::TANGENT_AXES[0], "rho_x");
+/// assert_eq!(nbv::TANGENT_AXES[5], "phi_z");
+/// ```
+pub const TANGENT_AXES: [&str; DIM] = ["rho_x", "rho_y", "rho_z", "phi_x", "phi_y", "phi_z"];
+
+/// The axes of [`reported_std`]'s entries: [`TANGENT_AXES`], or the quotient's coordinate
+/// names ([`SymmetryQuotient::coordinate_names`]) followed by `None` for the padding.
+pub(crate) fn reported_axes(quotient: Option<&SymmetryQuotient>) -> [Option<&'static str>; DIM] {
+    match quotient {
+        None => TANGENT_AXES.map(Some),
+        Some(q) => {
+            let names = q.coordinate_names();
+            std::array::from_fn(|i| names.get(i).copied())
+        }
+    }
+}
+
 /// Standard deviations to report: the tangent's six, or the quotient's $m$ followed by
 /// zeros (the symmetry coordinates carry no uncertainty that any view or metric sees).
 pub(crate) fn reported_std(quotient: Option<&SymmetryQuotient>, std: [f64; DIM]) -> [f64; DIM] {

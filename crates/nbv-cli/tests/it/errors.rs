@@ -415,7 +415,10 @@ fn cases() -> Vec<(Vec<String>, &'static str, i32, String)> {
             sim(&["--stop-file", &bad_rule]),
             "",
             1,
-            e(&bad_rule, ".: invalid type: string \"x\", expected usize"),
+            e(
+                &bad_rule,
+                "views: invalid type: string \"x\", expected usize",
+            ),
         ),
         (
             sim(&["--stop-file", &bad_group]),
@@ -423,7 +426,7 @@ fn cases() -> Vec<(Vec<String>, &'static str, i32, String)> {
             1,
             e(
                 &bad_group,
-                ".: `max_std` must be positive and finite, got -1",
+                "groups[0]: `max_std` must be positive and finite, got -1",
             ),
         ),
         // Flags of generate.

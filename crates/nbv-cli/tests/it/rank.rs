@@ -344,6 +344,46 @@ fn rank_json_gives_lambda_prior_std_and_each_view_s_pose() {
     }
 }
 
+/// `std_axes` names the std entries: the tangent's axes, or a can's quotient coordinates
+/// with `null` for the zero padding, in rank and select alike.
+#[test]
+fn std_axes_name_the_std_entries_with_and_without_a_symmetry() {
+    let tangent = ["rho_x", "rho_y", "rho_z", "phi_x", "phi_y", "phi_z"].map(Value::from);
+    let doc = ok_json(&["rank", &demo(), "--format", "json"]);
+    assert_eq!(doc["std_axes"].as_array().expect("std_axes"), &tangent);
+    let doc = ok_json(&["select", &demo(), "-k", "2", "--format", "json"]);
+    assert_eq!(doc["std_axes"].as_array().expect("std_axes"), &tangent);
+
+    let can = std::env::temp_dir().join(format!("nbv-cli-can-{}.json", std::process::id()));
+    let can = can.to_str().expect("utf-8 path").to_owned();
+    let args = [
+        "generate", "--shape", "cylinder", "--points", "40", "--views", "8",
+    ];
+    let out = run(&[&args[..], &["--symmetries", "-o", &can]].concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let quotient = [
+        Value::from("axis_point_x"),
+        Value::from("axis_point_y"),
+        Value::from("axis_point_z"),
+        Value::from("tilt_b"),
+        Value::from("tilt_c"),
+        Value::Null,
+    ];
+    let rank = ok_json(&["rank", &can, "--format", "json"]);
+    let select = ok_json(&["select", &can, "-k", "2", "--format", "json"]);
+    let _ = std::fs::remove_file(&can);
+    for doc in [&rank, &select] {
+        assert_eq!(doc["std_axes"].as_array().expect("std_axes"), &quotient);
+    }
+    // The padding entry is the zero it names.
+    assert_eq!(f(&rank["prior_std"][5]), 0.0);
+    assert_eq!(f(&select["posterior_std"][5]), 0.0);
+}
+
 #[test]
 fn lambda_overrides_the_scene_s_on_rank_and_select() {
     let doc = ok_json(&["rank", &demo(), "--format", "json", "--lambda", "0"]);

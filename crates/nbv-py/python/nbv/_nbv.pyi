@@ -52,6 +52,9 @@ class Ranking:
     def prior_std(self) -> F64:
         """(6,) prior std per axis."""
     @property
+    def std_axes(self) -> list[Optional[str]]:
+        """Name of each std column: rho_x ... phi_z, or a symmetry quotient's coordinates (None: padding)."""
+    @property
     def lam(self) -> float: ...
     def to_json(self, top: Optional[int] = None) -> str:
         """The exact text of ``nbv rank --format json [--top N]``."""
@@ -78,6 +81,8 @@ class Selection:
     def upper_bound(self) -> float: ...
     @property
     def posterior_std(self) -> F64: ...
+    @property
+    def std_axes(self) -> list[Optional[str]]: ...
     @property
     def visit_order(self) -> list[str]: ...
     @property

@@ -67,6 +67,7 @@ impl InformationProblem {
             gain_upper_bound_nats: gain_bound_empty.min(gain_bound_final),
             score_upper_bound,
             posterior_std,
+            std_axes: crate::symmetric::reported_axes(self.quotient.as_ref()),
             gain_evaluations: run.evaluations,
             visits,
             path: false,

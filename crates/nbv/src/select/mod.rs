@@ -756,7 +756,8 @@ pub struct SelectedView {
 /// The result of a set selection.
 ///
 /// Serialised (serde) in the `nbv select --format json` shape: `selected`, `total_gain`,
-/// `total_cost`, `total_score`, `upper_bound` (the gain bound), `posterior_std`.
+/// `total_cost`, `total_score`, `upper_bound` (the gain bound), `posterior_std`,
+/// `std_axes`, `path`, `visits`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Selection {
     /// The picks in the order they were made.
@@ -783,8 +784,14 @@ pub struct Selection {
     #[serde(skip)]
     pub score_upper_bound: f64,
     /// Posterior standard deviation per tangent axis after all picks
-    /// ($[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$, metres then radians).
+    /// ($[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$, metres then radians), or
+    /// per coordinate of the pose modulo a continuous symmetry, zero-padded: the axes are
+    /// named in `std_axes`.
     pub posterior_std: [f64; DIM],
+    /// The name of each `posterior_std` entry (and of `prior_std` in a ranking):
+    /// `rho_x` … `phi_z`, or the symmetry quotient's coordinates (`axis_point_x` …
+    /// `tilt_c`, `centre_x` …) and `None` for the padding.
+    pub std_axes: [Option<&'static str>; DIM],
     /// How many marginal gains were evaluated while selecting (excluding the
     /// bound computation); shows what lazy evaluation saves.
     #[serde(skip)]
