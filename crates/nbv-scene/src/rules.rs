@@ -423,19 +423,21 @@ fn field_failure(ty: Tagged, value: &serde_json::Value) -> Option<(String, Strin
         (!matches!(path.as_str(), "" | "." | "?")).then(|| (path, e.into_inner().to_string()))
     }
     // The fields of the kinds that have no public type, as nbv-active's file shapes
-    // (`MaxViewsFile`, `MaxCostFile`, `AnyOfFile`) declare them: like those, these
-    // ignore unknown fields.
+    // (`MaxViewsFile`, `MaxCostFile`, `AnyOfFile`) declare them.
     #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
     struct MaxViews {
         #[allow(dead_code)]
         views: usize,
     }
     #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
     struct MaxCost {
         #[allow(dead_code)]
         cost: f64,
     }
     #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
     struct AnyOf {
         #[allow(dead_code)]
         rules: Vec<serde::de::IgnoredAny>,

@@ -170,26 +170,35 @@ pub(super) enum StoppingRuleFile {
 
 // The fields of the rules that have no struct of their own, as structs so that a
 // message says what the rule looks like (a struct variant's says
-// `struct variant StoppingRuleFile::MaxViews`). Like the variants they replace, they
-// ignore unknown fields.
+// `struct variant StoppingRuleFile::MaxViews`), and so that, like every other rule
+// shape, they refuse unknown fields (the struct variants ignored them).
 
 /// `max_views`'s fields.
 #[derive(Deserialize)]
-#[serde(expecting = "a max_views rule {\"kind\": \"max_views\", \"views\": N}")]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a max_views rule {\"kind\": \"max_views\", \"views\": N}"
+)]
 pub(super) struct MaxViewsFile {
     views: usize,
 }
 
 /// `max_cost`'s fields.
 #[derive(Deserialize)]
-#[serde(expecting = "a max_cost rule {\"kind\": \"max_cost\", \"cost\": C}")]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a max_cost rule {\"kind\": \"max_cost\", \"cost\": C}"
+)]
 pub(super) struct MaxCostFile {
     cost: f64,
 }
 
 /// `any_of`'s fields.
 #[derive(Deserialize)]
-#[serde(expecting = "an any_of rule {\"kind\": \"any_of\", \"rules\": [...]}")]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an any_of rule {\"kind\": \"any_of\", \"rules\": [...]}"
+)]
 pub(super) struct AnyOfFile {
     rules: Vec<StoppingRule>,
 }

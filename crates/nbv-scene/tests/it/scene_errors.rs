@@ -1046,6 +1046,13 @@ fn stop_rule_file_errors_name_the_innermost_tagged_value() {
     assert_eq!(path, "region", "{reason}");
     assert!(reason.contains("expected a box region {"), "{reason}");
 
+    // Every rule shape refuses unknown fields (the three without a struct of their own
+    // ignored them), and the field is named.
+    let (path, reason) =
+        err(r#"{"kind": "any_of", "rules": [{"kind": "max_views", "views": 2, "veiws": 3}]}"#);
+    assert_eq!(path, "rules[0].veiws");
+    assert!(reason.contains("unknown field `veiws`"), "{reason}");
+
     let (path, reason) = err(r#"{"kind": "any_of", "kind": []}"#);
     assert_eq!(
         (path.as_str(), reason.as_str()),
