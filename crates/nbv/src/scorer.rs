@@ -267,8 +267,10 @@ impl fmt::Debug for ViewScorer {
 }
 
 pub(crate) fn check_pose(what: impl FnOnce() -> String, t: &Se3) -> Result<(), NbvError> {
+    // The rotation matrix's entries are quadratic in the unit quaternion's, so a finite
+    // quaternion is a finite matrix: test the four numbers instead of building the nine.
     let finite = t.translation().iter().all(|v| v.is_finite())
-        && t.rotation_matrix().iter().all(|v| v.is_finite());
+        && t.rotation().quaternion_wxyz().iter().all(|v| v.is_finite());
     if finite {
         Ok(())
     } else {

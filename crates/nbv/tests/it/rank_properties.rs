@@ -484,6 +484,23 @@ fn invalid_problems_are_rejected() {
         ),
         Err(NbvError::NonFinitePose { .. })
     ));
+    // A non-finite rotation (only reachable through the unchecked constructors) too.
+    let nan_rotation = Se3::from_parts(
+        pose_belief::So3::from_unit_quaternion(nalgebra::UnitQuaternion::new_unchecked(
+            nalgebra::Quaternion::new(f64::NAN, 0.0, 0.0, 0.0),
+        )),
+        Vector3::zeros(),
+    );
+    assert!(matches!(
+        ViewProblem::try_new(
+            vec![Candidate::new("a", nan_rotation)],
+            pinhole(),
+            px(1.0),
+            belief,
+            points.clone()
+        ),
+        Err(NbvError::NonFinitePose { .. })
+    ));
     let ok = ViewProblem::try_new(one(), pinhole(), px(1.0), belief, points).unwrap();
     assert!(ok.clone().with_lambda(f64::NAN).is_err());
     assert!(ok.with_current_view(Some(nan_pose)).is_err());
