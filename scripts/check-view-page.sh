@@ -10,7 +10,10 @@
 #   - the screenshot's 3D view is not blank (many colours other than the
 #     background in the middle of the window);
 #   - the colour bar's two extreme colours (viridis ends, #440154 and #fde725)
-#     appear in the screenshot.
+#     appear in the screenshot;
+#   - every highlighted view (selection, loop) is drawn in its score colour, not
+#     the highlight's: the colour each numbered label records (data-fill) is
+#     recomputed here from the page data.
 # The demo page is opened hovering its first pick with the table open
 # (#hover=ID&table), and the hover text must show the pick; the large page must
 # say that its frusta are subsampled. Screenshots,
@@ -50,7 +53,7 @@ for arg in "$@"; do
         --no-build) build=0 ;;
         --install) install=1 ;;
         --no-large) large=0 ;;
-        -h | --help) sed -n '2,25p' "${BASH_SOURCE[0]}"; exit 0 ;;
+        -h | --help) sed -n '2,30p' "${BASH_SOURCE[0]}"; exit 0 ;;
         *) echo "error: unknown argument $arg" >&2; exit 2 ;;
     esac
 done
@@ -186,6 +189,56 @@ print(summary)
 PY
 }
 
+# Checks DOM dump $1: every highlighted view (a numbered label of a selection or a
+# loop) is drawn in its score colour: the label's data-fill, the colour its enlarged
+# frustum was drawn in, is viridis of its score as the page computes it (or the
+# "no score" grey), never the highlight's colour. Prints how many were checked.
+highlight_check() {
+    python3 - "$1" <<'PY'
+import html, json, math, re, sys
+
+VIRIDIS = ["#440154", "#472d7b", "#3b528b", "#2c728e", "#21918c", "#28ae80", "#5ec962", "#addc30", "#fde725"]
+UNRANKED = "#9e9e9e"
+dom = open(sys.argv[1], encoding="utf-8").read()
+m = re.search(r'<script type="application/json" id="nbv-data">(.*?)</script>', dom, re.S)
+if not m:
+    sys.exit("no page data in the DOM dump")
+data = json.loads(m.group(1))
+c, rng = data["candidates"], data["score_range"]
+rgb = lambda h: [int(h[k:k + 2], 16) for k in (1, 3, 5)]
+
+def score_colour(i):
+    s = c["score"][i]
+    if s is None or rng is None:
+        return UNRANKED
+    t = (s - rng[0]) / (rng[1] - rng[0]) if rng[1] > rng[0] else 0.5
+    x = min(1, max(0, t)) * (len(VIRIDIS) - 1)
+    j = min(len(VIRIDIS) - 2, math.floor(x))
+    f = x - j
+    a, b = rgb(VIRIDIS[j]), rgb(VIRIDIS[j + 1])
+    return "#" + "".join(f"{math.floor(a[k] + (b[k] - a[k]) * f + 0.5):02x}" for k in range(3))
+
+expected = sum(len({s["index"] for s in h["steps"]}) for h in data["highlights"])
+problems, checked = [], 0
+for tag in re.findall(r'<div [^>]*class="label (?:selection|loop)"[^>]*>', dom):
+    attrs = dict((k, html.unescape(v)) for k, v in re.findall(r'([\w-]+)="([^"]*)"', tag))
+    if "data-view" not in attrs or "data-fill" not in attrs:
+        problems.append(f"a highlight label without data-view/data-fill: {tag}")
+        continue
+    i = c["ids"].index(attrs["data-view"])
+    want = score_colour(i)
+    if attrs["data-fill"].lower() != want:
+        problems.append(f"{attrs['data-view']} is drawn in {attrs['data-fill']}, its score colour is {want}")
+    checked += 1
+if checked != expected:
+    problems.append(f"{checked} highlight labels, the page data has {expected} highlighted views")
+if problems:
+    print("; ".join(problems))
+    sys.exit(1)
+print(f"{checked} highlighted views in their score colour")
+PY
+}
+
 failed=0
 # The value of attribute $1 on the page's <html> in DOM dump $2.
 attr() {
@@ -219,13 +272,17 @@ check_page() {
     if [[ -n "$expect" ]] && ! grep -qF -- "$expect" "$dom"; then
         problems+=("the page does not say \"$expect\"")
     fi
+    local highlight_result
+    if ! highlight_result="$(highlight_check "$dom")"; then
+        problems+=("highlights: $highlight_result")
+    fi
     if [[ ! -s "$png" ]]; then
         problems+=("no screenshot was written")
     elif ! png_result="$(png_check "$png")"; then
         problems+=("screenshot: $png_result")
     fi
     if [[ ${#problems[@]} -eq 0 ]]; then
-        echo "ok   $name: $(attr data-candidates "$dom") candidates, $(attr data-frusta-drawn "$dom") frusta drawn; $png_result"
+        echo "ok   $name: $(attr data-candidates "$dom") candidates, $(attr data-frusta-drawn "$dom") frusta drawn, $highlight_result; $png_result"
     else
         echo "FAIL $name:"
         printf '       %s\n' "${problems[@]}"

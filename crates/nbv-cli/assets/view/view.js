@@ -25,6 +25,8 @@ const HOVER_RADIUS_PX = 14;
 const TABLE_PAGE_ROWS = 100;
 /** Highlighted frusta are drawn this much larger than the others. */
 const HIGHLIGHT_SCALE = 1.35;
+/** Each highlight's outline (a wire frustum in its colour) is this much larger again. */
+const OUTLINE_GROWTH = 0.1;
 /** Object axis length (the rotation cones' height) in object radii. */
 const AXIS_LENGTH_RADII = 1.8;
 /** Side of the close-up of the object, CSS pixels (at most a quarter of the width). */
@@ -57,6 +59,11 @@ async function loadThree() {
 function hexToRgb(hex) {
     const n = parseInt(hex.slice(1), 16);
     return [(n >> 16) & 255, (n >> 8) & 255, n & 255];
+}
+
+/** [r, g, b] bytes as "#rrggbb". */
+function rgbHex(rgb) {
+    return "#" + rgb.map((v) => v.toString(16).padStart(2, "0")).join("");
 }
 
 /** Viridis at t in [0, 1], as [r, g, b] bytes. */
@@ -308,6 +315,29 @@ function main({ THREE, OrbitControls }) {
             new THREE.MeshBasicMaterial({ color: hex, transparent: true, opacity, side: THREE.DoubleSide, depthWrite: false })));
         return p[1].clone().add(p[3]).multiplyScalar(0.5);
     }
+    // A highlighted candidate's enlarged frustum in its score colour: the image rectangle
+    // filled, the sides translucent, the edges in the same colour.
+    function scoreFrustum(position, q, d, col) {
+        const p = frustumPoints(position, q, d);
+        const segments = [];
+        for (const [a, b] of FRUSTUM_SEGMENTS) segments.push(p[a], p[b]);
+        scene.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(segments), new THREE.LineBasicMaterial({ color: col })));
+        const sides = [];
+        for (const [a, b] of [[1, 2], [2, 3], [3, 4], [4, 1]]) sides.push(p[0], p[a], p[b]);
+        scene.add(new THREE.Mesh(new THREE.BufferGeometry().setFromPoints(sides),
+            new THREE.MeshBasicMaterial({ color: col, transparent: true, opacity: 0.3, side: THREE.DoubleSide, depthWrite: false })));
+        const image = [1, 2, 3, 1, 3, 4].map((k) => p[k]);
+        scene.add(new THREE.Mesh(new THREE.BufferGeometry().setFromPoints(image),
+            new THREE.MeshBasicMaterial({ color: col, transparent: true, opacity: 0.9, side: THREE.DoubleSide, depthWrite: false })));
+    }
+    // A wire frustum (edges only), the outline of a highlighted view.
+    function wireFrustum(position, q, d, hex) {
+        const p = frustumPoints(position, q, d);
+        const segments = [];
+        for (const [a, b] of FRUSTUM_SEGMENTS) segments.push(p[a], p[b]);
+        scene.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(segments), lineMaterial(hex)));
+        return p[1].clone().add(p[3]).multiplyScalar(0.5);
+    }
     let current = null;
     if (data.current_view) {
         current = poseOf(data.current_view);
@@ -316,27 +346,39 @@ function main({ THREE, OrbitControls }) {
         addLegend(COLOURS.current, "current view", "line");
     }
 
-    // Highlights: frusta numbered in pick (step) order, and the path polyline.
+    // Highlights: a highlighted view keeps its score colour, drawn again larger (image
+    // rectangle filled with the score colour) and outlined by a wire frustum in the
+    // highlight's colour, numbered in pick (step) order; and the path polyline. A view in
+    // both a selection and a loop gets one outline per highlight, each a little larger.
     const notes = new Map();
-    for (const h of data.highlights) {
+    const enlarged = new Set();
+    data.highlights.forEach((h, k) => {
         const hex = h.kind === "loop" ? COLOURS.loop : COLOURS.selection;
         const order = new Map();
-        h.steps.forEach((s, k) => {
+        h.steps.forEach((s, j) => {
             if (!order.has(s.index)) order.set(s.index, []);
-            order.get(s.index).push(k + 1);
+            order.get(s.index).push(j + 1);
             if (!notes.has(s.index)) notes.set(s.index, []);
             notes.get(s.index).push(s.note);
         });
         for (const [i, numbers] of order) {
-            const far = solidFrustum(centre(i), rotation(i), depth * HIGHLIGHT_SCALE, hex, 0.35);
-            labelAt(far, numbers.join(", "), h.kind);
+            const rgb = candidateRgb(i);
+            if (!enlarged.has(i)) {
+                enlarged.add(i);
+                scoreFrustum(centre(i), rotation(i), depth * HIGHLIGHT_SCALE, colour(rgb));
+            }
+            const far = wireFrustum(centre(i), rotation(i), depth * HIGHLIGHT_SCALE * (1 + OUTLINE_GROWTH * (k + 1)), hex);
+            labelAt(far, numbers.join(", "), h.kind, { "data-view": c.ids[i], "data-fill": rgbHex(rgb) });
         }
         if (h.path && h.path.length) {
             const stops = (current ? [current.position] : []).concat(h.path.map(centre));
             scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(stops), lineMaterial(hex)));
         }
-        addLegend(hex, h.kind === "loop" ? "loop path, numbered in step order" : "selected set, numbered in pick order", "line", h.title);
-    }
+        addLegend(hex, h.kind === "loop"
+            ? "loop path: views outlined in this colour, numbered in step order, keeping their score colour"
+            : "selected set: views outlined in this colour, numbered in pick order, keeping their score colour",
+        "line", h.title);
+    });
 
     // A ball marking the hovered candidate.
     const marker = new THREE.Mesh(new THREE.SphereGeometry(depth * 0.22, 16, 8), new THREE.MeshBasicMaterial({ color: 0xff1744 }));
@@ -413,8 +455,8 @@ function main({ THREE, OrbitControls }) {
     }
 
     // Labels that follow their 3D anchor.
-    function labelAt(position, text, kind) {
-        const e = element("div", { class: "label " + kind }, text);
+    function labelAt(position, text, kind, attributes = {}) {
+        const e = element("div", { class: "label " + kind, ...attributes }, text);
         document.getElementById("labels").append(e);
         labels.push({ position: position.clone(), e });
     }

@@ -255,7 +255,7 @@ fn a_selection_and_a_loop_are_highlighted_in_order() {
         "log.json",
         &["simulate", &demo(), "--stop", "views:3", "--format", "json"],
     );
-    let (_, data) = page(
+    let (html, data) = page(
         "highlights.html",
         &[&demo(), "--selection", &sel_file, "--log", &log_file],
     );
@@ -277,6 +277,44 @@ fn a_selection_and_a_loop_are_highlighted_in_order() {
     assert_eq!(data["highlights"][1]["kind"], "loop");
     assert_eq!(step_ids(&data, 1), ids(&log["trials"][0], "steps"));
     assert_eq!(step_ids(&data, 1).len(), 3);
+
+    // A highlighted view keeps its score colour. The best view (rank 1, the top of the
+    // colour bar) is the first pick and the first step, so it is highlighted twice.
+    let best = data["candidates"]["rank"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|r| r == 1)
+        .unwrap();
+    let best = all[best].as_str().unwrap();
+    assert_eq!(step_ids(&data, 0)[0], best);
+    assert_eq!(step_ids(&data, 1)[0], best);
+    // The script draws a highlighted view's enlarged frustum in its score colour
+    // (candidateRgb) and records that colour on its number label (data-fill), which
+    // scripts/check-view-page.sh compares in a browser with the score's colour; the
+    // highlight's own colour only outlines it (wireFrustum).
+    let script = &html[html.find("const HIGHLIGHT_SCALE").expect("view.js inlined")..];
+    let highlights = &script[script
+        .find("data.highlights.forEach")
+        .expect("the highlights loop")..];
+    let highlights = &highlights[..highlights
+        .find("A ball marking the hovered candidate")
+        .expect("end of the highlights loop")];
+    for drawn in [
+        "const rgb = candidateRgb(i);",
+        "scoreFrustum(centre(i), rotation(i), depth * HIGHLIGHT_SCALE, colour(rgb));",
+        "wireFrustum(centre(i), rotation(i),",
+        r#""data-fill": rgbHex(rgb)"#,
+    ] {
+        assert!(
+            highlights.contains(drawn),
+            "the highlights loop lacks {drawn}"
+        );
+    }
+    assert!(
+        !highlights.contains("solidFrustum("),
+        "a highlighted frustum is drawn solid in the highlight's colour"
+    );
 }
 
 #[test]
