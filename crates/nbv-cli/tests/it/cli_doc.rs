@@ -3,10 +3,9 @@
 //! Also: completions and the man page come from the same definitions, and `NO_COLOR`
 //! turns clap's colours off on a terminal.
 
-use std::path::PathBuf;
 use std::process::Command;
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
+use super::common::{NBV, repo_root, run};
 
 /// Everything above this line in docs/cli.md is written by hand.
 const MARKER: &str = "<!-- Generated from `nbv … --help` by crates/nbv-cli/tests/it/cli_doc.rs; \
@@ -63,7 +62,7 @@ fn generated() -> String {
 
 #[test]
 fn docs_cli_md_is_every_command_s_help() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/cli.md");
+    let path = repo_root().join("docs/cli.md");
     let text = std::fs::read_to_string(&path).unwrap();
     let (preface, _) = text
         .split_once(MARKER)
@@ -81,12 +80,12 @@ fn docs_cli_md_is_every_command_s_help() {
 
 #[test]
 fn completions_and_the_man_page_name_every_command() {
-    let run = |args: &[&str]| {
-        let out = Command::new(NBV).args(args).output().expect("nbv runs");
+    let stdout = |args: &[&str]| {
+        let out = run(args);
         assert!(out.status.success(), "{args:?}");
         String::from_utf8(out.stdout).unwrap()
     };
-    let bash = run(&["completions", "bash"]);
+    let bash = stdout(&["completions", "bash"]);
     assert!(
         bash.starts_with("_nbv() {"),
         "{}",
@@ -102,14 +101,11 @@ fn completions_and_the_man_page_name_every_command() {
     ] {
         assert!(bash.contains(command), "bash completion lacks {command}");
     }
-    assert!(run(&["completions", "zsh"]).starts_with("#compdef nbv"));
-    let man = run(&["man"]);
+    assert!(stdout(&["completions", "zsh"]).starts_with("#compdef nbv"));
+    let man = stdout(&["man"]);
     assert!(man.contains(".TH nbv 1"), "{}", &man[..80.min(man.len())]);
     assert!(man.contains("rank"));
-    let out = Command::new(NBV)
-        .args(["completions", "tcsh"])
-        .output()
-        .unwrap();
+    let out = run(&["completions", "tcsh"]);
     assert_eq!(out.status.code(), Some(2));
 }
 

@@ -3,24 +3,13 @@
 //! prefix, no internal names. One row per kind of error, run against the binary.
 
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
 
 use serde_json::{Value, json};
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
-
-fn demo() -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/scenes/demo.json")
-        .to_str()
-        .expect("utf-8 path")
-        .to_owned()
-}
+use super::common::{demo, run_stdin, temp_dir};
 
 fn dir() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_errors");
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
+    temp_dir("cli_errors")
 }
 
 /// Writes `contents` to a file in the temp dir; returns its path.
@@ -36,22 +25,6 @@ pub(crate) fn mutated(name: &str, edit: impl FnOnce(&mut Value)) -> String {
     let mut doc: Value = serde_json::from_str(&text).expect("demo is JSON");
     edit(&mut doc);
     file(name, &serde_json::to_string(&doc).expect("serialise"))
-}
-
-fn run(args: &[&str], stdin: &str) -> Output {
-    use std::io::Write;
-    let mut child = Command::new(NBV)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("nbv runs");
-    if let Some(mut pipe) = child.stdin.take() {
-        // A command that does not read stdin may have exited already.
-        let _ = pipe.write_all(stdin.as_bytes());
-    }
-    child.wait_with_output().expect("nbv finishes")
 }
 
 /// The scene files the cases read, by name.
@@ -465,7 +438,7 @@ fn cases() -> Vec<(Vec<String>, &'static str, i32, String)> {
 fn every_error_reads_file_field_what() {
     let mut failures = Vec::new();
     for (args, stdin, code, expected) in cases() {
-        let out = run(&args.iter().map(String::as_str).collect::<Vec<_>>(), stdin);
+        let out = run_stdin(&args.iter().map(String::as_str).collect::<Vec<_>>(), stdin);
         let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
         if out.status.code() != Some(code) || stderr != expected {
             failures.push(format!(
@@ -496,14 +469,14 @@ fn usage_errors_keep_the_prefix_and_the_exit_code() {
         vec!["select", "x.json"],
         vec!["frobnicate"],
     ] {
-        let out = run(&args, "");
+        let out = run_stdin(&args, "");
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(stderr.starts_with("nbv: error: "), "{args:?}: {stderr}");
         assert!(!stderr.contains("error: error"), "{stderr}");
     }
     // Help and version are not errors.
-    let out = run(&["--version"], "");
+    let out = run_stdin(&["--version"], "");
     assert_eq!(out.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&out.stdout).starts_with("nbv "));
 }
@@ -575,7 +548,7 @@ fn check_fails_exactly_when_rank_select_or_simulate_fails() {
             }),
         ),
     ];
-    let ok = |args: &[&str]| run(args, "").status.success();
+    let ok = |args: &[&str]| run_stdin(args, "").status.success();
     for (name, edit) in cases {
         let path = mutated(&format!("check_{name}.json"), edit);
         let p = path.as_str();
@@ -614,7 +587,7 @@ fn outputs_hold_no_null_where_a_number_belongs() {
             "json",
         ],
     ] {
-        let out = run(&args, "");
+        let out = run_stdin(&args, "");
         assert!(
             out.status.success(),
             "{args:?}: {}",

@@ -5,13 +5,10 @@ use std::process::Command;
 
 use serde_json::Value;
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
+use super::common::{NBV, fresh_dir, run};
 
 fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nbv-cli-eval-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    fresh_dir(&format!("cli_eval_{tag}"))
 }
 
 /// Three generated scenes and a broken one between them, in a manifest.
@@ -47,7 +44,9 @@ fn suite(dir: &Path) -> PathBuf {
 }
 
 fn eval(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(NBV).arg("eval").args(args).output().unwrap();
+    let mut all = vec!["eval"];
+    all.extend_from_slice(args);
+    let out = run(&all);
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),

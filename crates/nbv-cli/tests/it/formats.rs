@@ -2,43 +2,25 @@
 //! belief files and back, and a ranking straight from an imported COLMAP model.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use nbv_scene::formats::belief;
 use nbv_scene::viewpoint_set::ViewpointSet;
 use serde_json::{Value, json};
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
-
-fn run(args: &[&str]) -> Output {
-    Command::new(NBV).args(args).output().expect("nbv runs")
-}
+use super::common::{self, fresh_dir, repo_root, run};
 
 fn ok(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+    String::from_utf8(common::ok(args)).unwrap()
 }
 
 fn colmap_fixture() -> PathBuf {
-    repo().join("crates/nbv-scene/tests/fixtures/colmap/bin")
+    repo_root().join("crates/nbv-scene/tests/fixtures/colmap/bin")
 }
 
 struct Temp(PathBuf);
 impl Temp {
     fn new(tag: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("nbv-cli-formats-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        Self(p)
+        Self(fresh_dir(&format!("cli_formats_{tag}")))
     }
     fn join(&self, name: &str) -> PathBuf {
         self.0.join(name)
@@ -147,7 +129,7 @@ fn a_ranking_straight_from_an_imported_colmap_model() {
 #[test]
 fn nerfstudio_export_then_import_keeps_the_views() {
     let tmp = Temp::new("nerf");
-    let demo = repo().join("examples/scenes/demo.json");
+    let demo = repo_root().join("examples/scenes/demo.json");
     let transforms = tmp.join("transforms.json");
     ok(&["export", "nerfstudio", s(&demo), "-o", s(&transforms)]);
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&transforms).unwrap()).unwrap();
@@ -166,7 +148,7 @@ fn nerfstudio_export_then_import_keeps_the_views() {
 #[test]
 fn ros_export_then_import_keeps_the_belief() {
     let tmp = Temp::new("ros");
-    let demo = repo().join("examples/scenes/demo.json");
+    let demo = repo_root().join("examples/scenes/demo.json");
     let msg = tmp.join("pose.json");
     ok(&[
         "export",
@@ -297,7 +279,7 @@ fn nbv_scene_assembles_views_belief_and_a_mesh_into_a_scene_that_ranks() {
         s(&belief_file),
     ]);
     // The mesh crate's plyfile fixture: a 40 x 20 x 10 mm box.
-    let model = repo().join("crates/mesh/tests/fixtures/box_mm_binary_le.ply");
+    let model = repo_root().join("crates/mesh/tests/fixtures/box_mm_binary_le.ply");
     let scene = tmp.join("scene.json");
     let args = [
         "scene",

@@ -7,6 +7,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
 
 mod cli_doc;
+mod common;
 mod errors;
 mod eval;
 mod formats;

@@ -5,23 +5,15 @@
 // Helpers outside #[test] functions may panic too: this is test code.
 #![allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
 use serde_json::{Value, json};
 
+use super::common::{ok_json, repo_root};
 use super::json_schema::Validator;
-
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
 
 /// Unit suffixes a JSON name must not carry: numbers are SI or nats by convention.
 const UNIT_SUFFIXES: &[&str] = &[
     "_nats", "_m", "_mm", "_rad", "_mrad", "_deg", "_s", "_seconds", "_ns", "_px",
 ];
-
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 fn schema() -> Value {
     let path = repo_root().join("docs/output.schema.json");
@@ -44,16 +36,6 @@ fn bundled_scenes() -> Vec<String> {
     files.sort();
     assert!(files.len() >= 3, "{files:?}");
     files
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = Command::new(NBV).args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{args:?}: {e}"))
 }
 
 /// Every object key in `doc`, with its JSON pointer.
@@ -117,7 +99,7 @@ fn every_command_s_json_is_valid_against_the_output_schema() {
     for scene in bundled_scenes() {
         for (name, mut args) in documents(&scene) {
             args.extend(["--format", "json"]);
-            let doc = json_of(&args);
+            let doc = ok_json(&args);
             let one = command_schema(&schema, name);
             let errors = Validator::new(&one).errors(&doc);
             assert!(errors.is_empty(), "{args:?}: {errors:#?}");
@@ -146,9 +128,9 @@ fn the_schema_rejects_the_old_dialects() {
     let schema = schema();
     let demo = repo_root().join("examples/scenes/demo.json");
     let demo = demo.to_str().unwrap();
-    let rank = json_of(&["rank", demo, "--format", "json", "--top", "1"]);
-    let simulate = json_of(&["simulate", demo, "--format", "json", "--stop", "views:1"]);
-    let bench = json_of(&["bench", demo, "--format", "json", "--repeat", "1"]);
+    let rank = ok_json(&["rank", demo, "--format", "json", "--top", "1"]);
+    let simulate = ok_json(&["simulate", demo, "--format", "json", "--stop", "views:1"]);
+    let bench = ok_json(&["bench", demo, "--format", "json", "--repeat", "1"]);
     let renamed = |doc: &Value, pointer: &str, old: &str, new: &str| -> Value {
         let mut doc = doc.clone();
         let object = doc.pointer_mut(pointer).unwrap().as_object_mut().unwrap();
@@ -207,7 +189,7 @@ fn eval_json_is_valid_against_the_output_schema() {
     // The bundled scenes' folder as a suite (no manifest: every *.json, k = 3, every policy).
     let schema = schema();
     let folder = repo_root().join("examples/scenes");
-    let doc = json_of(&["eval", folder.to_str().unwrap(), "--format", "json"]);
+    let doc = ok_json(&["eval", folder.to_str().unwrap(), "--format", "json"]);
     let errors = Validator::new(&command_schema(&schema, "eval")).errors(&doc);
     assert!(errors.is_empty(), "{errors:#?}");
     assert!(Validator::new(&schema).errors(&doc).is_empty());

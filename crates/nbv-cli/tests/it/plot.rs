@@ -1,20 +1,13 @@
 //! `nbv plot gain-map` and `nbv plot loop`: the SVGs parse as XML and hold the expected
 //! series, labels and hand-checked values.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
-
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use super::common::{NBV, fresh_dir, repo_root, run};
 
 fn temp_dir(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nbv-cli-plot-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    fresh_dir(&format!("cli_plot_{tag}"))
 }
 
 /// Parses `svg` as XML (panicking when it is not) and returns every `<text>` element's text,
@@ -44,7 +37,7 @@ fn circles(svg: &str) -> usize {
 }
 
 fn nbv(args: &[&str]) -> (i32, String) {
-    let out = Command::new(NBV).args(args).output().unwrap();
+    let out = run(args);
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stderr).into_owned(),

@@ -3,35 +3,11 @@
 // Helpers outside #[test] functions may panic too: this is test code.
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
-use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
 
 use serde_json::Value;
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
-
-fn demo() -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/scenes/demo.json")
-        .to_str()
-        .expect("utf-8 path")
-        .to_owned()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(NBV).args(args).output().expect("nbv runs")
-}
-
-fn ok_json(args: &[&str]) -> Value {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
+use super::common::{demo, ok_json, run, run_stdin};
 
 fn f(v: &Value) -> f64 {
     v.as_f64().expect("number")
@@ -86,21 +62,8 @@ fn rank_top_threads_and_stdin_agree() {
     let two = run(&["rank", &demo(), "--format", "json", "--threads", "2"]);
     assert!(all.status.success() && two.status.success());
     assert_eq!(all.stdout, two.stdout, "parallel ranking is bit-identical");
-    let mut child = Command::new(NBV)
-        .args(["rank", "-", "--format", "json", "--threads", "1"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("starts");
-    let text = std::fs::read(demo()).expect("demo");
-    child
-        .stdin
-        .take()
-        .expect("stdin")
-        .write_all(&text)
-        .expect("write");
-    let piped = child.wait_with_output().expect("finishes");
+    let text = std::fs::read_to_string(demo()).expect("demo");
+    let piped = run_stdin(&["rank", "-", "--format", "json", "--threads", "1"], &text);
     assert!(piped.status.success());
     assert_eq!(piped.stdout, all.stdout);
 

@@ -5,29 +5,15 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use approx::assert_relative_eq;
 use nbv_scene::scene::Scene;
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
-
-fn demo_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/demo.json")
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(NBV).args(args).output().expect("nbv runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8(bytes.to_vec()).expect("utf-8")
-}
+use super::common::{demo_path, repo_root, run, temp_dir, text};
 
 fn temp_file(name: &str, contents: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nbv-cli-simulate-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
+    let path = temp_dir("cli_simulate").join(name);
     std::fs::write(&path, contents).unwrap();
     path
 }
@@ -176,7 +162,7 @@ fn malformed_rule_files_fail_and_name_the_field() {
 }
 
 fn bundled_scenes() -> Vec<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes");
+    let dir = repo_root().join("examples/scenes");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())

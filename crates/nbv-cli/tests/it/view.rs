@@ -5,46 +5,19 @@
 // Helpers outside #[test] functions may panic too: this is test code.
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
-const NBV: &str = env!("CARGO_BIN_EXE_nbv");
+use super::common::{demo, ok, run, temp_dir};
 
 /// The page data block's opening tag.
 const DATA_OPEN: &str = r#"<script type="application/json" id="nbv-data">"#;
 
-fn demo() -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples/scenes/demo.json")
+fn path(name: &str) -> String {
+    temp_dir("cli_view")
+        .join(name)
         .to_str()
         .expect("utf-8 path")
         .to_owned()
-}
-
-fn dir() -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_view");
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
-}
-
-fn path(name: &str) -> String {
-    dir().join(name).to_str().expect("utf-8 path").to_owned()
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(NBV).args(args).output().expect("nbv runs")
-}
-
-fn ok(args: &[&str]) -> Vec<u8> {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
 }
 
 /// `nbv ARGS` with its JSON stdout written to `name`; returns the path and the JSON.
