@@ -8,7 +8,7 @@ use nbv_eval::{EvalRecord, Policy};
 use plotters::prelude::*;
 
 use super::CliError;
-use super::svg::{DrawResult, LABEL_FONT, PALETTE, TICK_FONT, TITLE_FONT, write_svg};
+use super::svg::{DrawResult, FigureFonts, PALETTE, TITLE_FONT, draw_legend, write_svg};
 
 /// File names written into the plot folder.
 pub(crate) const GAIN_VS_K_SVG: &str = "gain-vs-k.svg";
@@ -114,8 +114,7 @@ fn gain_vs_k(
         .y_desc("mean gain of the first j views (nats)")
         .x_labels(k.min(20))
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     for (policy, colour, radius, points) in &series {
         let (colour, radius) = (*colour, *radius);
@@ -131,13 +130,7 @@ fn gain_vs_k(
                 .map(|p| Circle::new(*p, radius, colour.filled())),
         )?;
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
 
@@ -194,8 +187,7 @@ fn views_to_stop(
                 String::new()
             }
         })
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     for (i, (_, colour, interval)) in bars.iter().enumerate() {
         let x = i as f64;
@@ -235,13 +227,7 @@ fn views_to_stop(
                 BLACK.stroke_width(2),
             )
         });
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 
@@ -273,8 +259,7 @@ fn ratio_to_bound(
         .x_desc("scene (index in the suite)")
         .y_desc("gain / upper bound (ratio; the optimum is at or below 1)")
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     for (policy, colour, radius) in policies(records) {
         let points: Vec<(f64, f64)> = records
@@ -291,12 +276,6 @@ fn ratio_to_bound(
             .label(policy.name())
             .legend(move |(x, y)| Circle::new((x + 10, y), radius, colour.filled()));
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::LowerLeft)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
     Ok(())
 }

@@ -14,7 +14,8 @@ use super::CliError;
 use super::input::read_scene;
 use super::output::max_std_mm_mrad;
 use super::svg::{
-    DrawResult, LABEL_FONT, PALETTE, TICK_FONT, TITLE_FONT, TITLE_TOP_MARGIN_PX, viridis, write_svg,
+    DrawResult, FigureFonts, PALETTE, TITLE_FONT, TITLE_TOP_MARGIN_PX, draw_legend, viridis,
+    write_svg,
 };
 
 /// Width of the colour bar's area, pixels.
@@ -168,8 +169,7 @@ fn draw_gain_map(
         .y_desc("elevation (deg)")
         .x_labels(9)
         .y_labels(7)
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     chart
         .draw_series(points.iter().map(|p| {
@@ -187,13 +187,7 @@ fn draw_gain_map(
             .label("current view")
             .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
 
     let mut bar = ChartBuilder::on(&bar_area)
         .margin_top(14)
@@ -207,8 +201,7 @@ fn draw_gain_map(
         .disable_x_axis()
         .y_desc("gain (nats)")
         .y_labels(6)
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     let step = (g_max - g_min) / COLOUR_BAR_BANDS as f64;
     bar.draw_series((0..COLOUR_BAR_BANDS).map(|i| {
@@ -362,8 +355,7 @@ fn draw_loop(root: &DrawingArea<SVGBackend<'_>, Shift>, title: &str, s: &LoopSer
         .y_desc("entropy (nats)")
         .x_labels(step_labels)
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     let colour = PALETTE[0];
     chart
@@ -375,13 +367,7 @@ fn draw_loop(root: &DrawingArea<SVGBackend<'_>, Shift>, title: &str, s: &LoopSer
             .iter()
             .map(|p| Circle::new(*p, 4, colour.filled())),
     )?;
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
 
     let t_max = s.sigma_t_mm.iter().map(|p| p.1).fold(0.0f64, f64::max);
     let r_max = s.sigma_r_mrad.iter().map(|p| p.1).fold(0.0f64, f64::max);
@@ -398,14 +384,12 @@ fn draw_loop(root: &DrawingArea<SVGBackend<'_>, Shift>, title: &str, s: &LoopSer
         .y_desc("largest σ, translation (mm)")
         .x_labels(step_labels)
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     chart
         .configure_secondary_axes()
         .y_desc("largest σ, rotation (mrad)")
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     let (ct, cr) = (PALETTE[1], PALETTE[3]);
     let final_t = s.sigma_t_mm.last().map_or(f64::NAN, |p| p.1);
@@ -424,13 +408,7 @@ fn draw_loop(root: &DrawingArea<SVGBackend<'_>, Shift>, title: &str, s: &LoopSer
             .iter()
             .map(|p| Circle::new(*p, 4, cr.filled())),
     )?;
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 

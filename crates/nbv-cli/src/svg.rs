@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use plotters::coord::Shift;
+use plotters::chart::{MeshStyle, SecondaryMeshStyle};
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 use super::CliError;
@@ -51,6 +53,52 @@ pub(crate) fn viridis(t: f64) -> RGBColor {
     let lerp = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
     let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
     RGBColor(lerp(a.0, b.0), lerp(a.1, b.1), lerp(a.2, b.2))
+}
+
+/// Sets a chart mesh's fonts to the figures': axis descriptions in [`LABEL_FONT`], tick
+/// labels in [`TICK_FONT`].
+pub(crate) trait FigureFonts {
+    fn figure_fonts(&mut self) -> &mut Self;
+}
+
+impl<X: Ranged, Y: Ranged, DB: DrawingBackend> FigureFonts for MeshStyle<'_, '_, X, Y, DB> {
+    fn figure_fonts(&mut self) -> &mut Self {
+        self.axis_desc_style(("sans-serif", LABEL_FONT))
+            .label_style(("sans-serif", TICK_FONT))
+    }
+}
+
+impl<X, Y, DB> FigureFonts for SecondaryMeshStyle<'_, '_, X, Y, DB>
+where
+    X: Ranged + ValueFormatter<X::ValueType>,
+    Y: Ranged + ValueFormatter<Y::ValueType>,
+    DB: DrawingBackend,
+{
+    fn figure_fonts(&mut self) -> &mut Self {
+        self.axis_desc_style(("sans-serif", LABEL_FONT))
+            .label_style(("sans-serif", TICK_FONT))
+    }
+}
+
+/// Draws the legend of `chart`'s labelled series at `position`, in the figures' style: a
+/// black border on a nearly opaque white box, entries in [`LABEL_FONT`].
+pub(crate) fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    CT: CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", LABEL_FONT))
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.9))
+        .position(position)
+        .draw()?;
+    Ok(())
 }
 
 /// An error of the plotting library, as text.
