@@ -77,6 +77,21 @@ pub(crate) fn mean_gain_by_k(records: &[EvalRecord], policy: Policy, k: usize) -
         .collect()
 }
 
+/// A chart of the suite's figures on `root`: the caption in the title font, the margin and
+/// the axis label areas all three share.
+fn suite_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, plotters::coord::Shift>,
+    caption: String,
+) -> ChartBuilder<'a, 'static, DB> {
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .caption(caption, ("sans-serif", TITLE_FONT))
+        .margin(14)
+        .x_label_area_size(45)
+        .y_label_area_size(65);
+    builder
+}
+
 fn gain_vs_k(
     root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
     suite: &str,
@@ -95,19 +110,14 @@ fn gain_vs_k(
         .map(|r| r.scene_index)
         .collect::<std::collections::BTreeSet<_>>()
         .len();
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!("Suite {suite}: mean gain of the first j of k = {k} views ({scenes} scenes)"),
-            ("sans-serif", TITLE_FONT),
-        )
-        .margin(14)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(
-            0.5f64..k as f64 + 0.5,
-            (y_min - HEADROOM * (y_max - y_min) - 1e-9)
-                ..(y_max + HEADROOM * (y_max - y_min) + 1e-9),
-        )?;
+    let mut chart = suite_chart(
+        root,
+        format!("Suite {suite}: mean gain of the first j of k = {k} views ({scenes} scenes)"),
+    )
+    .build_cartesian_2d(
+        0.5f64..k as f64 + 0.5,
+        (y_min - HEADROOM * (y_max - y_min) - 1e-9)..(y_max + HEADROOM * (y_max - y_min) + 1e-9),
+    )?;
     chart
         .configure_mesh()
         .x_desc("views selected, j (count)")
@@ -159,18 +169,14 @@ fn views_to_stop(
         .iter()
         .map(|(p, _, i)| format!("{p} ({} scenes)", i.n))
         .collect();
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!("Suite {suite}: views until the stopping rule fired"),
-            ("sans-serif", TITLE_FONT),
-        )
-        .margin(14)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(
-            -0.5f64..bars.len() as f64 - 0.5,
-            0f64..top * (1.0 + BAR_HEADROOM),
-        )?;
+    let mut chart = suite_chart(
+        root,
+        format!("Suite {suite}: views until the stopping rule fired"),
+    )
+    .build_cartesian_2d(
+        -0.5f64..bars.len() as f64 - 0.5,
+        0f64..top * (1.0 + BAR_HEADROOM),
+    )?;
     chart
         .configure_mesh()
         .disable_x_mesh()
@@ -245,15 +251,11 @@ fn ratio_to_bound(
         .iter()
         .filter_map(|r| r.ratio_to_bound)
         .fold(1.0f64, f64::min);
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!("Suite {suite}: gain of the k views over the scene's upper bound"),
-            ("sans-serif", TITLE_FONT),
-        )
-        .margin(14)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(-0.5f64..scenes as f64 - 0.5, (low - 0.05).max(0.0)..1.02f64)?;
+    let mut chart = suite_chart(
+        root,
+        format!("Suite {suite}: gain of the k views over the scene's upper bound"),
+    )
+    .build_cartesian_2d(-0.5f64..scenes as f64 - 0.5, (low - 0.05).max(0.0)..1.02f64)?;
     chart
         .configure_mesh()
         .x_desc("scene (index in the suite)")
