@@ -8,7 +8,7 @@ use nbv_eval::{EvalRecord, Policy};
 use plotters::prelude::*;
 
 use super::CliError;
-use super::svg::{DrawResult, LABEL_FONT, PALETTE, TICK_FONT, TITLE_FONT, write_svg};
+use super::svg::{DrawResult, FigureFonts, PALETTE, TITLE_FONT, draw_legend, write_svg};
 
 /// File names written into the plot folder.
 pub(crate) const GAIN_VS_K_SVG: &str = "gain-vs-k.svg";
@@ -77,6 +77,21 @@ pub(crate) fn mean_gain_by_k(records: &[EvalRecord], policy: Policy, k: usize) -
         .collect()
 }
 
+/// A chart of the suite's figures on `root`: the caption in the title font, the margin and
+/// the axis label areas all three share.
+fn suite_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, plotters::coord::Shift>,
+    caption: String,
+) -> ChartBuilder<'a, 'static, DB> {
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .caption(caption, ("sans-serif", TITLE_FONT))
+        .margin(14)
+        .x_label_area_size(45)
+        .y_label_area_size(65);
+    builder
+}
+
 fn gain_vs_k(
     root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
     suite: &str,
@@ -95,27 +110,21 @@ fn gain_vs_k(
         .map(|r| r.scene_index)
         .collect::<std::collections::BTreeSet<_>>()
         .len();
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!("Suite {suite}: mean gain of the first j of k = {k} views ({scenes} scenes)"),
-            ("sans-serif", TITLE_FONT),
-        )
-        .margin(14)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(
-            0.5f64..k as f64 + 0.5,
-            (y_min - HEADROOM * (y_max - y_min) - 1e-9)
-                ..(y_max + HEADROOM * (y_max - y_min) + 1e-9),
-        )?;
+    let mut chart = suite_chart(
+        root,
+        format!("Suite {suite}: mean gain of the first j of k = {k} views ({scenes} scenes)"),
+    )
+    .build_cartesian_2d(
+        0.5f64..k as f64 + 0.5,
+        (y_min - HEADROOM * (y_max - y_min) - 1e-9)..(y_max + HEADROOM * (y_max - y_min) + 1e-9),
+    )?;
     chart
         .configure_mesh()
         .x_desc("views selected, j (count)")
         .y_desc("mean gain of the first j views (nats)")
         .x_labels(k.min(20))
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     for (policy, colour, radius, points) in &series {
         let (colour, radius) = (*colour, *radius);
@@ -131,13 +140,7 @@ fn gain_vs_k(
                 .map(|p| Circle::new(*p, radius, colour.filled())),
         )?;
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
 
@@ -166,18 +169,14 @@ fn views_to_stop(
         .iter()
         .map(|(p, _, i)| format!("{p} ({} scenes)", i.n))
         .collect();
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!("Suite {suite}: views until the stopping rule fired"),
-            ("sans-serif", TITLE_FONT),
-        )
-        .margin(14)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(
-            -0.5f64..bars.len() as f64 - 0.5,
-            0f64..top * (1.0 + BAR_HEADROOM),
-        )?;
+    let mut chart = suite_chart(
+        root,
+        format!("Suite {suite}: views until the stopping rule fired"),
+    )
+    .build_cartesian_2d(
+        -0.5f64..bars.len() as f64 - 0.5,
+        0f64..top * (1.0 + BAR_HEADROOM),
+    )?;
     chart
         .configure_mesh()
         .disable_x_mesh()
@@ -194,8 +193,7 @@ fn views_to_stop(
                 String::new()
             }
         })
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     for (i, (_, colour, interval)) in bars.iter().enumerate() {
         let x = i as f64;
@@ -235,13 +233,7 @@ fn views_to_stop(
                 BLACK.stroke_width(2),
             )
         });
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 
@@ -259,22 +251,17 @@ fn ratio_to_bound(
         .iter()
         .filter_map(|r| r.ratio_to_bound)
         .fold(1.0f64, f64::min);
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!("Suite {suite}: gain of the k views over the scene's upper bound"),
-            ("sans-serif", TITLE_FONT),
-        )
-        .margin(14)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(-0.5f64..scenes as f64 - 0.5, (low - 0.05).max(0.0)..1.02f64)?;
+    let mut chart = suite_chart(
+        root,
+        format!("Suite {suite}: gain of the k views over the scene's upper bound"),
+    )
+    .build_cartesian_2d(-0.5f64..scenes as f64 - 0.5, (low - 0.05).max(0.0)..1.02f64)?;
     chart
         .configure_mesh()
         .x_desc("scene (index in the suite)")
         .y_desc("gain / upper bound (ratio; the optimum is at or below 1)")
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .axis_desc_style(("sans-serif", LABEL_FONT))
-        .label_style(("sans-serif", TICK_FONT))
+        .figure_fonts()
         .draw()?;
     for (policy, colour, radius) in policies(records) {
         let points: Vec<(f64, f64)> = records
@@ -291,12 +278,6 @@ fn ratio_to_bound(
             .label(policy.name())
             .legend(move |(x, y)| Circle::new((x + 10, y), radius, colour.filled()));
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", LABEL_FONT))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.9))
-        .position(SeriesLabelPosition::LowerLeft)
-        .draw()?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
     Ok(())
 }
