@@ -89,7 +89,8 @@ def rank(points, normals, r_wc, t_wc, t_wo, cov, cam, sigma_px, batch):
         centre = np.einsum("bji,bj->bi", r_co, -t_co)  # camera centre, object frame
         facing = (np.matmul(normals[None], centre[:, :, None])[..., 0]
                   - np.sum(normals * points, axis=1)[None]) > 0
-        vis = in_front & (u >= 0) & (u < w) & (v >= 0) & (v < h) & facing
+        # Integer pixels are centres (OpenCV): the image is [-1/2, w - 1/2) x [-1/2, h - 1/2).
+        vis = in_front & (u >= -0.5) & (u < w - 0.5) & (v >= -0.5) & (v < h - 0.5) & facing
         wgt = vis / sigma_px
         a_uu = wgt * fx * inv_z
         a_uz = -a_uu * xn

@@ -262,7 +262,8 @@ def visibility(cam, t_camera_object, p_object, n_object):
     if cam.get("distortion") is not None and not (x * x + y * y < lens_domain_s(cam["distortion"])):
         return "outside_lens_domain"
     u, v = pixel(cam, p_c)
-    if not (0.0 <= u < cam["width"] and 0.0 <= v < cam["height"]):
+    # Integer pixels are centres (OpenCV): the image is [-1/2, w - 1/2) x [-1/2, h - 1/2).
+    if not (-0.5 <= u < cam["width"] - 0.5 and -0.5 <= v < cam["height"] - 0.5):
         return "outside_image"
     if n_object is not None:
         centre = transform(inverse(t_camera_object), [0.0, 0.0, 0.0])

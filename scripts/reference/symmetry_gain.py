@@ -127,7 +127,9 @@ def information(scene, t_world_camera):
     for p in scene["points"]:
         p = np.asarray(p, float)
         uv, depth = project(k, t_cw, t_wo, p)
-        if not (depth > scene["near"] and 0 <= uv[0] < k["width"] and 0 <= uv[1] < k["height"]):
+        # Integer pixels are centres (OpenCV): the image is [-1/2, w - 1/2) x [-1/2, h - 1/2).
+        if not (depth > scene["near"] and -0.5 <= uv[0] < k["width"] - 0.5
+                and -0.5 <= uv[1] < k["height"] - 0.5):
             continue
         seen += 1
         h = np.zeros((2, 6))

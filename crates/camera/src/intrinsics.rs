@@ -5,8 +5,17 @@ use crate::CameraError;
 /// Pinhole intrinsics of an OpenCV-optical camera (x right, y down, z forward).
 ///
 /// A normalized image point $(x_n, y_n)$ maps to the pixel
-/// $u = f_x x_n + c_x$, $v = f_y y_n + c_y$. Pixel $(0, 0)$ is the corner of the
-/// image, so a pixel lies in the image when $0 \le u < w$ and $0 \le v < h$.
+/// $u = f_x x_n + c_x$, $v = f_y y_n + c_y$.
+///
+/// **Pixel convention** (OpenCV's; the one place the project states it, issue #12):
+/// integer pixel coordinates are pixel *centres*. The top-left pixel's centre is
+/// $(0, 0)$ and its top-left corner $(-\tfrac12, -\tfrac12)$, so the image of width $w$
+/// and height $h$ covers $-\tfrac12 \le u < w - \tfrac12$ and
+/// $-\tfrac12 \le v < h - \tfrac12$, and a pixel is in the image exactly then
+/// ([`contains`](Self::contains), [`kernel::in_image`](crate::kernel::in_image)). Its
+/// centre is $((w - 1) / 2, (h - 1) / 2)$. Formats whose top-left pixel centre is
+/// $(\tfrac12, \tfrac12)$ (COLMAP, nerfstudio) shift the principal point by
+/// $-\tfrac12$ px on reading.
 ///
 /// Files write intrinsics as [`json::IntrinsicsJson`](crate::json::IntrinsicsJson).
 ///
@@ -173,7 +182,8 @@ impl PinholeIntrinsics {
     /// The (distorted) normalized image point of a pixel, the inverse of
     /// [`pixel_from_normalized`](Self::pixel_from_normalized):
     /// $((u - c_x) / f_x, (v - c_y) / f_y)$. Drawing a camera's field of view uses it on
-    /// the image corners.
+    /// the image's outer corners, $(-\tfrac12, -\tfrac12)$ to $(w - \tfrac12, h - \tfrac12)$
+    /// (the [pixel convention](Self)).
     ///
     /// ```
     /// use nalgebra::Vector2;
@@ -187,13 +197,15 @@ impl PinholeIntrinsics {
         Vector2::new((uv.x - self.cx) / self.fx, (uv.y - self.cy) / self.fy)
     }
 
-    /// Whether a pixel lies in the image, $[0, w) \times [0, h)$.
+    /// Whether a pixel lies in the image,
+    /// $[-\tfrac12, w - \tfrac12) \times [-\tfrac12, h - \tfrac12)$ (the
+    /// [pixel convention](Self)).
     ///
     /// ```
     /// use nalgebra::Vector2;
     /// let k = camera::PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?;
-    /// assert!(k.contains(&Vector2::new(0.0, 479.9)));
-    /// assert!(!k.contains(&Vector2::new(640.0, 10.0)));
+    /// assert!(k.contains(&Vector2::new(-0.5, 479.4)));
+    /// assert!(!k.contains(&Vector2::new(639.5, 10.0)));
     /// # Ok::<(), camera::CameraError>(())
     /// ```
     #[inline]

@@ -309,23 +309,34 @@ pub fn pixel<T: Lanes>(focal_px: f64, centre_px: f64, normalized: T) -> T {
     normalized.mul_add(normalized.splat(focal_px), normalized.splat(centre_px))
 }
 
-/// Whether a pixel lies in $[0, w) \times [0, h)$ (non-short-circuit, a mask).
-/// False for a NaN pixel.
+/// Whether a pixel lies in the image of `width_px` $w$ by `height_px` $h$,
+/// $[-\tfrac12, w - \tfrac12) \times [-\tfrac12, h - \tfrac12)$ (integer pixels are
+/// centres; see [`PinholeIntrinsics`](crate::PinholeIntrinsics) for the convention).
+/// Non-short-circuit, a mask; false for a NaN pixel.
 ///
 /// ```
-/// assert!(camera::kernel::in_image(0.0, 479.5, 640.0, 480.0));
-/// assert!(!camera::kernel::in_image(-1e-9, 10.0, 640.0, 480.0));
+/// assert!(camera::kernel::in_image(-0.5, 479.0, 640.0, 480.0));
+/// assert!(!camera::kernel::in_image(-0.5 - 1e-9, 10.0, 640.0, 480.0));
+/// assert!(!camera::kernel::in_image(10.0, 479.5, 640.0, 480.0));
 /// ```
 #[inline(always)]
 pub fn in_image<T: Lanes>(u: T, v: T, width_px: f64, height_px: f64) -> T::Mask {
-    in_image_lanes(u, v, u.splat(width_px), u.splat(height_px))
+    let [lo, u_end, v_end] = image_bounds(width_px, height_px);
+    in_image_lanes(u, v, u.splat(lo), u.splat(u_end), u.splat(v_end))
 }
 
-/// [`in_image`] with the image size already in lanes.
+/// The pixel-coordinate bounds of a $w \times h$ image, `[lo, u_end, v_end]`: a pixel is
+/// in the image when `lo <= u < u_end` and `lo <= v < v_end`. Exact in `f64` (the sizes
+/// are integers below $2^{32}$), so the edges are where the convention puts them.
 #[inline(always)]
-fn in_image_lanes<T: Lanes>(u: T, v: T, width_px: T, height_px: T) -> T::Mask {
-    let zero = u.splat(0.0);
-    u.ge(zero) & u.lt(width_px) & v.ge(zero) & v.lt(height_px)
+fn image_bounds(width_px: f64, height_px: f64) -> [f64; 3] {
+    [-0.5, width_px - 0.5, height_px - 0.5]
+}
+
+/// [`in_image`] with the bounds ([`image_bounds`]) already in lanes.
+#[inline(always)]
+fn in_image_lanes<T: Lanes>(u: T, v: T, lo: T, u_end: T, v_end: T) -> T::Mask {
+    u.ge(lo) & u.lt(u_end) & v.ge(lo) & v.lt(v_end)
 }
 
 /// Whether a surface normal faces the camera: $n \cdot (c - p) > 0$, all three in
@@ -503,13 +514,15 @@ impl PinholeView {
             return None;
         }
         // The image's four side planes through the camera centre, n · p_c < 0 outside
-        // (for z_c > 0): u < 0, u ≥ w, v < 0, v ≥ h.
+        // (for z_c > 0): u < -1/2, u ≥ w - 1/2, v < -1/2, v ≥ h - 1/2 (the bounds of
+        // `in_image`).
         let (fx, fy, cx, cy) = (self.fx, self.fy, self.cx, self.cy);
+        let [lo, u_end, v_end] = image_bounds(self.width_px, self.height_px);
         let planes = [
-            [fx, 0.0, cx],
-            [-fx, 0.0, self.width_px - cx],
-            [0.0, fy, cy],
-            [0.0, -fy, self.height_px - cy],
+            [fx, 0.0, cx - lo],
+            [-fx, 0.0, u_end - cx],
+            [0.0, fy, cy - lo],
+            [0.0, -fy, v_end - cy],
         ];
         let outside = planes.iter().any(|n| {
             let side = n[0] * centre[0] + n[1] * centre[1] + n[2] * centre[2];
@@ -556,6 +569,7 @@ impl PinholeView {
     #[inline(always)]
     pub fn lanes<T: Lanes>(&self, like: T) -> PinholeLanes<T> {
         let c = |v: f64| like.splat(v);
+        let [lo, u_end, v_end] = image_bounds(self.width_px, self.height_px);
         PinholeLanes {
             r: self.r_camera_object.map(|row| row.map(c)),
             t: self.t_camera_object.map(c),
@@ -564,8 +578,9 @@ impl PinholeView {
             fy: c(self.fy),
             cx: c(self.cx),
             cy: c(self.cy),
-            width_px: c(self.width_px),
-            height_px: c(self.height_px),
+            pixel_lo: c(lo),
+            u_end: c(u_end),
+            v_end: c(v_end),
             near_m: c(self.near_m),
             zero: c(0.0),
             one: c(1.0),
@@ -639,8 +654,9 @@ pub struct PinholeLanes<T: Lanes> {
     fy: T,
     cx: T,
     cy: T,
-    width_px: T,
-    height_px: T,
+    pixel_lo: T,
+    u_end: T,
+    v_end: T,
     near_m: T,
     zero: T,
     one: T,
@@ -718,7 +734,7 @@ impl<T: Lanes> PinholeLanes<T> {
     /// ```
     #[inline(always)]
     pub fn in_image(&self, p: &PinholePoint<T>) -> T::Mask {
-        in_image_lanes(p.uv[0], p.uv[1], self.width_px, self.height_px)
+        in_image_lanes(p.uv[0], p.uv[1], self.pixel_lo, self.u_end, self.v_end)
     }
 
     /// As [`PinholeView::reduced_rows`]: with $\alpha = w f_x / z$, $\beta = w f_y / z$

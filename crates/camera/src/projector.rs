@@ -15,7 +15,8 @@ pub enum Visibility {
     /// Outside the distortion model's domain (see
     /// [`BrownConrady::max_radius_squared`](crate::BrownConrady::max_radius_squared)).
     OutsideLensDomain,
-    /// The pixel lies outside $[0, w) \times [0, h)$.
+    /// The pixel lies outside $[-\tfrac12, w - \tfrac12) \times [-\tfrac12, h - \tfrac12)$
+    /// (integer pixels are centres: the convention on [`PinholeIntrinsics`](crate::PinholeIntrinsics)).
     OutsideImage,
     /// A normal was given and it faces away: $n \cdot (c - p) \le 0$.
     BackFacing,

@@ -268,21 +268,22 @@ fn visibility_reasons_and_borders() {
     let view = ViewProjector::try_new(&camera, &Se3::identity(), &t_wo).unwrap();
     // Object-frame x at which u equals `u`: x = (u − cx) z / fx.
     let x_at = |u: f64| (u - k.cx()) * 2.0 / k.fx();
+    // The image's edges are at u = -1/2 and w - 1/2 (integer pixels are centres).
     let seen = |p: Point3<f64>| view.project(&p, None).visibility;
     assert_eq!(
-        seen(Point3::new(x_at(0.0) + 1e-9, 0.0, 0.0)),
+        seen(Point3::new(x_at(-0.5) + 1e-9, 0.0, 0.0)),
         Visibility::Seen
     );
     assert_eq!(
-        seen(Point3::new(x_at(0.0) - 1e-9, 0.0, 0.0)),
+        seen(Point3::new(x_at(-0.5) - 1e-9, 0.0, 0.0)),
         Visibility::OutsideImage
     );
     assert_eq!(
-        seen(Point3::new(x_at(640.0) - 1e-9, 0.0, 0.0)),
+        seen(Point3::new(x_at(639.5) - 1e-9, 0.0, 0.0)),
         Visibility::Seen
     );
     assert_eq!(
-        seen(Point3::new(x_at(640.0) + 1e-9, 0.0, 0.0)),
+        seen(Point3::new(x_at(639.5) + 1e-9, 0.0, 0.0)),
         Visibility::OutsideImage
     );
     // Depth exactly `near` is not seen; a hair beyond is.
@@ -520,4 +521,155 @@ fn simd_lanes_match_the_scalar_kernel() {
     }
     // The points really exercise each condition.
     assert!(reasons.iter().all(|&r| r >= 1), "{reasons:?}");
+}
+
+/// Issue #12, OpenCV's pixel convention: integer pixels are centres, so the image of
+/// width $w$ and height $h$ is $[-1/2, w - 1/2) \times [-1/2, h - 1/2)$. Pins both edges
+/// of both axes through every public visibility test: `kernel::in_image` (`f64` and
+/// SIMD lanes), `PinholeView::in_image`, `PinholeLanes::in_image` (both lane types),
+/// `PinholeIntrinsics::contains` and `ViewProjector::project` (pinhole, and through the
+/// lens path with a zero-distortion Brown–Conrady); and that `PinholeView::cull` moved
+/// its side planes with them.
+#[test]
+fn image_edges_are_half_a_pixel_beyond_the_edge_pixel_centres() {
+    // f = 512 (a power of two), c = (320, 240) and depth 1 with identity poses: the
+    // projected u = 512 x + 320 of x = (u - 320) / 512 is u itself for the edge values
+    // (and within 1e-13 of it for the others, far inside the 1e-9 steps).
+    let (w, h) = (640_u32, 480_u32);
+    let (wf, hf) = (f64::from(w), f64::from(h));
+    let (f, cx, cy) = (512.0, 320.0, 240.0);
+    let k = PinholeIntrinsics::try_new(f, f, cx, cy, w, h).unwrap();
+    let pinhole = Camera::pinhole(k, 0.1).unwrap();
+    let zero_lens = Camera::try_new(
+        k,
+        Distortion::BrownConrady(BrownConrady::try_new(0.0, 0.0, 0.0, 0.0, 0.0).unwrap()),
+        0.1,
+    )
+    .unwrap();
+    let id = Se3::identity();
+    let view = ViewProjector::try_new(&pinhole, &id, &id).unwrap();
+    let lens_view = ViewProjector::try_new(&zero_lens, &id, &id).unwrap();
+    let kv = view.pinhole_view().unwrap();
+    let lanes = kv.lanes(0.0_f64);
+
+    let edges = |size: f64| {
+        [
+            (-0.5, true),
+            (-0.5 - 1e-9, false),
+            (size - 0.5 - 1e-9, true),
+            (size - 0.5, false),
+        ]
+    };
+    let mut cases = Vec::new();
+    for (u, inside) in edges(wf) {
+        cases.push(([u, cy], inside, "u"));
+    }
+    for (v, inside) in edges(hf) {
+        cases.push(([cx, v], inside, "v"));
+    }
+    let object = |[u, v]: [f64; 2]| [(u - cx) / f, (v - cy) / f, 1.0];
+
+    for &([u, v], inside, axis) in &cases {
+        let what = format!("{axis} edge, pixel ({u}, {v})");
+        assert_eq!(
+            camera::kernel::in_image(u, v, wf, hf),
+            inside,
+            "kernel::in_image, {what}"
+        );
+        assert_eq!(k.contains(&Vector2::new(u, v)), inside, "contains, {what}");
+
+        let p = object([u, v]);
+        let pt = kv.point(p);
+        assert!(pt.in_front, "{what}");
+        let off = (pt.uv[0] - u).abs().max((pt.uv[1] - v).abs());
+        assert!(off < 1e-12, "{what}: projects to {:?}", pt.uv);
+        if u == -0.5 || u == wf - 0.5 {
+            assert_eq!(pt.uv[0], u, "{what}");
+        }
+        if v == -0.5 || v == hf - 0.5 {
+            assert_eq!(pt.uv[1], v, "{what}");
+        }
+        assert_eq!(kv.in_image(&pt), inside, "PinholeView::in_image, {what}");
+        assert_eq!(
+            lanes.in_image(&lanes.point(p)),
+            inside,
+            "PinholeLanes::in_image, {what}"
+        );
+
+        let seen = |v: &ViewProjector| v.project(&Point3::from(p), None).visibility;
+        let expected = if inside {
+            Visibility::Seen
+        } else {
+            Visibility::OutsideImage
+        };
+        assert_eq!(seen(&view), expected, "project, {what}");
+        assert_eq!(
+            seen(&lens_view),
+            expected,
+            "project through the lens path, {what}"
+        );
+
+        // Conservative: a point this close to an edge is never culled.
+        let cull = kv.cull(&camera::BoundingSphere {
+            centre: p,
+            radius_m: 0.0,
+        });
+        assert_eq!(cull, None, "cull, {what}");
+    }
+
+    // The cull's side planes sit on the new edges: a tenth of a pixel inside one is
+    // kept, a tenth of a pixel outside is culled (under the old [0, w) both flip).
+    let cull_at = |uv: [f64; 2]| {
+        kv.cull(&camera::BoundingSphere {
+            centre: object(uv),
+            radius_m: 0.0,
+        })
+    };
+    for (uv, culled) in [
+        ([-0.4, cy], false),
+        ([-0.6, cy], true),
+        ([wf - 0.6, cy], false),
+        ([wf - 0.4, cy], true),
+        ([cx, -0.4], false),
+        ([cx, -0.6], true),
+        ([cx, hf - 0.6], false),
+        ([cx, hf - 0.4], true),
+    ] {
+        let expected = culled.then_some(Visibility::OutsideImage);
+        assert_eq!(cull_at(uv), expected, "cull at {uv:?}");
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        use camera::kernel::{Lanes, SimdLanes};
+        for chunk in cases.chunks(4) {
+            let column = |i: usize| chunk.iter().map(|c| c.0[i]).collect::<Vec<_>>();
+            let load = |a: &[f64]| SimdLanes::new(simd, pulp::Simd::partial_load_f64s(simd, a));
+            let (us, vs) = (load(&column(0)), load(&column(1)));
+            let objects: Vec<[f64; 3]> = chunk.iter().map(|c| object(c.0)).collect();
+            let p: [SimdLanes<_>; 3] =
+                core::array::from_fn(|i| load(&objects.iter().map(|o| o[i]).collect::<Vec<_>>()));
+            let one = us.splat(1.0);
+            let zero = us.splat(0.0);
+            let mask = |m| SimdLanes::select(m, one, zero).to_vec();
+            let wide_lanes = kv.lanes(one);
+            let got = [
+                mask(camera::kernel::in_image(us, vs, wf, hf)),
+                mask(kv.in_image(&kv.point(p))),
+                mask(wide_lanes.in_image(&wide_lanes.point(p))),
+            ];
+            for (l, &(uv, inside, axis)) in chunk.iter().enumerate() {
+                for (path, g) in ["kernel::in_image", "PinholeView", "PinholeLanes"]
+                    .iter()
+                    .zip(&got)
+                {
+                    assert_eq!(
+                        g[l] == 1.0,
+                        inside,
+                        "SIMD {path}, {axis} edge, pixel {uv:?}"
+                    );
+                }
+            }
+        }
+    }
 }

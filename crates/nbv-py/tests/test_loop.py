@@ -19,7 +19,9 @@ def project(scene, t_world_object, t_world_camera, rng, sigma_px):
     v = cam.fy * p_camera[:, 1] / z + cam.cy
     normals_camera = scene.normals @ (t_camera_world[:3, :3] @ t_world_object[:3, :3]).T
     facing = np.einsum("ij,ij->i", normals_camera, p_camera) < 0
-    seen = (z > cam.near) & (u >= 0) & (u < cam.width) & (v >= 0) & (v < cam.height) & facing
+    # Integer pixels are centres (OpenCV): the image is [-1/2, w - 1/2) x [-1/2, h - 1/2).
+    in_image = (u >= -0.5) & (u < cam.width - 0.5) & (v >= -0.5) & (v < cam.height - 0.5)
+    seen = (z > cam.near) & in_image & facing
     index = np.flatnonzero(seen)
     uv = np.stack([u[index], v[index]], axis=1) + rng.normal(0.0, sigma_px, (index.size, 2))
     return index, uv

@@ -79,8 +79,10 @@ pub(crate) struct CameraData {
     pub(crate) width: u32,
     /// Image height, pixels.
     pub(crate) height: u32,
-    /// Normalized coordinates `(x/z, y/z)` of the image corners (0,0), (w,0), (w,h),
-    /// (0,h), OpenCV axes (x right, y down); pinhole only, distortion is not drawn.
+    /// Normalized coordinates `(x/z, y/z)` of the image's outer corners (-½,-½), (w-½,-½),
+    /// (w-½,h-½), (-½,h-½) (integer pixels are centres: the convention on
+    /// `camera::PinholeIntrinsics`), OpenCV axes (x right, y down); pinhole only,
+    /// distortion is not drawn.
     pub(crate) corners: [[f64; 2]; 4],
 }
 
@@ -246,7 +248,12 @@ pub(crate) fn page_data(
         .max(MIN_OBJECT_RADIUS_M);
 
     let k = scene.camera.model.intrinsics();
-    let (w, h) = (f64::from(k.width()), f64::from(k.height()));
+    // The image's outer edges, half a pixel beyond the edge pixels' centres.
+    let (lo, w, h) = (
+        -0.5,
+        f64::from(k.width()) - 0.5,
+        f64::from(k.height()) - 0.5,
+    );
     let corner = |u: f64, v: f64| {
         let xy = k.normalized_from_pixel(&Vector2::new(u, v));
         [xy.x, xy.y]
@@ -306,12 +313,7 @@ pub(crate) fn page_data(
         camera: CameraData {
             width: k.width(),
             height: k.height(),
-            corners: [
-                corner(0.0, 0.0),
-                corner(w, 0.0),
-                corner(w, h),
-                corner(0.0, h),
-            ],
+            corners: [corner(lo, lo), corner(w, lo), corner(w, h), corner(lo, h)],
         },
         frustum_depth,
         object: ObjectData {
