@@ -18,7 +18,7 @@
 //! project's convention $\xi = [\rho; \phi]$, $T = \bar T \cdot \mathrm{Exp}(\xi)$.
 //! Derivations: `docs/derivations/estimation-and-stopping.md`.
 
-mod checked;
+pub mod checked;
 mod fixed_serde;
 mod pose_error;
 pub mod stats;

@@ -8,6 +8,7 @@
 
 use nalgebra::{Matrix6, Vector6};
 use nbv_active::policy::PolicySpec;
+use nbv_active::stopping::checked;
 use nbv_active::stopping::{
     DirectionGroup, DirectionStdRule, IntervalKind, MonteCarloSettings, PoseErrorRule, PoseMetric,
     StoppingRule, SuccessEstimator, SuccessRegion, SuccessRule, d_gripper_d_object,
@@ -422,26 +423,6 @@ fn field_failure(ty: Tagged, value: &serde_json::Value) -> Option<(String, Strin
         let path = e.path().to_string();
         (!matches!(path.as_str(), "" | "." | "?")).then(|| (path, e.into_inner().to_string()))
     }
-    // The fields of the kinds that have no public type, as nbv-active's file shapes
-    // (`MaxViewsFile`, `MaxCostFile`, `AnyOfFile`) declare them.
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct MaxViews {
-        #[allow(dead_code)]
-        views: usize,
-    }
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct MaxCost {
-        #[allow(dead_code)]
-        cost: f64,
-    }
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct AnyOf {
-        #[allow(dead_code)]
-        rules: Vec<serde::de::IgnoredAny>,
-    }
     let kind = match value.get("kind")? {
         serde_json::Value::String(kind) => kind.as_str(),
         other => {
@@ -453,9 +434,9 @@ fn field_failure(ty: Tagged, value: &serde_json::Value) -> Option<(String, Strin
     fields.remove("kind");
     let fields = serde_json::Value::Object(fields);
     match (ty, kind) {
-        (Tagged::Rule, "max_views") => read::<MaxViews>(&fields),
-        (Tagged::Rule, "max_cost") => read::<MaxCost>(&fields),
-        (Tagged::Rule, "any_of") => read::<AnyOf>(&fields),
+        (Tagged::Rule, "max_views") => read::<checked::MaxViewsFile>(&fields),
+        (Tagged::Rule, "max_cost") => read::<checked::MaxCostFile>(&fields),
+        (Tagged::Rule, "any_of") => read::<checked::AnyOfFile>(&fields),
         (Tagged::Rule, "direction_std") => read::<DirectionStdRule>(&fields),
         (Tagged::Rule, "success_probability") => read::<SuccessRule>(&fields),
         (Tagged::Rule, "pose_error") => read::<PoseErrorRule>(&fields),

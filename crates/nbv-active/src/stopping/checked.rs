@@ -1,6 +1,11 @@
 //! File shapes of the stopping rules, each turned into the real type through its validated
 //! `try_` constructor, so a rule read from JSON obeys exactly the checks a rule built in code
 //! does (serde's `try_from`; the error names the offending field).
+//!
+//! Public are only the field shapes of the rules that have no type of their own
+//! ([`MaxViewsFile`], [`MaxCostFile`], [`AnyOfFile`]): a reader that must say which field
+//! of such a rule is wrong (serde reports no path inside an internally tagged value)
+//! reads the fields through them, so its check is the one the rule file uses.
 
 use nalgebra::{Matrix6, Vector6};
 use serde::Deserialize;
@@ -174,32 +179,50 @@ pub(super) enum StoppingRuleFile {
 // shape, they refuse unknown fields (the struct variants ignored them).
 
 /// `max_views`'s fields.
-#[derive(Deserialize)]
+///
+/// ```
+/// use nbv_active::stopping::checked::MaxViewsFile;
+/// assert!(serde_json::from_str::<MaxViewsFile>(r#"{"views": 3}"#).is_ok());
+/// assert!(serde_json::from_str::<MaxViewsFile>(r#"{"views": 3, "veiws": 4}"#).is_err());
+/// ```
+#[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
     expecting = "a max_views rule {\"kind\": \"max_views\", \"views\": N}"
 )]
-pub(super) struct MaxViewsFile {
+pub struct MaxViewsFile {
     views: usize,
 }
 
-/// `max_cost`'s fields.
-#[derive(Deserialize)]
+/// `max_cost`'s fields (the budget's check is the rule's, [`StoppingRule::try_max_cost`]).
+///
+/// ```
+/// use nbv_active::stopping::checked::MaxCostFile;
+/// let err = serde_json::from_str::<MaxCostFile>(r#"{"cost": "2"}"#).unwrap_err();
+/// assert!(err.to_string().contains("expected f64"), "{err}");
+/// ```
+#[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
     expecting = "a max_cost rule {\"kind\": \"max_cost\", \"cost\": C}"
 )]
-pub(super) struct MaxCostFile {
+pub struct MaxCostFile {
     cost: f64,
 }
 
-/// `any_of`'s fields.
-#[derive(Deserialize)]
+/// `any_of`'s fields (at least one rule is the rule's check, [`StoppingRule::try_any_of`]).
+///
+/// ```
+/// use nbv_active::stopping::checked::AnyOfFile;
+/// assert!(serde_json::from_str::<AnyOfFile>(r#"{"rules": [{"kind": "max_views", "views": 2}]}"#).is_ok());
+/// assert!(serde_json::from_str::<AnyOfFile>(r#"{"rules": "x"}"#).is_err());
+/// ```
+#[derive(Debug, Deserialize)]
 #[serde(
     deny_unknown_fields,
     expecting = "an any_of rule {\"kind\": \"any_of\", \"rules\": [...]}"
 )]
-pub(super) struct AnyOfFile {
+pub struct AnyOfFile {
     rules: Vec<StoppingRule>,
 }
 
