@@ -2,11 +2,21 @@
 //! binned surface-area-heuristic splits, boxes padded by the self-hit tolerance (so that
 //! culling never rejects a box holding a hit, whatever the slab test's rounding), a depth
 //! bound (so that traversal uses a fixed stack, without allocation, on any input).
+//!
+//! The binary SAH tree is built first, then collapsed into a 4-wide tree: each node holds
+//! the boxes of up to 4 children side by side (`[axis][lane]`), tested together, and each
+//! leaf's triangles are stored in packets of 4 (corners `[corner][axis][lane]`, in leaf
+//! order, no index indirection), tested together by the same watertight test. The
+//! traversal runs under AVX2 where the CPU has it (`pulp`'s runtime detection, no
+//! `unsafe`), else as portable code; the lanes compute exactly the scalar operations, so
+//! the answer does not depend on the instruction set.
+
+use std::sync::LazyLock;
 
 use nalgebra::Point3;
 
 use crate::TriangleMesh;
-use crate::segment::OpenSegment;
+use crate::segment::{LANES, OpenSegment, TrianglePacket};
 
 /// The self-hit tolerance as a fraction of the mesh's bounding-box diagonal: a segment
 /// is not blocked by surface within $\varepsilon = 10^{-6}\,d$ of its point end. It sits
@@ -25,6 +35,7 @@ const SAH_BINS: usize = 16;
 /// has a fixed size.
 const MAX_DEPTH: usize = 48;
 
+/// A node of the binary tree (build only).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Node {
     /// The padded box: `[min, max]`.
@@ -58,10 +69,46 @@ struct Node {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bvh {
-    nodes: Vec<Node>,
-    /// Triangle corners in leaf order.
-    triangles: Vec<[[f64; 3]; 3]>,
+    /// The 4-wide tree; the root is node 0 (none for a mesh without triangles).
+    nodes: Vec<WideNode>,
+    /// Each leaf's triangles, in packets of [`LANES`] (a short leaf's last packet
+    /// repeats its last triangle, which changes no answer).
+    packets: Vec<TrianglePacket>,
+    triangle_count: usize,
+    /// Levels of the 4-wide tree (at most `MAX_DEPTH + 1`).
+    depth: usize,
     tolerance_m: f64,
+}
+
+/// A node of the 4-wide tree: the padded boxes of up to [`LANES`] children and, per
+/// lane, `entry = child | count << 32`. A lane with `count == 0` is an interior child
+/// (`child` is its node) or empty (its box is `[+∞, -∞]`, which no segment meets);
+/// otherwise it is a leaf of `count` triangles in packets
+/// `child..child + count.div_ceil(LANES)`. The traversal pushes entries as they are.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct WideNode {
+    /// `bounds[0]` the minima, `bounds[1]` the maxima, `[axis][lane]`.
+    bounds: [[[f64; LANES]; 3]; 2],
+    entry: [u64; LANES],
+}
+
+impl WideNode {
+    const EMPTY: WideNode = WideNode {
+        bounds: [[[f64::INFINITY; LANES]; 3], [[f64::NEG_INFINITY; LANES]; 3]],
+        entry: [0; LANES],
+    };
+
+    /// Lane `lane`'s child: a node (interior) or a first packet (leaf).
+    #[cfg(test)]
+    fn child(&self, lane: usize) -> usize {
+        (self.entry[lane] & 0xffff_ffff) as usize
+    }
+
+    /// Lane `lane`'s triangles: 0 for an interior or empty lane.
+    #[cfg(test)]
+    fn count(&self, lane: usize) -> usize {
+        (self.entry[lane] >> 32) as usize
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -259,10 +306,24 @@ impl Bvh {
             pad: tolerance_m,
         };
         builder.build(0, 0, corners.len(), 0);
-        let triangles = builder.order.iter().map(|&t| corners[t as usize]).collect();
+        let leaf_order: Vec<[[f64; 3]; 3]> =
+            builder.order.iter().map(|&t| corners[t as usize]).collect();
+        let mut wide = Collapse {
+            binary: &builder.nodes,
+            triangles: &leaf_order,
+            nodes: Vec::new(),
+            packets: Vec::new(),
+        };
+        let depth = if leaf_order.is_empty() {
+            0
+        } else {
+            wide.collapse(0, 1)
+        };
         Bvh {
-            nodes: builder.nodes,
-            triangles,
+            depth,
+            nodes: wide.nodes,
+            packets: wide.packets,
+            triangle_count: leaf_order.len(),
             tolerance_m,
         }
     }
@@ -290,7 +351,7 @@ impl Bvh {
     /// # Ok::<(), mesh::MeshError>(())
     /// ```
     pub fn triangle_count(&self) -> usize {
-        self.triangles.len()
+        self.triangle_count
     }
 
     /// Whether a triangle crosses the open segment from `from` (a surface point) to `to`
@@ -315,62 +376,187 @@ impl Bvh {
         OpenSegment::new(from, to, self.tolerance_m).is_some_and(|s| self.any_hit(&s))
     }
 
-    /// Any-hit traversal, far child first: the segment starts on the surface, so the
-    /// child holding its start holds the point's own neighbourhood, which the tolerance
-    /// ignores; an occluder lies farther along. (Measured on the bench torus: 2200
-    /// instructions per all-pairs query far-first, 3300 near-first.)
+    /// Any-hit traversal, with the boxes of a node's 4 children and the 4 triangles of a
+    /// packet tested together. Of the children the segment meets, the one it enters last
+    /// (nearest the camera end) is visited first: the segment starts on the surface, so
+    /// the boxes it starts in hold the point's own neighbourhood, which the tolerance
+    /// ignores, while an occluder lies farther along.
     #[inline]
     pub(crate) fn any_hit(&self, segment: &OpenSegment) -> bool {
-        let Some(root) = self.nodes.first() else {
-            return false;
-        };
-        if !segment.hits_box(&root.bounds) {
-            return false;
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = *V3 {
+            return pulp::Simd::vectorize(simd, AnyHit { bvh: self, segment });
         }
-        // Each level pushes at most one node, and the depth is at most MAX_DEPTH.
-        let mut stack = [0u32; MAX_DEPTH + 1];
-        let mut top = 0;
-        let mut node = root;
-        loop {
-            if node.count > 0 {
-                let first = node.first as usize;
-                let leaf = &self.triangles[first..first + node.count as usize];
-                if leaf.iter().any(|t| segment.hits_triangle(t)) {
-                    return true;
-                }
-            } else {
-                // `near` is the child the segment reaches first along the split axis; the
-                // far one is visited first, the near one pushed.
-                let (left, right) = (node.first, node.first + 1);
-                let (near, far) = if segment.direction_positive(node.axis as usize) {
-                    (left, right)
-                } else {
-                    (right, left)
-                };
-                let near_node = &self.nodes[near as usize];
-                let far_node = &self.nodes[far as usize];
-                let hit_near = segment.hits_box(&near_node.bounds);
-                let hit_far = segment.hits_box(&far_node.bounds);
-                if hit_far {
-                    if hit_near {
-                        stack[top] = near;
-                        top += 1;
-                    }
-                    node = far_node;
-                    continue;
-                }
-                if hit_near {
-                    node = near_node;
-                    continue;
-                }
-            }
-            if top == 0 {
-                return false;
-            }
-            top -= 1;
-            node = &self.nodes[stack[top] as usize];
+        self.any_hit_portable(segment)
+    }
+
+    /// [`Bvh::any_hit`] with the stack the tree's depth needs: a short one (cheap to
+    /// set up) for trees of at most [`SHORT_STACK_DEPTH`] levels, else the one bounded
+    /// by [`MAX_DEPTH`]. `#[inline(always)]` so that it is compiled with the instruction
+    /// set [`Bvh::any_hit`] dispatched to.
+    #[inline(always)]
+    fn any_hit_portable(&self, segment: &OpenSegment) -> bool {
+        if self.depth <= SHORT_STACK_DEPTH {
+            self.traverse::<{ stack_size(SHORT_STACK_DEPTH) }>(segment)
+        } else {
+            self.traverse::<{ stack_size(MAX_DEPTH + 1) }>(segment)
         }
     }
+
+    /// The traversal, with a stack of `STACK` entries (at least `stack_size(depth)`);
+    /// an entry is a child's `child | count << 32`, so that a pop reads no node.
+    #[inline(always)]
+    fn traverse<const STACK: usize>(&self, segment: &OpenSegment) -> bool {
+        let mut stack = [0u64; STACK];
+        let mut top = 0;
+        let mut node = 0usize;
+        loop {
+            let Some(wide) = self.nodes.get(node) else {
+                return false;
+            };
+            // Entry parameters of the children met, -1 for a miss; the farthest entered
+            // is pushed last, so that it is popped first.
+            let keys = segment.enter_boxes(&wide.bounds);
+            let mut last = 0;
+            for l in 1..LANES {
+                if keys[l] > keys[last] {
+                    last = l;
+                }
+            }
+            for (l, key) in keys.iter().enumerate() {
+                if *key >= 0.0 && l != last && top < STACK {
+                    stack[top] = wide.entry[l];
+                    top += 1;
+                }
+            }
+            if keys[last] >= 0.0 && top < STACK {
+                stack[top] = wide.entry[last];
+                top += 1;
+            }
+            // Pop leaves (tested at once) until an interior child comes up.
+            loop {
+                if top == 0 {
+                    return false;
+                }
+                top -= 1;
+                let entry = stack[top];
+                let (child, count) = ((entry & 0xffff_ffff) as usize, (entry >> 32) as usize);
+                if count == 0 {
+                    node = child;
+                    break;
+                }
+                let end = (child + count.div_ceil(LANES)).min(self.packets.len());
+                for packet in self.packets.get(child..end).unwrap_or_default() {
+                    if segment.hits_packet(packet) {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Trees of at most this many levels use a 64-entry stack (most meshes: a 4-wide tree
+/// over a million triangles in leaves of 4 is about 10 levels deep).
+const SHORT_STACK_DEPTH: usize = 20;
+
+/// Traversal stack entries needed for a 4-wide tree of `depth`
+/// levels: a visit pops one entry and pushes at most [`LANES`], the last of which is
+/// popped next, so each level of the current path leaves at most `LANES - 1` entries.
+const fn stack_size(depth: usize) -> usize {
+    (LANES - 1) * depth + LANES
+}
+
+/// AVX2 and FMA, detected once per process (`pulp::x86::V3::try_new` queries the CPU).
+/// The traversal uses no fused multiply-add: its rounding is the portable code's.
+#[cfg(target_arch = "x86_64")]
+static V3: LazyLock<Option<pulp::x86::V3>> = LazyLock::new(pulp::x86::V3::try_new);
+
+/// [`Bvh::any_hit_portable`] as a `pulp` kernel.
+struct AnyHit<'a> {
+    bvh: &'a Bvh,
+    segment: &'a OpenSegment,
+}
+
+impl pulp::WithSimd for AnyHit<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> bool {
+        self.bvh.any_hit_portable(self.segment)
+    }
+}
+
+/// Turns the binary tree into the 4-wide one.
+struct Collapse<'a> {
+    binary: &'a [Node],
+    /// Triangle corners in leaf order.
+    triangles: &'a [[[f64; 3]; 3]],
+    nodes: Vec<WideNode>,
+    packets: Vec<TrianglePacket>,
+}
+
+impl Collapse<'_> {
+    /// Adds the wide node for binary node `index` (at level `level`, the root 1) and its
+    /// subtree; returns the deepest level below it.
+    /// Its lanes are the binary node's descendants found by splitting, while fewer than
+    /// [`LANES`], the interior one of largest surface area (so the wide tree is no
+    /// deeper than the binary one). A binary leaf at the root gets a wide node of its own.
+    fn collapse(&mut self, index: usize, level: usize) -> usize {
+        let binary = self.binary;
+        let mut lanes = [index; LANES];
+        let mut used = 1;
+        if binary[index].count == 0 {
+            lanes[0] = binary[index].first as usize;
+            lanes[1] = lanes[0] + 1;
+            used = 2;
+        }
+        while used < LANES {
+            let widest = (0..used)
+                .filter(|&l| binary[lanes[l]].count == 0)
+                .max_by(|&a, &b| {
+                    half_area(&binary[lanes[a]]).total_cmp(&half_area(&binary[lanes[b]]))
+                });
+            let Some(l) = widest else { break };
+            let left = binary[lanes[l]].first as usize;
+            lanes[l] = left;
+            lanes[used] = left + 1;
+            used += 1;
+        }
+        let me = self.nodes.len();
+        self.nodes.push(WideNode::EMPTY);
+        let mut node = WideNode::EMPTY;
+        let mut deepest = level;
+        for (lane, &b) in lanes.iter().enumerate().take(used) {
+            let n = &binary[b];
+            for axis in 0..3 {
+                node.bounds[0][axis][lane] = n.bounds[0][axis];
+                node.bounds[1][axis][lane] = n.bounds[1][axis];
+            }
+            if n.count == 0 {
+                node.entry[lane] = self.nodes.len() as u64;
+                deepest = deepest.max(self.collapse(b, level + 1));
+            } else {
+                node.entry[lane] = self.packets.len() as u64 | u64::from(n.count) << 32;
+                let first = n.first as usize;
+                let leaf = &self.triangles[first..first + n.count as usize];
+                for chunk in leaf.chunks(LANES) {
+                    self.packets.push(TrianglePacket::new(chunk));
+                }
+            }
+        }
+        self.nodes[me] = node;
+        deepest
+    }
+}
+
+/// Half the surface area of a binary node's padded box.
+fn half_area(node: &Node) -> f64 {
+    Bounds {
+        min: node.bounds[0],
+        max: node.bounds[1],
+    }
+    .half_area()
 }
 
 fn point_array(p: &Point3<f64>) -> [f64; 3] {
@@ -382,13 +568,22 @@ mod tests {
     use super::*;
     use crate::Unit;
 
+    /// Levels of the 4-wide tree below and including `node`.
     fn depth(bvh: &Bvh, node: usize) -> usize {
         let n = &bvh.nodes[node];
-        if n.count > 0 {
-            1
-        } else {
-            1 + depth(bvh, n.first as usize).max(depth(bvh, n.first as usize + 1))
-        }
+        1 + (0..LANES)
+            .filter(|&l| n.count(l) == 0 && n.bounds[0][0][l] <= n.bounds[1][0][l])
+            .map(|l| depth(bvh, n.child(l)))
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// Triangles in the leaves of `bvh`, each counted once.
+    fn leaf_triangles(bvh: &Bvh) -> usize {
+        bvh.nodes
+            .iter()
+            .flat_map(|n| (0..LANES).map(|l| n.count(l)))
+            .sum()
     }
 
     #[test]
@@ -399,7 +594,13 @@ mod tests {
         let m = TriangleMesh::try_from_arrays(&vertices, &triangles, Unit::Metre, "t").unwrap();
         let bvh = Bvh::new(&m.mesh);
         assert_eq!(bvh.nodes.len(), 1);
-        assert_eq!(bvh.nodes[0].count, 300);
+        assert_eq!(
+            (0..LANES)
+                .map(|l| bvh.nodes[0].count(l))
+                .collect::<Vec<_>>(),
+            [300, 0, 0, 0]
+        );
+        assert_eq!(bvh.packets.len(), 75);
         // A long strip, spaced cubically so that splits are lopsided: deep but bounded.
         // In micrometres, so that the last triangle (x = 1.25e5 m) stays inside
         // MAX_COORDINATE_M.
@@ -414,7 +615,54 @@ mod tests {
         let m = TriangleMesh::try_from_arrays(&vertices, &triangles, Unit::Metre, "t").unwrap();
         let bvh = Bvh::new(&m.mesh);
         assert!(depth(&bvh, 0) <= MAX_DEPTH + 1);
-        let leaves: usize = bvh.nodes.iter().map(|n| n.count as usize).sum();
-        assert_eq!(leaves, n as usize);
+        assert_eq!(bvh.depth, depth(&bvh, 0));
+        assert_eq!(leaf_triangles(&bvh), n as usize);
+        assert_eq!(bvh.triangle_count(), n as usize);
+    }
+
+    #[test]
+    fn wide_nodes_fill_their_lanes_and_hold_every_triangle() {
+        let (n, m) = (20u32, 10u32);
+        let mut vertices = Vec::new();
+        for i in 0..n {
+            for j in 0..m {
+                vertices.push([f64::from(i), f64::from(j), f64::from((i * j) % 3)]);
+            }
+        }
+        let mut triangles = Vec::new();
+        for i in 0..n - 1 {
+            for j in 0..m - 1 {
+                let id = |a: u32, b: u32| a * m + b;
+                triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let loaded =
+            TriangleMesh::try_from_arrays(&vertices, &triangles, Unit::Metre, "t").unwrap();
+        let bvh = Bvh::new(&loaded.mesh);
+        assert_eq!(leaf_triangles(&bvh), 2 * 19 * 9);
+        // Every node but the root is the child of exactly one interior lane, and the
+        // leaves' packets tile the packet array.
+        let mut parents = vec![0usize; bvh.nodes.len()];
+        let mut packets = vec![0usize; bvh.packets.len()];
+        for n in &bvh.nodes {
+            for l in (0..LANES).filter(|&l| n.bounds[0][0][l] <= n.bounds[1][0][l]) {
+                if n.count(l) == 0 {
+                    parents[n.child(l)] += 1;
+                } else {
+                    let first = n.child(l);
+                    packets[first..first + n.count(l).div_ceil(LANES)]
+                        .iter_mut()
+                        .for_each(|p| *p += 1);
+                }
+            }
+        }
+        assert_eq!(parents[0], 0);
+        assert!(parents[1..].iter().all(|&p| p == 1), "{parents:?}");
+        assert!(packets.iter().all(|&p| p == 1));
+        // Leaves of at most 4 triangles: at least 342 / 4 of them, in a tree much
+        // shallower than the binary one (about log4 of the leaves).
+        assert!(bvh.packets.len() >= 342 / 4);
+        assert!(bvh.depth <= 8, "{} levels", bvh.depth);
     }
 }
