@@ -417,21 +417,30 @@ impl Bvh {
             // Entry parameters of the children met, -1 for a miss; the farthest entered
             // is pushed last, so that it is popped first.
             let keys = segment.enter_boxes(&wide.bounds);
-            let mut last = 0;
-            for l in 1..LANES {
-                if keys[l] > keys[last] {
-                    last = l;
-                }
-            }
-            for (l, key) in keys.iter().enumerate() {
-                if *key >= 0.0 && l != last && top < STACK {
-                    stack[top] = wide.entry[l];
+            let mask = (0..LANES).fold(0u32, |m, l| m | u32::from(keys[l] >= 0.0) << l);
+            if mask & mask.wrapping_sub(1) == 0 {
+                // At most one child met (the common case): no ordering to do.
+                if mask != 0 && top < STACK {
+                    stack[top] = wide.entry[mask.trailing_zeros() as usize % LANES];
                     top += 1;
                 }
-            }
-            if keys[last] >= 0.0 && top < STACK {
-                stack[top] = wide.entry[last];
-                top += 1;
+            } else {
+                let mut last = 0;
+                for l in 1..LANES {
+                    if keys[l] > keys[last] {
+                        last = l;
+                    }
+                }
+                for (l, key) in keys.iter().enumerate() {
+                    if *key >= 0.0 && l != last && top < STACK {
+                        stack[top] = wide.entry[l];
+                        top += 1;
+                    }
+                }
+                if top < STACK {
+                    stack[top] = wide.entry[last];
+                    top += 1;
+                }
             }
             // Pop leaves (tested at once) until an interior child comes up.
             loop {
