@@ -11,6 +11,7 @@
 //! `unsafe`), else as portable code; the lanes compute exactly the scalar operations, so
 //! the answer does not depend on the instruction set.
 
+#[cfg(target_arch = "x86_64")]
 use std::sync::LazyLock;
 
 use nalgebra::Point3;
@@ -482,11 +483,13 @@ const fn stack_size(depth: usize) -> usize {
 static V3: LazyLock<Option<pulp::x86::V3>> = LazyLock::new(pulp::x86::V3::try_new);
 
 /// [`Bvh::any_hit_portable`] as a `pulp` kernel.
+#[cfg(target_arch = "x86_64")]
 struct AnyHit<'a> {
     bvh: &'a Bvh,
     segment: &'a OpenSegment,
 }
 
+#[cfg(target_arch = "x86_64")]
 impl pulp::WithSimd for AnyHit<'_> {
     type Output = bool;
 
