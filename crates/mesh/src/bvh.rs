@@ -420,10 +420,18 @@ impl Bvh {
             let keys = segment.enter_boxes(&wide.bounds);
             let mask = (0..LANES).fold(0u32, |m, l| m | u32::from(keys[l] >= 0.0) << l);
             if mask & mask.wrapping_sub(1) == 0 {
-                // At most one child met (the common case): no ordering to do.
-                if mask != 0 && top < STACK {
-                    stack[top] = wide.entry[mask.trailing_zeros() as usize % LANES];
-                    top += 1;
+                // At most one child met (the common case): no ordering to do, and an
+                // interior child is visited without a push.
+                if mask != 0 {
+                    let entry = wide.entry[mask.trailing_zeros() as usize % LANES];
+                    if entry >> 32 == 0 {
+                        node = entry as usize;
+                        continue;
+                    }
+                    if top < STACK {
+                        stack[top] = entry;
+                        top += 1;
+                    }
                 }
             } else {
                 let mut last = 0;
@@ -466,9 +474,9 @@ impl Bvh {
     }
 }
 
-/// Trees of at most this many levels use a 64-entry stack (most meshes: a 4-wide tree
+/// Trees of at most this many levels use a 40-entry stack (most meshes: a 4-wide tree
 /// over a million triangles in leaves of 4 is about 10 levels deep).
-const SHORT_STACK_DEPTH: usize = 20;
+const SHORT_STACK_DEPTH: usize = 12;
 
 /// Traversal stack entries needed for a 4-wide tree of `depth`
 /// levels: a visit pops one entry and pushes at most [`LANES`], the last of which is

@@ -94,6 +94,7 @@ impl OpenSegment {
         if d[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
+        let sz = 1.0 / d[kz];
         Some(OpenSegment {
             origin: [from.x, from.y, from.z],
             inv_dir: [d.x, d.y, d.z].map(finite_inverse),
@@ -101,9 +102,9 @@ impl OpenSegment {
             kx,
             ky,
             kz,
-            sx: d[kx] / d[kz],
-            sy: d[ky] / d[kz],
-            sz: 1.0 / d[kz],
+            sx: d[kx] * sz,
+            sy: d[ky] * sz,
+            sz,
             t_min: tolerance_m / length,
         })
     }
