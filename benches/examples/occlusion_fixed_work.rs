@@ -1,7 +1,9 @@
 //! Fixed work for instruction counting: the occlusion workload of `benches/occlusion.rs`
 //! once, single-threaded. `valgrind --tool=callgrind target/release/examples/occlusion_fixed_work
 //! [points] [views]`, then divide the instruction count (minus the set-up run with
-//! views = 0) by points × views.
+//! views = 0) by points × views. With the environment variable `FACING_FIRST` set, only
+//! pairs that pass the facing test are ray-cast (the bench's `facing_first` mode); the
+//! figures in `docs/derivations/occlusion.md` §8 use 1000 points and 50 views.
 
 fn main() {
     let mut args = std::env::args().skip(1).map(|a| a.parse::<usize>());
