@@ -30,7 +30,7 @@ const MAX_LEAF_TRIANGLES: usize = 4;
 /// Above this many a leaf is split even when the SAH prefers a leaf.
 const FORCED_SPLIT_TRIANGLES: usize = 16;
 /// Bins per axis for the SAH.
-const SAH_BINS: usize = 16;
+const SAH_BINS: usize = 32;
 /// The tree is never deeper than this; a node at this depth is a leaf whatever its size
 /// (only many triangles with the same centroid can get here), so the traversal stack
 /// has a fixed size.
