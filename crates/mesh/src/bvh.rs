@@ -474,13 +474,15 @@ impl Bvh {
     }
 }
 
-/// Trees of at most this many levels use a 40-entry stack (most meshes: a 4-wide tree
-/// over a million triangles in leaves of 4 is about 10 levels deep).
+/// Trees of at most this many levels use a 40-entry stack (most meshes: a balanced 4-wide
+/// tree over a million triangles in leaves of 4 has 9 levels, the bench torus's 7);
+/// deeper ones use the `MAX_DEPTH` bound, which is correct for any tree but costs more
+/// to clear per query.
 const SHORT_STACK_DEPTH: usize = 12;
 
-/// Traversal stack entries needed for a 4-wide tree of `depth`
-/// levels: a visit pops one entry and pushes at most [`LANES`], the last of which is
-/// popped next, so each level of the current path leaves at most `LANES - 1` entries.
+/// Traversal stack entries needed for a 4-wide tree of `depth` levels: a visit pops one
+/// entry and pushes at most [`LANES`], the last of which is popped next, so each level of
+/// the current path leaves at most `LANES - 1` entries.
 const fn stack_size(depth: usize) -> usize {
     (LANES - 1) * depth + LANES
 }
