@@ -2,7 +2,7 @@
 //! information of every candidate) and Bayes' update, at the lesson's size
 //! (360 states, 12 views) and on a 10^6-state grid (12 views).
 //!
-//! Run with `cargo bench -p discrete-belief --bench discrete`.
+//! Run with `cargo bench -p nbv-benches --features bench --bench discrete`.
 //!
 //! Each benchmark runs twice: `wall/…` with criterion's wall clock, and
 //! `cpu/…` with the benchmark thread's on-CPU time from

@@ -2,7 +2,7 @@
 //! × N camera centres on a 0.5 m sphere, each pair asking whether the open segment from
 //! the point to the camera centre crosses the torus (`mesh::ViewOcclusion::is_blocked`).
 //!
-//! `cargo bench -p nbv-benches --bench occlusion`. Throughput is in point-view tests, so
+//! `cargo bench -p nbv-benches --features bench --bench occlusion`. Throughput is in point-view tests, so
 //! criterion's "elem/s" converts to ns per test as 1e9 / (elem/s).
 //!
 //! - `all_pairs`: a ray cast for every pair (half of them face away and are hidden).

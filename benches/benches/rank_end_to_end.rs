@@ -4,7 +4,7 @@
 //! look-at cameras on a 0.5 m sphere around it (built through
 //! `nbv_scene::generate`, so the bench and `nbv bench` time the same scene).
 //!
-//! `cargo bench -p nbv-benches --bench rank_end_to_end`; the `*_cpu_time_*` groups
+//! `cargo bench -p nbv-benches --features bench --bench rank_end_to_end`; the `*_cpu_time_*` groups
 //! time process CPU instead of wall time, for loaded machines. Throughput is in view·points, so
 //! criterion's "elem/s" converts to ns per view·point as 1e9 / (elem/s).
 

@@ -7,7 +7,7 @@
 //! is [`half_logdet_identity_plus6`], a different factorisation: it factors $I + K$ without ever
 //! forming $1 + k_{jj}$ in floating point, so a tiny gain keeps its full relative precision.
 //!
-//! The benchmark `benches/gain.rs` compares these with nalgebra's `Matrix6::cholesky` and with
+//! The benchmark `benches/benches/gain.rs` compares these with nalgebra's `Matrix6::cholesky` and with
 //! faer's `llt` on a 6x6 matrix (`NBV_BENCH_CPU_TIME=1` prints thread-CPU-time figures): the
 //! plain factorisation took about 57 ns against nalgebra's 117 ns on the development machine,
 //! faer's allocating `llt` costs about five times as much and faer's in-place factorisation about

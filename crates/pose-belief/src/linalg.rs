@@ -92,7 +92,7 @@ pub(crate) fn symmetrize(m: &Matrix6<f64>) -> Matrix6<f64> {
 ///
 /// The operations and their order are those of nalgebra's `Matrix6::cholesky` (one correctly
 /// rounded division per entry, which is at least as accurate as multiplying by $1 / l_{jj}$ and
-/// measured no slower in `crates/fisher/benches/gain.rs`). No allocation.
+/// measured no slower in `benches/benches/gain.rs`). No allocation.
 ///
 /// # Errors
 /// [`PoseError::NotPositiveDefinite`] (and no other variant) with `what`, the 0-based `pivot`,
