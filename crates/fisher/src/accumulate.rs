@@ -50,7 +50,7 @@
 
 use camera::kernel::{Lanes, PinholeLanes, PinholeView, SimdLanes};
 use camera::{ObjectPoints, PixelNoise, ViewProjector, Visibility};
-use nalgebra::{Matrix2, Matrix2x6, Matrix3, Matrix6};
+use nalgebra::{Matrix2, Matrix2x6, Matrix3, Matrix6, Point3};
 use std::sync::LazyLock;
 
 /// Number of unique entries of a symmetric 6x6 matrix.
@@ -225,6 +225,9 @@ pub struct ViewInformation {
     pub outside_image: usize,
     /// Points whose normal faces away ([`Visibility::BackFacing`]).
     pub back_facing: usize,
+    /// Points that pass every test above but that the caller's occlusion predicate
+    /// hides ([`view_information_occluded`]); 0 from the occlusion-free paths.
+    pub hidden: usize,
 }
 
 /// The Fisher information about the object pose from one view of `points` with
@@ -288,13 +291,71 @@ pub fn view_information_per_point(
     points: &ObjectPoints,
     noise: PixelNoise,
 ) -> ViewInformation {
+    per_point_information(projector, points, noise, |_| false)
+}
+
+/// The Fisher information of one view over the points that pass every test of
+/// [`view_information`] (near plane, lens domain, image, facing) and that `hidden`
+/// does not hide: the occlusion hook. `hidden` receives the object-frame point and is
+/// asked only for points that passed every other test, so an expensive predicate (a
+/// ray cast) runs only where it can matter; points it hides are counted in
+/// [`ViewInformation::hidden`] and add nothing.
+///
+/// Undistorted cameras take a scalar pinhole path (the kernel's projection and
+/// reduced rows one point at a time, the rotation applied once per view); cameras
+/// with distortion take the per-point path. With a predicate that hides nothing the
+/// result equals [`view_information_per_point`] to rounding. The occlusion-free
+/// [`view_information`] stays the fast path; call this one only with an occluder.
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise, ViewProjector};
+/// use fisher::accumulate::{view_information, view_information_occluded};
+/// use nalgebra::{Point3, Vector3};
+/// use pose_belief::Se3;
+/// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+/// let t_world_object = Se3::from_translation(Vector3::new(0.0, 0.0, 2.0));
+/// let view = ViewProjector::try_new(&camera, &Se3::identity(), &t_world_object)?;
+/// let both = ObjectPoints::try_new(&[Point3::origin(), Point3::new(0.1, 0.0, 0.0)], None)?;
+/// let noise = PixelNoise::try_new(1.0)?;
+/// // Something hides the points with x > 0.05.
+/// let info = view_information_occluded(&view, &both, noise, |p: &Point3<f64>| p.x > 0.05);
+/// assert_eq!((info.seen, info.hidden), (1, 1));
+/// let alone = view_information(&view, &ObjectPoints::try_new(&[Point3::origin()], None)?, noise);
+/// assert_relative_eq!(info.information.as_slice(), alone.information.as_slice(), max_relative = 1e-12);
+/// # Ok::<(), camera::CameraError>(())
+/// ```
+pub fn view_information_occluded(
+    projector: &ViewProjector,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+    hidden: impl FnMut(&Point3<f64>) -> bool,
+) -> ViewInformation {
+    match projector.pinhole_view() {
+        Some(view) => pinhole_information_occluded(view, points, noise, hidden),
+        None => per_point_information(projector, points, noise, hidden),
+    }
+}
+
+/// The general per-point path with an occlusion predicate (`|_| false`: none).
+fn per_point_information(
+    projector: &ViewProjector,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+    mut hidden: impl FnMut(&Point3<f64>) -> bool,
+) -> ViewInformation {
     let mut acc = InformationAccumulator::new();
     let mut counts = [0usize; 5];
+    let mut n_hidden = 0;
     for i in 0..points.len() {
         let (Some(p), n) = (points.point(i), points.normal(i)) else {
             continue;
         };
         let visibility = projector.project(&p, n.as_ref()).visibility;
+        if visibility == Visibility::Seen && hidden(&p) {
+            n_hidden += 1;
+            continue;
+        }
         counts[visibility as usize] += 1;
         if visibility == Visibility::Seen
             && let Some(h) = projector.d_uv_d_xi_object(&p)
@@ -309,7 +370,75 @@ pub fn view_information_per_point(
         outside_lens_domain: counts[Visibility::OutsideLensDomain as usize],
         outside_image: counts[Visibility::OutsideImage as usize],
         back_facing: counts[Visibility::BackFacing as usize],
+        hidden: n_hidden,
     }
+}
+
+/// The pinhole path of [`view_information_occluded`]: the bounding-sphere cull of
+/// [`pinhole_information`], then one point at a time through the kernel's scalar
+/// projection, visibility tests and reduced rows ($\sum G^\top G$, rotated once).
+fn pinhole_information_occluded(
+    view: &PinholeView,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+    mut hidden: impl FnMut(&Point3<f64>) -> bool,
+) -> ViewInformation {
+    let m = points.len();
+    let mut info = ViewInformation {
+        information: Matrix6::zeros(),
+        seen: 0,
+        behind_near: 0,
+        outside_lens_domain: 0,
+        outside_image: 0,
+        back_facing: 0,
+        hidden: 0,
+    };
+    match points.bounding_sphere().and_then(|s| view.cull(s)) {
+        Some(Visibility::BehindNear) => {
+            info.behind_near = m;
+            return info;
+        }
+        Some(Visibility::OutsideImage) => {
+            info.outside_image = m;
+            return info;
+        }
+        _ => {}
+    }
+    let lanes = view.lanes(0.0_f64);
+    let normals = points.normals();
+    let mut upper = [0.0; UNIQUE];
+    let columns = points.xs().iter().zip(points.ys()).zip(points.zs());
+    for (i, ((&x, &y), &z)) in columns.enumerate() {
+        let p_object = [x, y, z];
+        let projected = lanes.point(p_object);
+        if !projected.in_front {
+            info.behind_near += 1;
+            continue;
+        }
+        if !lanes.in_image(&projected) {
+            info.outside_image += 1;
+            continue;
+        }
+        if let Some(n) = &normals {
+            let n_object = [n.nx[i], n.ny[i], n.nz[i]];
+            if !lanes.faces_camera(p_object, n_object) {
+                info.back_facing += 1;
+                continue;
+            }
+        }
+        if hidden(&Point3::from(p_object)) {
+            info.hidden += 1;
+            continue;
+        }
+        let g = lanes.reduced_rows(&projected, 1.0);
+        for (entry, &(j, k)) in upper.iter_mut().zip(UPPER.iter()) {
+            *entry += g.u[j] * g.u[k] + g.v[j] * g.v[k];
+        }
+        info.seen += 1;
+    }
+    let upper = upper.map(|u| u * noise.inverse_variance());
+    info.information = rotate_congruence(&symmetric_from_upper(&upper), &view.r_camera_object());
+    info
 }
 
 /// Per-lane running sums of the fused kernel: the 21 unique entries of
@@ -614,6 +743,7 @@ fn pinhole_information(
         outside_lens_domain: 0,
         outside_image,
         back_facing: 0,
+        hidden: 0,
     };
     match culled {
         Some(Visibility::BehindNear) => nothing(m, 0),
@@ -642,6 +772,7 @@ fn pinhole_information_unculled(
         outside_lens_domain: 0,
         outside_image,
         back_facing: points.len() - seen - behind_near - outside_image,
+        hidden: 0,
     }
 }
 
@@ -1013,5 +1144,93 @@ mod tests {
         let b = view_information(&view, &split(50..101, false), noise);
         assert_eq!(a.seen + b.seen, all.seen);
         assert_close(&(a.information + b.information), &all.information);
+    }
+
+    /// The points of `points` that `keep` keeps, with their normals (if any).
+    fn subset(points: &ObjectPoints, keep: impl Fn(&Point3<f64>) -> bool) -> ObjectPoints {
+        let idx: Vec<usize> = (0..points.len())
+            .filter(|&i| keep(&points.point(i).unwrap()))
+            .collect();
+        let pts: Vec<Point3<f64>> = idx.iter().map(|&i| points.point(i).unwrap()).collect();
+        let ns: Option<Vec<Vector3<f64>>> = points
+            .normals()
+            .map(|_| idx.iter().map(|&i| points.normal(i).unwrap()).collect());
+        ObjectPoints::try_new(&pts, ns.as_deref()).unwrap()
+    }
+
+    /// A predicate that hides nothing gives the per-point path's numbers, on both the
+    /// pinhole and the distortion path.
+    #[test]
+    fn occluded_path_hiding_nothing_matches_per_point() {
+        let mut rng = StdRng::seed_from_u64(0x0cc1);
+        let noise = PixelNoise::try_new(0.9).unwrap();
+        for camera in cameras() {
+            for trial in 0..30 {
+                let (t_wc, t_wo, points) = scene(&mut rng, 37 + trial, trial % 2 == 0);
+                let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
+                let reference = view_information_per_point(&view, &points, noise);
+                let mut asked = 0;
+                let got = view_information_occluded(&view, &points, noise, |_| {
+                    asked += 1;
+                    false
+                });
+                assert_eq!(counts_of(&got), counts_of(&reference));
+                assert_eq!(got.hidden, 0);
+                // Asked only about points that passed every other test.
+                assert_eq!(asked, reference.seen);
+                assert_close(&got.information, &reference.information);
+            }
+        }
+    }
+
+    /// Hiding a known subset gives what the occlusion-free path gives on the points
+    /// left, and the hidden ones are exactly those the full set would have seen.
+    #[test]
+    fn occluded_path_matches_removing_the_hidden_points() {
+        let mut rng = StdRng::seed_from_u64(0x0cc2);
+        let noise = PixelNoise::try_new(1.1).unwrap();
+        let hide = |p: &Point3<f64>| p.x + 0.5 * p.y > 0.1;
+        for camera in cameras() {
+            for trial in 0..30 {
+                let (t_wc, t_wo, points) = scene(&mut rng, 60 + trial, trial % 3 != 0);
+                let view = ViewProjector::try_new(&camera, &t_wc, &t_wo).unwrap();
+                let got = view_information_occluded(&view, &points, noise, hide);
+                let full = view_information(&view, &points, noise);
+                let kept = view_information(&view, &subset(&points, |p| !hide(p)), noise);
+                let seen_and_hidden = view_information(&view, &subset(&points, hide), noise).seen;
+                assert_eq!(got.seen, kept.seen);
+                assert_eq!(got.hidden, seen_and_hidden);
+                assert_eq!(got.seen + got.hidden, full.seen);
+                assert_eq!(got.behind_near, full.behind_near);
+                assert_eq!(got.outside_image, full.outside_image);
+                assert_eq!(got.outside_lens_domain, full.outside_lens_domain);
+                assert_eq!(got.back_facing, full.back_facing);
+                assert_eq!(
+                    got.seen
+                        + got.hidden
+                        + got.behind_near
+                        + got.outside_image
+                        + got.outside_lens_domain
+                        + got.back_facing,
+                    points.len()
+                );
+                if kept.seen == 0 {
+                    assert_eq!(got.information, Matrix6::zeros());
+                } else {
+                    assert_close(&got.information, &kept.information);
+                }
+            }
+        }
+    }
+
+    /// A culled view asks the predicate nothing.
+    #[test]
+    fn occluded_path_culls_before_asking() {
+        let camera = Camera::pinhole(intrinsics(), 0.2).unwrap();
+        let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, -1.0); 5], None).unwrap();
+        let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity()).unwrap();
+        let noise = PixelNoise::try_new(1.0).unwrap();
+        let info = view_information_occluded(&view, &points, noise, |_| panic!("asked"));
+        assert_eq!((info.behind_near, info.seen, info.hidden), (5, 0, 0));
     }
 }
