@@ -17,6 +17,7 @@ use crate::errors::scene_error;
 /// - ``cost``: motion cost from the current view, shape (K,);
 /// - ``score``: ``gain - lam * cost``, shape (K,);
 /// - ``seen``: object points seen, int64, shape (K,);
+/// - ``hidden``: object points that pass every test except occlusion, int64, shape (K,);
 /// - ``posterior_std``: posterior standard deviation per tangent axis
 ///   [ρx, ρy, ρz, φx, φy, φz] (metres, radians), shape (K, 6);
 /// - ``t_world_camera``: each view's camera pose, shape (K, 4, 4);
@@ -64,6 +65,19 @@ impl Ranking {
             .map(|v| i64::try_from(v.seen).unwrap_or(i64::MAX))
             .collect();
         PyArray1::from_vec(py, seen)
+    }
+
+    /// Object points each view would see but for occlusion (the object's mesh or an
+    /// occluder), int64, shape (K,); zeros without occlusion.
+    #[getter]
+    fn hidden<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let hidden: Vec<i64> = self
+            .ranking
+            .views
+            .iter()
+            .map(|v| i64::try_from(v.hidden).unwrap_or(i64::MAX))
+            .collect();
+        PyArray1::from_vec(py, hidden)
     }
 
     /// Position of each view in the input order, int64, shape (K,).

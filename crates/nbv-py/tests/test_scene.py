@@ -28,6 +28,7 @@ def test_ranking_columns_equal_the_cli_numbers(path, cli):
     assert np.array_equal(ranking.cost, [v["cost"] for v in views])
     assert np.array_equal(ranking.score, [v["score"] for v in views])
     assert np.array_equal(ranking.seen, [v["seen"] for v in views])
+    assert np.array_equal(ranking.hidden, [v["hidden"] for v in views])
     assert np.array_equal(ranking.posterior_std, [v["posterior_std"] for v in views])
     assert ranking.posterior_std.shape == (len(views), 6)
     assert ranking.prior_entropy == doc["prior_entropy"]

@@ -17,8 +17,10 @@
 //! re-plans under a new belief without rebuilding the rest.
 
 use std::fmt;
+use std::sync::Arc;
 
 use camera::{Camera, ObjectPoints, PixelNoise};
+use mesh::OcclusionScene;
 use nalgebra::Matrix6;
 use pose_belief::{PoseGaussian, Se3};
 
@@ -166,6 +168,53 @@ impl ViewProblem {
         self.scorer = self.scorer.with_symmetries(symmetries)?;
         self.prepared = self.scorer.prepare(&self.belief)?;
         Ok(self)
+    }
+
+    /// The same problem with occlusion ([`ViewScorer::with_occlusion`]): ranking and
+    /// selection credit a view only with the points nothing hides at the belief mean.
+    ///
+    /// ```
+    /// # use std::sync::Arc;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # use nalgebra::Point3;
+    /// use mesh::{OcclusionScene, Plane};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// // Two points on the optical axis, 1.5 m and 2.5 m from the camera.
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, -0.5), Point3::new(0.0, 0.0, 0.5)], None)?;
+    /// // A wall through the object's centre, its free side towards the camera.
+    /// let mut wall = OcclusionScene::new(1e-9);
+    /// wall.add_plane(Plane::try_new(Point3::new(0.0, 0.0, 2.0), -Vector3::z())?);
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?
+    ///     .with_occlusion(Arc::new(wall));
+    /// let ranking = problem.rank(&nbv::rank::RankOptions::default())?;
+    /// assert_eq!((ranking.views[0].seen, ranking.views[0].hidden), (1, 1));
+    /// assert!(problem.occlusion().is_some());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_occlusion(mut self, occlusion: Arc<OcclusionScene>) -> Self {
+        self.scorer = self.scorer.with_occlusion(occlusion);
+        self
+    }
+
+    /// The occlusion scene ([`ViewScorer::occlusion`]).
+    ///
+    /// ```
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// # use nalgebra::Point3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 2.0)], None)?;
+    /// let problem = ViewProblem::try_new(vec![Candidate::new("c", Se3::identity())], camera, camera::PixelNoise::try_new(1.0)?, belief, points)?;
+    /// assert!(problem.occlusion().is_none());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn occlusion(&self) -> Option<&Arc<OcclusionScene>> {
+        self.scorer.occlusion()
     }
 
     /// The same problem with a current camera pose (`None`: unknown, every

@@ -67,7 +67,7 @@ impl RankOptions {
 /// One ranked candidate.
 ///
 /// Serialised (serde) in the `nbv rank --format json` shape: `id`, `rank`, `gain`, `cost`,
-/// `score`, `seen`, `posterior_std`, `pose`, in SI units and nats.
+/// `score`, `seen`, `hidden`, `posterior_std`, `pose`, in SI units and nats.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RankedView {
     /// Candidate id.
@@ -83,6 +83,9 @@ pub struct RankedView {
     pub score: f64,
     /// Number of object points seen from this view.
     pub seen: usize,
+    /// Number of object points that pass every visibility test except occlusion
+    /// (0 without occlusion).
+    pub hidden: usize,
     /// Posterior standard deviation per tangent axis after this view,
     /// $[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$ (metres, radians).
     pub posterior_std: [f64; DIM],
@@ -159,7 +162,7 @@ impl Ranking {
     /// use pose_belief::Se3;
     /// let view = |id: &str, rank: usize| RankedView {
     ///     id: id.into(), rank, index: rank - 1, gain_nats: 1.0, cost: 0.0, score: 1.0, seen: 1,
-    ///     posterior_std: [0.0; 6], t_world_camera: Se3::identity(), not_seen: None,
+    ///     hidden: 0, posterior_std: [0.0; 6], t_world_camera: Se3::identity(), not_seen: None,
     /// };
     /// let ranking = Ranking {
     ///     prior_entropy_nats: 0.0, prior_std: [1.0; 6], std_axes: nbv::TANGENT_AXES.map(Some),
@@ -319,6 +322,7 @@ where
             cost: e.cost,
             score,
             seen: e.seen,
+            hidden: e.hidden,
             posterior_std: e.posterior_std,
             t_world_camera: poses[index],
             not_seen: e.not_seen,
@@ -344,6 +348,7 @@ mod tests {
             gain_nats: gain,
             cost,
             seen: 1,
+            hidden: 0,
             posterior_std: [0.0; DIM],
             not_seen: None,
         }

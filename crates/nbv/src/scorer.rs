@@ -20,9 +20,10 @@ use std::fmt;
 use std::sync::Arc;
 
 use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
-use fisher::accumulate::view_information;
+use fisher::accumulate::{view_information, view_information_occluded};
 use fisher::symmetry::{ObjectSymmetries, SymmetryQuotient};
-use nalgebra::Matrix6;
+use mesh::OcclusionScene;
+use nalgebra::{Matrix6, Point3};
 use pose_belief::{PoseGaussian, Se3};
 use serde::Serialize;
 
@@ -91,6 +92,9 @@ pub struct NotSeen {
     pub outside_image: usize,
     /// Points whose normal faces away from the camera.
     pub back_facing: usize,
+    /// Points that pass every test above but are hidden by occlusion (the object's
+    /// own mesh or an occluder; [`ViewScorer::with_occlusion`]).
+    pub occluded: usize,
 }
 
 impl NotSeen {
@@ -101,6 +105,8 @@ impl NotSeen {
     /// use nbv::scorer::NotSeen;
     /// let reason = NotSeen { behind_near: 2, outside_image: 1, ..NotSeen::default() };
     /// assert_eq!(reason.describe(), "no point seen: 2 behind the near plane, 1 outside the image");
+    /// let hidden = NotSeen { back_facing: 3, occluded: 4, ..NotSeen::default() };
+    /// assert_eq!(hidden.describe(), "no point seen: 3 facing away, 4 hidden by occlusion");
     /// ```
     pub fn describe(&self) -> String {
         let parts: Vec<String> = [
@@ -108,6 +114,7 @@ impl NotSeen {
             (self.outside_lens_domain, "outside the lens domain"),
             (self.outside_image, "outside the image"),
             (self.back_facing, "facing away"),
+            (self.occluded, "hidden by occlusion"),
         ]
         .iter()
         .filter(|(count, _)| *count > 0)
@@ -131,6 +138,9 @@ pub struct ViewEvaluation {
     pub cost: f64,
     /// Object points the view sees at the belief mean.
     pub seen: usize,
+    /// Object points that pass every visibility test except occlusion at the belief
+    /// mean (0 without occlusion, [`ViewScorer::with_occlusion`]).
+    pub hidden: usize,
     /// Posterior standard deviation per tangent axis after this view (the prior's
     /// when nothing is seen), metres then radians. With a continuous symmetry
     /// ([`ViewScorer::with_symmetries`]) the first $m$ entries are the quotient's coordinates,
@@ -145,7 +155,7 @@ impl ViewEvaluation {
     ///
     /// ```
     /// use nbv::scorer::ViewEvaluation;
-    /// let e = ViewEvaluation { gain_nats: 2.0, cost: 0.5, seen: 3, posterior_std: [0.0; 6], not_seen: None };
+    /// let e = ViewEvaluation { gain_nats: 2.0, cost: 0.5, seen: 3, hidden: 0, posterior_std: [0.0; 6], not_seen: None };
     /// assert_eq!(e.score(2.0), 1.0);
     /// ```
     pub fn score(&self, lambda: f64) -> f64 {
@@ -253,6 +263,9 @@ pub struct ViewScorer {
     symmetries: ObjectSymmetries,
     /// The quotient by the object's continuous symmetries (`None`: the ordinary gain).
     symmetry: Option<SymmetryQuotient>,
+    /// What can hide object points (`None`, or never an empty scene: the
+    /// occlusion-free fast path).
+    occlusion: Option<Arc<OcclusionScene>>,
 }
 
 impl fmt::Debug for ViewScorer {
@@ -262,6 +275,7 @@ impl fmt::Debug for ViewScorer {
             .field("camera", &self.camera)
             .field("noise", &self.noise)
             .field("points", &self.points.len())
+            .field("occlusion", &self.occlusion.is_some())
             .finish_non_exhaustive()
     }
 }
@@ -334,6 +348,7 @@ impl ViewScorer {
             cost_model: Arc::new(WeightedMotionCost::default()),
             symmetries: ObjectSymmetries::none(),
             symmetry: None,
+            occlusion: None,
         })
     }
 
@@ -458,6 +473,62 @@ impl ViewScorer {
     /// ```
     pub fn symmetry_quotient(&self) -> Option<&SymmetryQuotient> {
         self.symmetry.as_ref()
+    }
+
+    /// The same scorer with occlusion: a point is seen only when, besides the
+    /// visibility tests, nothing in `occlusion` crosses the open segment from it to the
+    /// camera centre, with the object at the belief mean (the object's own mesh, mesh
+    /// occluders, planes). Points hidden this way are counted in
+    /// [`ViewEvaluation::hidden`]. An empty scene ([`OcclusionScene::is_empty`]) keeps
+    /// the occlusion-free fast path, as does never calling this.
+    ///
+    /// ```
+    /// # use std::sync::Arc;
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::{Point3, Vector3};
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// use mesh::{OcclusionScene, Plane};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// // Two points on the optical axis of a camera at the origin, at z = 2 m and z = 3 m.
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0), Point3::new(0.0, 0.0, 3.0)], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// // A wall at z = 2.5 m, its free side towards the camera.
+    /// let mut wall = OcclusionScene::new(1e-9);
+    /// wall.add_plane(Plane::try_new(Point3::new(0.0, 0.0, 2.5), -Vector3::z())?);
+    /// let occluded = scorer.clone().with_occlusion(Arc::new(wall));
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+    /// let e = occluded.evaluate(&occluded.prepare(&belief)?, 0, None)?;
+    /// assert_eq!((e.seen, e.hidden), (1, 1));
+    /// assert!(scorer.evaluate(&scorer.prepare(&belief)?, 0, None)?.gain_nats > e.gain_nats);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_occlusion(mut self, occlusion: Arc<OcclusionScene>) -> Self {
+        self.occlusion = (!occlusion.is_empty()).then_some(occlusion);
+        self
+    }
+
+    /// The occlusion scene views are scored with (`None` without one, or when the one
+    /// given was empty).
+    ///
+    /// ```
+    /// # use std::sync::Arc;
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// # use pose_belief::Se3;
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 2.0)], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// assert!(scorer.occlusion().is_none());
+    /// let empty = scorer.with_occlusion(Arc::new(mesh::OcclusionScene::new(1e-9)));
+    /// assert!(empty.occlusion().is_none()); // nothing can hide: the fast path
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn occlusion(&self) -> Option<&Arc<OcclusionScene>> {
+        self.occlusion.as_ref()
     }
 
     /// The candidates, in input order.
@@ -626,11 +697,14 @@ impl ViewScorer {
     }
 
     /// The Fisher information $J_v = \sum_i H_i^\top H_i / \sigma^2$ of candidate
-    /// `index` at the object pose `t_world_object`, the seen count and, when
-    /// nothing is seen, the visibility tally. Allocation-free: projection,
-    /// visibility, Jacobian and accumulation are
-    /// [`fisher::accumulate::view_information`], the one fused kernel over the
-    /// camera crate's model.
+    /// `index` at the object pose `t_world_object`, the seen count and the tally of
+    /// the points not seen, by reason (with occlusion, [`NotSeen::occluded`] counts the
+    /// points hidden). Allocation-free without occlusion: projection, visibility,
+    /// Jacobian and accumulation are [`fisher::accumulate::view_information`], the one
+    /// fused kernel over the camera crate's model; with occlusion
+    /// ([`ViewScorer::with_occlusion`]) they are
+    /// [`fisher::accumulate::view_information_occluded`] with the scene's per-view
+    /// query at `t_world_object` and the candidate's camera centre.
     ///
     /// Errors: an index out of range, a pose the camera cannot use.
     ///
@@ -659,16 +733,22 @@ impl ViewScorer {
             .map_err(|e| NbvError::NonFinitePose {
                 what: format!("candidates[{index}].t_world_camera: {e}"),
             })?;
-        let info = view_information(&view, &self.points, self.noise);
-        let tally = if info.seen == 0 {
-            NotSeen {
-                behind_near: info.behind_near,
-                outside_lens_domain: info.outside_lens_domain,
-                outside_image: info.outside_image,
-                back_facing: info.back_facing,
+        let info = match &self.occlusion {
+            None => view_information(&view, &self.points, self.noise),
+            Some(occlusion) => {
+                let c_world = Point3::from(*candidate.t_world_camera.translation());
+                let occluded = occlusion.view(t_world_object, &c_world);
+                view_information_occluded(&view, &self.points, self.noise, |p_object| {
+                    occluded.is_blocked(p_object)
+                })
             }
-        } else {
-            NotSeen::default()
+        };
+        let tally = NotSeen {
+            behind_near: info.behind_near,
+            outside_lens_domain: info.outside_lens_domain,
+            outside_image: info.outside_image,
+            back_facing: info.back_facing,
+            occluded: info.hidden,
         };
         Ok((info.information, info.seen, tally))
     }
@@ -711,6 +791,7 @@ impl ViewScorer {
                 gain_nats: 0.0,
                 cost,
                 seen,
+                hidden: tally.occluded,
                 posterior_std: belief.prior_std(),
                 not_seen: Some(tally),
             });
@@ -738,6 +819,7 @@ impl ViewScorer {
             gain_nats,
             cost,
             seen,
+            hidden: tally.occluded,
             posterior_std: reported_std(self.symmetry.as_ref(), posterior_std),
             not_seen: None,
         })

@@ -38,6 +38,9 @@ class Ranking:
     def seen(self) -> I64:
         """(K,) object points seen."""
     @property
+    def hidden(self) -> I64:
+        """(K,) object points that pass every test except occlusion."""
+    @property
     def index(self) -> I64:
         """(K,) position of each view in the input."""
     @property
