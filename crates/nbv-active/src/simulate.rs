@@ -4,8 +4,10 @@
 //! Derivation of the noise model and of the statistics: `docs/derivations/estimation-and-stopping.md`.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+use mesh::OcclusionScene;
 use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 use nbv::cost::WeightedMotionCost;
 use nbv::problem::Candidate;
@@ -72,6 +74,10 @@ pub struct LoopScene {
     /// The object's symmetries: with a continuous one the scorer (hence every policy) scores
     /// views modulo it, and the MSSD / ADD-S rules minimise over them.
     pub symmetries: ObjectSymmetries,
+    /// What hides object points (the object's own mesh, occluders; `None`: nothing): the
+    /// scorer credits views only with points unhidden at the belief mean, and the
+    /// simulated sensor measures only points unhidden at the true pose.
+    pub occlusion: Option<Arc<OcclusionScene>>,
 }
 
 /// Half extents of the standard scene's box object, metres (a 16 × 10 × 6 cm box).
@@ -178,6 +184,7 @@ impl LoopScene {
             motion_cost: None,
             t_world_camera_start: None,
             symmetries: ObjectSymmetries::none(),
+            occlusion: None,
         })
     }
 
@@ -203,14 +210,18 @@ impl LoopScene {
         let motion = self
             .motion_cost
             .unwrap_or(WeightedMotionCost::new(0.0, 0.0)?);
-        Ok(ViewScorer::try_new(
+        let scorer = ViewScorer::try_new(
             self.candidates.clone(),
             self.camera,
             noise,
             self.points.clone(),
         )?
         .with_cost_model(motion)
-        .with_symmetries(&self.symmetries)?)
+        .with_symmetries(&self.symmetries)?;
+        Ok(match &self.occlusion {
+            Some(occlusion) => scorer.with_occlusion(Arc::clone(occlusion)),
+            None => scorer,
+        })
     }
 
     /// Ids of the standard scene's fixed ring, in azimuth order.
@@ -434,7 +445,8 @@ pub fn run_simulation(
             truth,
             scene.sigma_px,
             split_seed(spec.seed, i as u64, 2),
-        );
+        )
+        .with_occlusion(scene.occlusion.clone());
         let mut policy = spec.policy.build(split_seed(spec.seed, i as u64, 3));
         trials.push(active.run(&scene.prior, policy.as_mut(), &spec.stop, &mut sensor)?);
         on_trial(i + 1);

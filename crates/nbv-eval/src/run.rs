@@ -448,7 +448,9 @@ impl SceneContext<'_> {
                     truth,
                     scene.sigma_px,
                     derive_seed(self.seed, trial as u64, STREAM_NOISE),
-                );
+                )
+                // What the scene hides (a mesh, a table) is not measured either.
+                .with_occlusion(scene.occlusion.clone());
                 let mut then: Box<dyn SelectionPolicy> = match &picks.continuation {
                     Continuation::Score => Box::new(GainMinusCost {
                         lambda: self.information.lambda(),

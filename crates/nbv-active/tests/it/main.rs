@@ -7,4 +7,5 @@
 
 mod estimate_update;
 mod loop_policies;
+mod sensor_occlusion;
 mod stopping_bounds;
