@@ -10,7 +10,8 @@ use super::CliError;
 /// The name used for stdin in messages.
 const STDIN_NAME: &str = "<stdin>";
 
-/// Reads and validates a scene; `-` is stdin. Returns the display name too.
+/// Reads and validates a scene; `-` is stdin. Returns the display name too. The
+/// scene's warnings ([`Scene::warnings`]) go to stderr as `nbv: warning: FILE: ...`.
 /// File references in the scene (a version-2 `viewpoints` file) resolve against
 /// the scene file's folder, or the working directory for stdin.
 pub(crate) fn read_scene(path: &Path) -> Result<(String, Scene), CliError> {
@@ -33,6 +34,10 @@ pub(crate) fn read_scene(path: &Path) -> Result<(String, Scene), CliError> {
     };
     let scene =
         Scene::from_json_str_in(&text, base_dir).map_err(|e| CliError::new(name.clone(), e))?;
+    // Accepted but suspicious (a mesh size that suggests a mm/m slip): say so, once.
+    for warning in scene.warnings() {
+        eprintln!("nbv: warning: {name}: {warning}");
+    }
     Ok((name, scene))
 }
 

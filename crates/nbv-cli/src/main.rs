@@ -210,6 +210,15 @@ struct CheckJson {
     normals: bool,
     candidate_count: usize,
     lambda: f64,
+    /// Version 2's `object.mesh`: triangles kept (absent without a mesh).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    triangle_count: Option<usize>,
+    /// Degenerate triangles the mesh reader dropped (absent without a mesh).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    degenerate_triangle_count: Option<usize>,
+    /// Points sampled from the mesh (`object.sample`; absent when the points are given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sampled_point_count: Option<usize>,
 }
 
 /// An error with the context the user needs: which file, then what (`FIELD: what is wrong`).
@@ -362,6 +371,12 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 .check_commands()
                 .map_err(|e| CliError::new(name.clone(), e))?;
             let has_normals = scene.object.normals_object.is_some();
+            let report = scene.object.mesh.as_ref().map(|m| m.report());
+            let sampled = scene
+                .object
+                .sample
+                .filter(|_| report.is_some())
+                .map(|_| scene.object.points_object.len());
             let text = match args.format {
                 Format::Json => {
                     let mut text = serde_json::to_string_pretty(&CheckJson {
@@ -371,18 +386,32 @@ fn run(cli: Cli) -> Result<(), CliError> {
                         normals: has_normals,
                         candidate_count: scene.candidates.len(),
                         lambda: scene.lambda,
+                        triangle_count: report.map(|r| r.triangles),
+                        degenerate_triangle_count: report.map(|r| r.degenerate_dropped),
+                        sampled_point_count: sampled,
                     })
                     .map_err(|e| CliError::new("<stdout>", format!("cannot serialise: {e}")))?;
                     text.push('\n');
                     text
                 }
                 Format::Table => format!(
-                    "{name}: ok: {} points ({}), {} candidates, lambda {}\n",
+                    "{name}: ok: {} points ({}{}), {} candidates, lambda {}\n",
                     scene.object.points_object.len(),
                     if has_normals {
                         "with normals"
                     } else {
                         "without normals"
+                    },
+                    match (report, sampled) {
+                        (Some(r), Some(_)) => format!(
+                            ", sampled from a mesh of {} triangles, {} degenerate dropped",
+                            r.triangles, r.degenerate_dropped
+                        ),
+                        (Some(r), None) => format!(
+                            ", mesh of {} triangles, {} degenerate dropped",
+                            r.triangles, r.degenerate_dropped
+                        ),
+                        _ => String::new(),
                     },
                     scene.candidates.len(),
                     nbv::error::short_number(scene.lambda)

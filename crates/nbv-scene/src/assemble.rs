@@ -30,26 +30,7 @@ use crate::SceneError;
 use crate::scene::{Scene, SceneCost, SceneObject};
 use crate::viewpoint_set::ViewpointSet;
 
-/// How model points are drawn from a mesh.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SamplingMethod {
-    /// Area-weighted, independent draws.
-    Area,
-    /// Farthest-point selection from a dense area-weighted draw: even spacing, so a
-    /// ranking does not hinge on sample luck.
-    Even,
-}
-
-/// How many points, with which seed and method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ModelSampling {
-    /// Number of points, at least 1.
-    pub count: usize,
-    /// Seed of the draw.
-    pub seed: u64,
-    /// Area-weighted or even.
-    pub method: SamplingMethod,
-}
+pub use crate::sampling::{ModelSampling, SamplingMethod};
 
 /// Points sampled from a mesh, with what the reader noticed.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,15 +58,10 @@ pub fn model_points(
         });
     }
     let loaded = load_mesh(path, unit)?;
-    let samples = match sampling.method {
-        SamplingMethod::Area => loaded
-            .mesh
-            .sample_area_weighted(sampling.count, sampling.seed),
-        SamplingMethod::Even => loaded.mesh.sample_even(sampling.count, sampling.seed),
-    };
+    let (points_object, normals_object) = sampling.sample(&loaded.mesh);
     Ok(ModelPoints {
-        points_object: samples.iter().map(|s| s.p_object).collect(),
-        normals_object: samples.iter().map(|s| s.normal).collect(),
+        points_object,
+        normals_object,
         report: loaded.report,
     })
 }
@@ -110,11 +86,15 @@ pub fn assemble_scene(
             normals_object,
 
             symmetries: nbv::symmetry::ObjectSymmetries::none(),
+            mesh: None,
+            sample: None,
         },
         current_view,
         candidates: views.candidates,
         lambda,
         cost: SceneCost::default(),
+        occluders: Vec::new(),
+        self_occlusion: None,
     };
     scene.validate()?;
     Ok(scene)

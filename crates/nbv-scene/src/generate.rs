@@ -34,7 +34,11 @@ use rand::{RngExt, SeedableRng};
 use crate::SceneError;
 use camera::json::{CameraJson, IntrinsicsJson};
 
-use crate::scene::{Scene, SceneCamera, SceneCandidate, SceneCost, SceneObject};
+use crate::sampling::{ModelSampling, SamplingMethod};
+use crate::scene::{
+    Scene, SceneCamera, SceneCandidate, SceneCost, SceneMesh, SceneObject, SceneOccluder,
+};
+use mesh::{Plane, Unit};
 use nbv::viewpoints::{Coverage, ViewSphere, look_at};
 
 /// Box extents (x, y, z), metres: roughly a milk carton cut down to mug size.
@@ -45,6 +49,14 @@ pub const CYLINDER_RADIUS_M: f64 = 0.04;
 pub const CYLINDER_HEIGHT_M: f64 = 0.10;
 /// Sphere radius, metres (a grapefruit).
 pub const SPHERE_RADIUS_M: f64 = 0.05;
+/// L-bracket: length of the base plate (x), metres.
+pub const L_BRACKET_LENGTH_M: f64 = 0.12;
+/// L-bracket: height of the upright plate (z), metres.
+pub const L_BRACKET_HEIGHT_M: f64 = 0.10;
+/// L-bracket: thickness of both plates, metres.
+pub const L_BRACKET_THICKNESS_M: f64 = 0.02;
+/// L-bracket: width of both plates (y), metres.
+pub const L_BRACKET_WIDTH_M: f64 = 0.06;
 
 /// Correlation spectrum: the covariance's correlation matrix comes from
 /// eigenvalues uniform in this range, rotated by a random orthogonal matrix.
@@ -64,6 +76,10 @@ pub enum Shape {
     Cylinder,
     /// A sphere of [`SPHERE_RADIUS_M`] centred on the origin.
     Sphere,
+    /// A non-convex L-bracket ([`l_bracket_mesh`]): a base plate and an upright plate at
+    /// its -x end, centred on the origin. Written as an inline triangle mesh with
+    /// `object.sample` (version 2), so that the object hides part of itself.
+    LBracket,
 }
 
 /// Parameters of [`generate_scene`].
@@ -92,6 +108,9 @@ pub struct GenerateOptions {
     /// Declare the shape's symmetries in the scene ([`shape_symmetries`]; the scene is
     /// then version 2), so that rankings score views modulo them.
     pub symmetries: bool,
+    /// Put a table under the object: a plane occluder through the object's lowest
+    /// point, free side up (the scene is then version 2).
+    pub table: bool,
 }
 
 impl Default for GenerateOptions {
@@ -110,6 +129,7 @@ impl Default for GenerateOptions {
             rotation_std_rad: 2f64.to_radians(),
             pixel_sigma_px: 1.0,
             symmetries: false,
+            table: false,
         }
     }
 }
@@ -119,7 +139,8 @@ impl Default for GenerateOptions {
 /// - cylinder: the continuous rotation about z, and the half-turn about x that swaps
 ///   its caps;
 /// - box (three distinct extents): the half-turns about x, y and z;
-/// - sphere: continuous rotations about x, y and z (any rotation about the centre).
+/// - sphere: continuous rotations about x, y and z (any rotation about the centre);
+/// - L-bracket: none (its mirror symmetry is not a rotation).
 ///
 /// ```
 /// use nbv_scene::generate::{shape_symmetries, Shape};
@@ -159,6 +180,7 @@ pub fn shape_symmetries(shape: Shape) -> Result<nbv::symmetry::ObjectSymmetries,
             ],
             vec![],
         ),
+        Shape::LBracket => Ok(ObjectSymmetries::none()),
     };
     symmetries().map_err(|e| SceneError::InvalidParameter {
         parameter: "--symmetries",
@@ -196,13 +218,30 @@ pub fn generate_scene(options: &GenerateOptions) -> Result<Scene, SceneError> {
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(options.seed);
 
-    let mut points_object = Vec::with_capacity(options.points);
-    let mut normals_object = Vec::with_capacity(options.points);
-    for _ in 0..options.points {
-        let (p, n) = sample_surface(options.shape, &mut rng);
-        points_object.push(p);
-        normals_object.push(n);
-    }
+    let (points_object, normals_object, mesh, sample) = match analytic(options.shape) {
+        Some(surface) => {
+            let mut points_object = Vec::with_capacity(options.points);
+            let mut normals_object = Vec::with_capacity(options.points);
+            for _ in 0..options.points {
+                let (p, n) = sample_surface(surface, &mut rng);
+                points_object.push(p);
+                normals_object.push(n);
+            }
+            (points_object, normals_object, None, None)
+        }
+        None => {
+            // A mesh: its points come from the mesh sampler (deterministic even
+            // spacing, seeded by the scene's seed), written as `object.sample`.
+            let mesh = l_bracket_mesh()?;
+            let sampling = ModelSampling {
+                count: options.points,
+                seed: options.seed,
+                method: SamplingMethod::Even,
+            };
+            let (points_object, normals_object) = sampling.sample(mesh.mesh());
+            (points_object, normals_object, Some(mesh), Some(sampling))
+        }
+    };
     let covariance = correlated_covariance(
         options.translation_std_m,
         options.rotation_std_rad,
@@ -268,20 +307,106 @@ pub fn generate_scene(options: &GenerateOptions) -> Result<Scene, SceneError> {
             } else {
                 nbv::symmetry::ObjectSymmetries::none()
             },
+            mesh,
+            sample,
         },
         current_view,
         candidates,
         lambda: options.lambda,
         cost: SceneCost::default(),
+        occluders: if options.table {
+            let bottom = Point3::new(0.0, 0.0, -shape_half_height_m(options.shape));
+            let plane =
+                Plane::try_new(bottom, Vector3::z()).map_err(|e| SceneError::InvalidParameter {
+                    parameter: "--table",
+                    reason: e.to_string(),
+                })?;
+            vec![SceneOccluder::Plane(plane)]
+        } else {
+            Vec::new()
+        },
+        self_occlusion: None,
     };
     scene.validate()?;
     Ok(scene)
 }
 
-/// One area-uniform surface sample and its outward unit normal.
-fn sample_surface(shape: Shape, rng: &mut Xoshiro256PlusPlus) -> (Point3<f64>, Vector3<f64>) {
+/// The shapes sampled in closed form (the others are meshes).
+#[derive(Clone, Copy)]
+enum Analytic {
+    Box,
+    Cylinder,
+    Sphere,
+}
+
+fn analytic(shape: Shape) -> Option<Analytic> {
     match shape {
-        Shape::Box => {
+        Shape::Box => Some(Analytic::Box),
+        Shape::Cylinder => Some(Analytic::Cylinder),
+        Shape::Sphere => Some(Analytic::Sphere),
+        Shape::LBracket => None,
+    }
+}
+
+/// Half the height of a shape above and below the object origin, metres: where the
+/// table goes (the object turns only about the world's vertical).
+fn shape_half_height_m(shape: Shape) -> f64 {
+    match shape {
+        Shape::Box => 0.5 * BOX_SIZE_M[2],
+        Shape::Cylinder => 0.5 * CYLINDER_HEIGHT_M,
+        Shape::Sphere => SPHERE_RADIUS_M,
+        Shape::LBracket => 0.5 * L_BRACKET_HEIGHT_M,
+    }
+}
+
+/// The L-bracket as a closed triangle mesh (metres, object frame, outward windings): the
+/// L-shaped profile in the x-z plane, a base plate [`L_BRACKET_LENGTH_M`] long and an
+/// upright [`L_BRACKET_HEIGHT_M`] high at its -x end, both [`L_BRACKET_THICKNESS_M`]
+/// thick, extruded [`L_BRACKET_WIDTH_M`] along y; its bounding box is centred on the
+/// origin. 12 vertices, 20 triangles. Seen from +x at a low elevation, the upright hides
+/// the base plate's top face near the inner corner from views on the far side.
+///
+/// ```
+/// let bracket = nbv_scene::generate::l_bracket_mesh()?;
+/// assert_eq!(bracket.report().triangles, 20);
+/// // Volume: (0.12 · 0.02 + 0.02 · 0.08) · 0.06 m³.
+/// approx::assert_relative_eq!(bracket.mesh().signed_volume_m3(), 2.4e-4, max_relative = 1e-12);
+/// # Ok::<(), nbv_scene::SceneError>(())
+/// ```
+pub fn l_bracket_mesh() -> Result<SceneMesh, SceneError> {
+    let (a, h, t, w) = (
+        L_BRACKET_LENGTH_M,
+        L_BRACKET_HEIGHT_M,
+        L_BRACKET_THICKNESS_M,
+        L_BRACKET_WIDTH_M,
+    );
+    // The profile, counter-clockwise in (x, z), shifted so the box is centred.
+    let profile = [(0.0, 0.0), (a, 0.0), (a, t), (t, t), (t, h), (0.0, h)]
+        .map(|(x, z)| (x - 0.5 * a, z - 0.5 * h));
+    let mut vertices = Vec::with_capacity(12);
+    for y in [-0.5 * w, 0.5 * w] {
+        vertices.extend(profile.iter().map(|&(x, z)| [x, y, z]));
+    }
+    let mut triangles: Vec<[u32; 3]> = Vec::with_capacity(20);
+    // Caps: the profile is star-shaped about its corner 0, so a fan from it covers it.
+    for k in 1..5 {
+        triangles.push([0, k, k + 1]); // y = -w/2, normal -y
+        triangles.push([6, 6 + k + 1, 6 + k]); // y = +w/2, normal +y
+    }
+    // Sides: each profile edge extruded along y, outward for a counter-clockwise profile.
+    for k in 0..6 {
+        let next = (k + 1) % 6;
+        let (a0, b0, a1, b1) = (k, next, 6 + k, 6 + next);
+        triangles.push([a0, a1, b1]);
+        triangles.push([a0, b1, b0]);
+    }
+    SceneMesh::from_arrays(vertices, triangles, Unit::Metre, "object.mesh")
+}
+
+/// One area-uniform surface sample and its outward unit normal.
+fn sample_surface(shape: Analytic, rng: &mut Xoshiro256PlusPlus) -> (Point3<f64>, Vector3<f64>) {
+    match shape {
+        Analytic::Box => {
             let [a, b, c] = BOX_SIZE_M;
             // Face pairs ±x, ±y, ±z with areas b·c, a·c, a·b.
             let areas = [b * c, a * c, a * b];
@@ -307,7 +432,7 @@ fn sample_surface(shape: Shape, rng: &mut Xoshiro256PlusPlus) -> (Point3<f64>, V
             n[axis] = sign;
             (Point3::from(p), n)
         }
-        Shape::Cylinder => {
+        Analytic::Cylinder => {
             let (r, h) = (CYLINDER_RADIUS_M, CYLINDER_HEIGHT_M);
             let side = TAU * r * h;
             let cap = PI * r * r;
@@ -327,7 +452,7 @@ fn sample_surface(shape: Shape, rng: &mut Xoshiro256PlusPlus) -> (Point3<f64>, V
                 )
             }
         }
-        Shape::Sphere => {
+        Analytic::Sphere => {
             let z = 2.0 * rng.random::<f64>() - 1.0;
             let theta = rng.random::<f64>() * TAU;
             let rxy = (1.0 - z * z).max(0.0).sqrt();
@@ -383,7 +508,10 @@ mod tests {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
         for shape in [Shape::Box, Shape::Cylinder, Shape::Sphere] {
             for _ in 0..500 {
-                let (p, n) = sample_surface(shape, &mut rng);
+                let Some(surface) = analytic(shape) else {
+                    panic!("{shape:?} is sampled in closed form")
+                };
+                let (p, n) = sample_surface(surface, &mut rng);
                 assert_relative_eq!(n.norm(), 1.0, epsilon = 1e-12);
                 // Outward: the normal points away from the centre.
                 assert!(p.coords.dot(&n) > 0.0, "{shape:?} {p:?} {n:?}");
@@ -403,6 +531,7 @@ mod tests {
                         });
                         assert!(on_face);
                     }
+                    Shape::LBracket => unreachable!("a mesh"),
                 }
             }
         }

@@ -34,6 +34,7 @@ pub mod formats;
 pub mod generate;
 pub mod output;
 pub mod rules;
+mod sampling;
 pub mod scene;
 mod to_loop;
 pub mod viewpoint_set;

@@ -49,6 +49,7 @@ mod diagnose;
 
 pub(crate) use check::pose as check_pose;
 pub(crate) mod file;
+mod geometry;
 mod to_problem;
 pub(crate) mod write;
 
@@ -64,8 +65,12 @@ use camera::json::CameraJson;
 use camera::{Camera, PixelNoise};
 use file::{
     CandidateFile, ContinuousSymmetryFile, CostFile, ObjectFile, SceneFile, SymmetriesFile,
+    VisibilityFile,
 };
 use nbv::symmetry::ObjectSymmetries;
+
+pub use crate::sampling::{ModelSampling, SamplingMethod};
+pub use geometry::{MAX_SAMPLE_COUNT, MeshSource, SceneMesh, SceneOccluder};
 
 /// The scene format version this build writes when a scene uses no version-2 field (a
 /// version-2 file's `viewpoints` are written inline as `candidates`); a scene with
@@ -105,6 +110,12 @@ pub struct Scene {
     pub lambda: f64,
     /// Weights of the motion cost.
     pub cost: SceneCost,
+    /// Version 2's `occluders`: meshes and planes that can hide object points (empty:
+    /// none).
+    pub occluders: Vec<SceneOccluder>,
+    /// Version 2's `visibility.self_occlusion` as given (`None`: the default, true when
+    /// the object has a mesh; [`Scene::self_occlusion`] says what applies).
+    pub self_occlusion: Option<bool>,
 }
 
 /// The camera and its pixel noise, validated. The file shape is the camera
@@ -146,6 +157,13 @@ pub struct SceneObject {
     /// [`ObjectSymmetries::none`] when absent. A continuous symmetry makes ranking, selection
     /// and the loop score views modulo it.
     pub symmetries: ObjectSymmetries,
+    /// Version 2's `object.mesh`: the object's triangle mesh, object frame (`None`:
+    /// points only, no self-occlusion).
+    pub mesh: Option<SceneMesh>,
+    /// Version 2's `object.sample`: how `points_object` and `normals_object` were
+    /// sampled from `mesh`. When set, the scene is written with the mesh and this
+    /// spec in place of the points.
+    pub sample: Option<ModelSampling>,
 }
 
 /// One candidate view.
@@ -322,7 +340,9 @@ impl Scene {
     /// ```
     pub fn validate(&self) -> Result<(), SceneError> {
         // One set of rules, one place: check the file form.
-        check::scene(&self.to_file(), None)?;
+        // Mesh references as resolved (relative to the working directory when the
+        // scene's folder was), since a built scene has no folder of its own.
+        check::scene(&self.to_file(true), Some(Path::new("")))?;
         // Normals are stored unit length; code must keep them so.
         if let Some(normals) = &self.object.normals_object {
             for (i, n) in normals.iter().enumerate() {
@@ -354,16 +374,27 @@ impl Scene {
     /// ```
     pub fn to_json_string(&self) -> Result<String, SceneError> {
         self.validate()?;
-        write::scene_to_string(&self.to_file())
+        write::scene_to_string(&self.to_file(false))
             .map_err(|e| check::field(".", format!("cannot serialise: {e}")))
     }
 
-    fn to_file(&self) -> SceneFile {
+    /// Whether the scene needs format version 2 to be written.
+    fn needs_version_2(&self) -> bool {
+        !self.object.symmetries.is_empty()
+            || self.object.mesh.is_some()
+            || self.object.sample.is_some()
+            || !self.occluders.is_empty()
+            || self.self_occlusion.is_some()
+    }
+
+    /// The file form; `resolved`: mesh references as the paths they resolved to.
+    fn to_file(&self, resolved: bool) -> SceneFile {
+        let sampled = self.object.mesh.is_some() && self.object.sample.is_some();
         SceneFile {
-            version: if self.object.symmetries.is_empty() {
-                SCENE_FORMAT_VERSION
-            } else {
+            version: if self.needs_version_2() {
                 NEWEST_SCENE_FORMAT_VERSION
+            } else {
+                SCENE_FORMAT_VERSION
             },
             camera: Some(CameraJson::from_camera(
                 &self.camera.model,
@@ -372,18 +403,26 @@ impl Scene {
             object: ObjectFile {
                 pose: pose_to_file(self.object.belief.mean()),
                 covariance: matrix6_to_json(self.object.belief.covariance()),
-                points: self
-                    .object
-                    .points_object
-                    .iter()
-                    .map(|p| [p.x, p.y, p.z])
-                    .collect(),
+                points: (!sampled).then(|| {
+                    self.object
+                        .points_object
+                        .iter()
+                        .map(|p| [p.x, p.y, p.z])
+                        .collect()
+                }),
                 normals: self
                     .object
                     .normals_object
                     .as_ref()
+                    .filter(|_| !sampled)
                     .map(|ns| ns.iter().map(|n| [n.x, n.y, n.z]).collect()),
                 symmetries: symmetries_to_file(&self.object.symmetries),
+                mesh: self
+                    .object
+                    .mesh
+                    .as_ref()
+                    .map(|m| geometry::mesh_to_file(m, resolved)),
+                sample: self.object.sample.as_ref().map(geometry::sample_to_file),
             },
             current_view: self.current_view.as_ref().map(pose_to_file),
             candidates: Some(candidates_to_file(&self.candidates)),
@@ -392,6 +431,11 @@ impl Scene {
             cost: Some(CostFile {
                 translation_weight: Some(self.cost.translation_weight),
                 rotation_weight: Some(self.cost.rotation_weight),
+            }),
+            occluders: (!self.occluders.is_empty())
+                .then(|| geometry::occluders_to_file(&self.occluders, resolved)),
+            visibility: self.self_occlusion.map(|self_occlusion| VisibilityFile {
+                self_occlusion: Some(self_occlusion),
             }),
         }
     }

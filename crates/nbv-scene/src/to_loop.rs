@@ -1,5 +1,7 @@
 //! From a validated [`Scene`] to the active loop's inputs, and `nbv simulate`'s run.
 
+use std::sync::Arc;
+
 use nbv::cost::WeightedMotionCost;
 use nbv::problem::Candidate;
 use nbv_active::ActiveError;
@@ -13,7 +15,8 @@ impl Scene {
     /// costs the scene's weighted motion cost (`cost.translation_weight`,
     /// `cost.rotation_weight`) from where the camera is — the scene's `current_view` before
     /// the first view, then the last view taken. The camera and points are built as for
-    /// ranking ([`Scene::camera`], [`Scene::object_points`]).
+    /// ranking ([`Scene::camera`], [`Scene::object_points`]), and so is the occlusion
+    /// ([`Scene::occlusion_scene`]), which both the scorer and the simulated sensor use.
     ///
     /// Errors: those of the camera and the points, and a motion cost between two views (or
     /// from `current_view`) that is not finite, naming the field at fault.
@@ -45,6 +48,7 @@ impl Scene {
             motion_cost: Some(motion_cost),
             t_world_camera_start: self.current_view,
             symmetries: self.object.symmetries.clone(),
+            occlusion: self.occlusion_scene().map(Arc::new),
         })
     }
 

@@ -12,6 +12,7 @@ use super::file::{
     CameraFile, CandidateFile, CostFile, ObjectFile, PoseFile, SceneFile, SymmetriesFile,
     ViewpointSetFile,
 };
+use super::geometry;
 use super::{
     DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, NEWEST_SCENE_FORMAT_VERSION, Scene,
     SceneCamera, SceneCandidate, SceneCost, SceneObject,
@@ -153,6 +154,18 @@ pub(crate) fn object_shapes(doc: &serde_json::Value) -> Result<(), SceneError> {
             object_at(Some(c), &format!("object.symmetries.continuous[{i}]"))?;
         }
     }
+    let mesh = object.and_then(|o| o.get("mesh"));
+    object_at(mesh, "object.mesh")?;
+    object_at(object.and_then(|o| o.get("sample")), "object.sample")?;
+    if let Some(occluders) = doc.get("occluders").and_then(|o| o.as_array()) {
+        for (i, o) in occluders.iter().enumerate() {
+            object_at(Some(o), &format!("occluders[{i}]"))?;
+            object_at(o.get("mesh"), &format!("occluders[{i}].mesh"))?;
+            object_at(o.get("plane"), &format!("occluders[{i}].plane"))?;
+            pose_at(o.get("pose"), &format!("occluders[{i}].pose"))?;
+        }
+    }
+    object_at(doc.get("visibility"), "visibility")?;
     pose_at(doc.get("current_view"), "current_view")?;
     candidate_shapes(doc.get("candidates"), "candidates")?;
     if let Some(inline) = doc.get("viewpoints").filter(|v| v.is_object()) {
@@ -180,7 +193,7 @@ fn non_negative(path: &str, value: f64) -> Result<f64, SceneError> {
 
 /// Three finite numbers; `path` (built only on error: a scene has tens of thousands
 /// of these) names the array.
-fn finite3(path: impl Fn() -> String, v: &[f64; 3]) -> Result<Vector3<f64>, SceneError> {
+pub(crate) fn finite3(path: impl Fn() -> String, v: &[f64; 3]) -> Result<Vector3<f64>, SceneError> {
     for (i, &x) in v.iter().enumerate() {
         if !x.is_finite() {
             finite(&format!("{}[{i}]", path()), x)?;
@@ -247,13 +260,27 @@ pub(crate) fn scene(file: &SceneFile, base_dir: BaseDir<'_>) -> Result<Scene, Sc
             (set.camera, set.candidates)
         }
     };
-    if version == 1 && file.object.symmetries.is_some() {
-        return Err(field(
-            "object.symmetries",
-            "needs scene format version 2 (this file says version 1)",
-        ));
+    if version == 1 {
+        let version_2_fields = [
+            ("object.symmetries", file.object.symmetries.is_some()),
+            ("object.mesh", file.object.mesh.is_some()),
+            ("object.sample", file.object.sample.is_some()),
+            ("occluders", file.occluders.is_some()),
+            ("visibility", file.visibility.is_some()),
+        ];
+        if let Some((name, _)) = version_2_fields.iter().find(|(_, given)| *given) {
+            return Err(field(
+                *name,
+                "needs scene format version 2 (this file says version 1)",
+            ));
+        }
     }
-    let object = object(&file.object)?;
+    let object = object(&file.object, base_dir)?;
+    let occluders = match &file.occluders {
+        Some(files) => geometry::occluders(files, base_dir)?,
+        None => Vec::new(),
+    };
+    let self_occlusion = file.visibility.and_then(|v| v.self_occlusion);
     let current_view = file
         .current_view
         .as_ref()
@@ -271,7 +298,30 @@ pub(crate) fn scene(file: &SceneFile, base_dir: BaseDir<'_>) -> Result<Scene, Sc
         candidates,
         lambda,
         cost,
+        occluders,
+        self_occlusion,
     })
+}
+
+/// Where a file reference `name` at field `path` resolves: itself when absolute, else
+/// against the scene file's folder; a scene given as text has none, and says so.
+pub(crate) fn resolve_reference(
+    name: &str,
+    base_dir: BaseDir<'_>,
+    path: &str,
+) -> Result<PathBuf, SceneError> {
+    let reference = Path::new(name);
+    match base_dir {
+        _ if reference.is_absolute() => Ok(reference.to_path_buf()),
+        Some(dir) => Ok(dir.join(reference)),
+        None => Err(field(
+            path,
+            format!(
+                "{name:?} is a file reference, which resolves against the scene file's \
+                 folder; read the scene from its file (Scene::from_path)"
+            ),
+        )),
+    }
 }
 
 /// A version-2 scene's `viewpoints`: a file name (resolved against `base_dir`)
@@ -283,20 +333,7 @@ fn viewpoints_of(
 ) -> Result<ViewpointSet, SceneError> {
     match value {
         serde_json::Value::String(name) => {
-            let reference = Path::new(name);
-            let path: PathBuf = match base_dir {
-                _ if reference.is_absolute() => reference.to_path_buf(),
-                Some(dir) => dir.join(reference),
-                None => {
-                    return Err(field(
-                        "viewpoints",
-                        format!(
-                            "{name:?} is a file reference, which resolves against the scene file's \
-                             folder; read the scene from its file (Scene::from_path)"
-                        ),
-                    ));
-                }
-            };
+            let path = resolve_reference(name, base_dir, "viewpoints")?;
             let text = std::fs::read_to_string(&path)
                 .map_err(|e| field("viewpoints", format!("cannot read {}: {e}", path.display())))?;
             ViewpointSet::from_json_str(&text)
@@ -361,29 +398,78 @@ pub(crate) fn camera_error(err: camera::CameraError) -> SceneError {
     }
 }
 
-fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
+fn object(file: &ObjectFile, base_dir: BaseDir<'_>) -> Result<SceneObject, SceneError> {
     let t_world_object = pose(&file.pose, "object.pose")?;
     let belief = belief(t_world_object, &file.covariance, "object.covariance")?;
-    if file.points.is_empty() {
+    let mesh = file
+        .mesh
+        .as_ref()
+        .map(|m| geometry::mesh_of(m, "object.mesh", base_dir))
+        .transpose()?;
+    let sample = file
+        .sample
+        .as_ref()
+        .map(|s| geometry::sample_of(s, "object.sample"))
+        .transpose()?;
+    let points = match (&file.points, &sample, &mesh) {
+        (Some(_), Some(_), _) => {
+            return Err(field(
+                "object.sample",
+                "give either `points` or `sample`, not both",
+            ));
+        }
+        (None, Some(_), None) => {
+            return Err(field(
+                "object.sample",
+                "needs `object.mesh` to sample the points from",
+            ));
+        }
+        (None, None, Some(_)) => {
+            return Err(field(
+                "object",
+                "missing field `points` (with `mesh`, give `points` or `sample`)",
+            ));
+        }
+        (None, None, None) => return Err(field("object", "missing field `points`")),
+        (Some(points), None, _) => points,
+        (None, Some(sampling), Some(m)) => {
+            if file.normals.is_some() {
+                return Err(field(
+                    "object.normals",
+                    "sampled points bring their own outward normals: give `normals` only with `points`",
+                ));
+            }
+            let (points_object, normals_object) = sampling.sample(m.mesh());
+            return Ok(SceneObject {
+                belief,
+                points_object,
+                normals_object: Some(normals_object),
+                symmetries: object_symmetries(file)?,
+                mesh,
+                sample,
+            });
+        }
+    };
+    if points.is_empty() {
         return Err(field(
             "object.points",
             "no points: at least one object point is needed",
         ));
     }
-    let mut points_object = Vec::with_capacity(file.points.len());
-    for (i, p) in file.points.iter().enumerate() {
+    let mut points_object = Vec::with_capacity(points.len());
+    for (i, p) in points.iter().enumerate() {
         points_object.push(Point3::from(finite3(|| format!("object.points[{i}]"), p)?));
     }
     let normals_object = match &file.normals {
         None => None,
         Some(normals) => {
-            if normals.len() != file.points.len() {
+            if normals.len() != points.len() {
                 return Err(field(
                     "object.normals",
                     format!(
                         "{} normals for {} points (give one normal per point, or none)",
                         normals.len(),
-                        file.points.len()
+                        points.len()
                     ),
                 ));
             }
@@ -405,16 +491,21 @@ fn object(file: &ObjectFile) -> Result<SceneObject, SceneError> {
             Some(out)
         }
     };
-    let symmetries = match &file.symmetries {
-        None => ObjectSymmetries::none(),
-        Some(s) => symmetries(s, "object.symmetries")?,
-    };
     Ok(SceneObject {
         belief,
         points_object,
         normals_object,
-        symmetries,
+        symmetries: object_symmetries(file)?,
+        mesh,
+        sample,
     })
+}
+
+fn object_symmetries(file: &ObjectFile) -> Result<ObjectSymmetries, SceneError> {
+    match &file.symmetries {
+        None => Ok(ObjectSymmetries::none()),
+        Some(s) => symmetries(s, "object.symmetries"),
+    }
 }
 
 /// Largest deviation of a discrete symmetry's bottom row from `[0, 0, 0, 1]` (the rigidity

@@ -31,6 +31,12 @@ pub(crate) struct SceneFile {
     pub(crate) lambda: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) cost: Option<CostFile>,
+    /// Version 2: meshes and planes that hide object points (world frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) occluders: Option<Vec<OccluderFile>>,
+    /// Version 2: which occlusion is modelled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) visibility: Option<VisibilityFile>,
 }
 
 /// A viewpoint-set document (format version 1): the candidate half of a scene.
@@ -51,12 +57,86 @@ pub(crate) use camera::json::CameraJson as CameraFile;
 pub(crate) struct ObjectFile {
     pub(crate) pose: PoseFile,
     pub(crate) covariance: [[f64; 6]; 6],
-    pub(crate) points: Vec<[f64; 3]>,
+    /// Required unless version 2's `mesh` and `sample` are given instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) points: Option<Vec<[f64; 3]>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) normals: Option<Vec<[f64; 3]>>,
     /// Version 2: the object's symmetries, object frame, metres.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) symmetries: Option<SymmetriesFile>,
+    /// Version 2: the object's triangle mesh (object frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) mesh: Option<MeshFile>,
+    /// Version 2: model points sampled from `mesh`, when `points` is absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) sample: Option<SampleFile>,
+}
+
+/// `object.mesh` and `occluders[i].mesh` (version 2): a file reference
+/// (`path`) or inline arrays (`vertices`, `triangles`), in an explicit unit.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct MeshFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) path: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) vertices: Option<Vec<[f64; 3]>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) triangles: Option<Vec<[u32; 3]>>,
+    pub(crate) unit: mesh::Unit,
+}
+
+/// `object.sample` (version 2).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SampleFile {
+    pub(crate) count: usize,
+    #[serde(default)]
+    pub(crate) seed: u64,
+    #[serde(default)]
+    pub(crate) method: SampleMethodFile,
+}
+
+/// `object.sample.method`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(crate) enum SampleMethodFile {
+    /// Area-weighted independent draws.
+    Area,
+    /// Farthest-point selection (the default).
+    #[default]
+    Even,
+}
+
+/// One entry of `occluders` (version 2): exactly one of `mesh` (with `pose`) and
+/// `plane`; [`super::check`] enforces the combination.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct OccluderFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) mesh: Option<MeshFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) pose: Option<PoseFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) plane: Option<PlaneFile>,
+}
+
+/// `occluders[i].plane`: a point on the plane and the normal towards the free side,
+/// world frame.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PlaneFile {
+    pub(crate) point: [f64; 3],
+    pub(crate) normal: [f64; 3],
+}
+
+/// `visibility` (version 2).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct VisibilityFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) self_occlusion: Option<bool>,
 }
 
 /// `object.symmetries` (version 2): BOP's `models_info.json` fields in metres, with

@@ -1,5 +1,7 @@
 //! From a validated [`Scene`] to the ranking library's [`ViewProblem`].
 
+use std::sync::Arc;
+
 use camera::ObjectPoints;
 
 use nbv::cost::WeightedMotionCost;
@@ -29,7 +31,8 @@ impl Scene {
 
     /// The problem this scene describes: camera (intrinsics, distortion,
     /// near plane), pixel noise, belief, points with normals, candidates,
-    /// current view, lambda and the weighted motion cost.
+    /// current view, lambda, the weighted motion cost and, when anything can hide the
+    /// object's points, the occlusion ([`Scene::occlusion_scene`]).
     ///
     /// Errors name the scene field the camera or ranking crate rejected, including a
     /// candidate's cost from `current_view` that is not finite and a `lambda` whose product
@@ -68,6 +71,10 @@ impl Scene {
         .with_current_view(self.current_view)?
         .with_lambda(self.lambda)?
         .with_cost_model(cost);
+        let problem = match self.occlusion_scene() {
+            Some(occlusion) => problem.with_occlusion(Arc::new(occlusion)),
+            None => problem,
+        };
         self.check_costs(&problem)?;
         Ok(problem)
     }

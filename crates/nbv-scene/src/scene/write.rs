@@ -7,7 +7,7 @@ use std::io;
 use serde::Serialize;
 use serde_json::ser::{Formatter, Serializer};
 
-use super::file::{CameraFile, SceneFile, ViewpointSetFile};
+use super::file::{CameraFile, MeshFile, SceneFile, ViewpointSetFile};
 
 /// Compact JSON with a space after `,` and `:` (`{"w": 1.0, "x": 0.0}`).
 struct SpacedCompact;
@@ -90,6 +90,23 @@ fn list<T: Serialize>(items: &[T], indent: usize) -> Result<String, serde_json::
     ))
 }
 
+/// A mesh (`object.mesh`, `occluders[i].mesh`) with its members at `indent`: a file
+/// reference on one line each, inline arrays with one vertex or triangle per line.
+fn mesh(file: &MeshFile, indent: usize) -> Result<String, serde_json::Error> {
+    let mut out = Members::new(indent);
+    if let Some(path) = &file.path {
+        out.value("path", path)?;
+    }
+    if let Some(vertices) = &file.vertices {
+        out.raw("vertices", list(vertices, indent + 2)?)?;
+    }
+    if let Some(triangles) = &file.triangles {
+        out.raw("triangles", list(triangles, indent + 2)?)?;
+    }
+    out.value("unit", &file.unit)?;
+    Ok(out.finish())
+}
+
 /// `camera` as one object with one member per line.
 fn camera(camera: &CameraFile) -> Result<String, serde_json::Error> {
     let mut out = Members::new(4);
@@ -109,12 +126,20 @@ pub(crate) fn scene_to_string(file: &SceneFile) -> Result<String, serde_json::Er
     let mut object = Members::new(4);
     object.value("pose", &file.object.pose)?;
     object.raw("covariance", list(&file.object.covariance, 6)?)?;
-    object.raw("points", list(&file.object.points, 6)?)?;
+    if let Some(points) = &file.object.points {
+        object.raw("points", list(points, 6)?)?;
+    }
     if let Some(normals) = &file.object.normals {
         object.raw("normals", list(normals, 6)?)?;
     }
     if let Some(symmetries) = &file.object.symmetries {
         object.value("symmetries", symmetries)?;
+    }
+    if let Some(m) = &file.object.mesh {
+        object.raw("mesh", mesh(m, 6)?)?;
+    }
+    if let Some(sample) = &file.object.sample {
+        object.value("sample", sample)?;
     }
     let mut doc = Members::new(2);
     doc.value("version", &file.version)?;
@@ -133,6 +158,28 @@ pub(crate) fn scene_to_string(file: &SceneFile) -> Result<String, serde_json::Er
     }
     if let Some(cost) = &file.cost {
         doc.value("cost", cost)?;
+    }
+    if let Some(occluders) = &file.occluders {
+        let items = occluders
+            .iter()
+            .map(|o| {
+                let mut entry = Members::new(6);
+                if let Some(m) = &o.mesh {
+                    entry.raw("mesh", mesh(m, 8)?)?;
+                }
+                if let Some(pose) = &o.pose {
+                    entry.value("pose", pose)?;
+                }
+                if let Some(plane) = &o.plane {
+                    entry.value("plane", plane)?;
+                }
+                Ok(format!("    {}", entry.finish()))
+            })
+            .collect::<Result<Vec<_>, serde_json::Error>>()?;
+        doc.raw("occluders", format!("[\n{}\n  ]", items.join(",\n")))?;
+    }
+    if let Some(visibility) = &file.visibility {
+        doc.value("visibility", visibility)?;
     }
     let mut text = doc.finish();
     text.push('\n');

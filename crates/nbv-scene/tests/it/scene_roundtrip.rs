@@ -191,6 +191,7 @@ fn generated_symmetries_read_back_and_lower_the_gain() {
             Shape::Cylinder => (1, 1),
             Shape::Box => (0, 3),
             Shape::Sphere => (3, 0),
+            Shape::LBracket => (0, 0),
         };
         let s = &symmetric.object.symmetries;
         assert_eq!(
