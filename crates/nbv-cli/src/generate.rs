@@ -17,6 +17,9 @@ enum ShapeArg {
     Cylinder,
     /// A sphere, radius 5 cm.
     Sphere,
+    /// A non-convex L-bracket, 12 x 6 x 10 cm, 2 cm thick: an inline triangle mesh whose
+    /// points are sampled from it (version 2), so the object hides part of itself.
+    LBracket,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -55,6 +58,10 @@ pub(crate) struct GenerateArgs {
     /// modulo them.
     #[arg(long)]
     symmetries: bool,
+    /// Put a table under the object: a plane occluder through its lowest point, so that
+    /// views from below see nothing (version 2).
+    #[arg(long)]
+    table: bool,
     /// Write to FILE instead of stdout.
     #[arg(long, short, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -80,6 +87,7 @@ pub(crate) fn run(args: &GenerateArgs) -> Result<(), CliError> {
             ShapeArg::Box => Shape::Box,
             ShapeArg::Cylinder => Shape::Cylinder,
             ShapeArg::Sphere => Shape::Sphere,
+            ShapeArg::LBracket => Shape::LBracket,
         },
         points: args.points as usize,
         views: args.views as usize,
@@ -91,6 +99,7 @@ pub(crate) fn run(args: &GenerateArgs) -> Result<(), CliError> {
         },
         lambda: args.lambda,
         symmetries: args.symmetries,
+        table: args.table,
         ..GenerateOptions::default()
     };
     // The flags are checked above; what is left would be a generator's own error.

@@ -208,3 +208,92 @@ fn rank_reads_a_version_2_scene_with_a_viewpoint_file_beside_it() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `nbv generate --shape l-bracket --table`: a mesh scene (version 2) that `check` reports
+/// with its triangles and sampled points, and whose ranking hides points.
+#[test]
+fn an_l_bracket_on_a_table_is_checked_and_ranked_with_occlusion() {
+    let path = scratch("cli_l_bracket.json");
+    let out = run(&[
+        "generate",
+        "--shape",
+        "l-bracket",
+        "--points",
+        "120",
+        "--views",
+        "16",
+        "--layout",
+        "hemisphere",
+        "--table",
+        "-o",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let written = std::fs::read_to_string(&path).expect("written");
+    assert!(written.starts_with("{\n  \"version\": 2,\n"));
+    let doc: serde_json::Value = serde_json::from_str(&written).expect("json");
+    assert_eq!(
+        doc["object"]["sample"],
+        serde_json::json!({"count": 120, "seed": 0, "method": "even"})
+    );
+    assert_eq!(
+        doc["object"]["mesh"]["triangles"].as_array().map(Vec::len),
+        Some(20)
+    );
+    assert!(doc["object"].get("points").is_none());
+    assert_eq!(
+        doc["occluders"][0]["plane"]["normal"],
+        serde_json::json!([0.0, 0.0, 1.0])
+    );
+    let out = run(&["check", path.to_str().expect("utf-8")]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains(
+            ": ok: 120 points (with normals, sampled from a mesh of 20 triangles, 0 degenerate dropped), 16 candidates"
+        ),
+        "{}",
+        text(&out.stdout)
+    );
+    let check =
+        super::common::ok_json(&["check", path.to_str().expect("utf-8"), "--format", "json"]);
+    assert_eq!(check["triangle_count"], 20);
+    assert_eq!(check["degenerate_triangle_count"], 0);
+    assert_eq!(check["sampled_point_count"], 120);
+    let ranking =
+        super::common::ok_json(&["rank", path.to_str().expect("utf-8"), "--format", "json"]);
+    let views = ranking["views"].as_array().expect("views");
+    let hidden: u64 = views
+        .iter()
+        .map(|v| v["hidden"].as_u64().expect("hidden"))
+        .sum();
+    assert!(
+        hidden > 0,
+        "the bracket hides part of itself from some view"
+    );
+}
+
+/// A mesh read in the wrong unit is accepted, with a warning on stderr.
+#[test]
+fn a_mesh_in_the_wrong_unit_warns() {
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(super::common::demo_path()).expect("demo"))
+            .expect("demo");
+    doc["version"] = serde_json::json!(2);
+    doc["object"]["mesh"] = serde_json::json!({
+        "vertices": [[0, 0, 0], [20, 0, 0], [0, 20, 0], [0, 0, 20]],
+        "triangles": [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+        "unit": "m"
+    });
+    let path = scratch("cli_mesh_unit.json");
+    std::fs::write(&path, doc.to_string()).expect("write");
+    let out = run(&["check", path.to_str().expect("utf-8")]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.starts_with(&format!(
+            "nbv: warning: {}: object.mesh: the mesh's bounding-box diagonal is 34.6",
+            path.display()
+        )),
+        "{stderr}"
+    );
+}
