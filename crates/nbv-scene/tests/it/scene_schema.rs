@@ -175,6 +175,66 @@ fn generated_scenes_are_valid_against_the_schema() {
     assert_eq!(checked, 6);
 }
 
+/// Version 2's geometry fields: the generated L-bracket on a table (inline mesh, sample,
+/// plane occluder) and a mesh-file occluder are valid; what the parser rejects for its
+/// shape (points with a sample, a mesh with both a path and arrays, an occluder with both
+/// a mesh and a plane, an unknown unit) the schema rejects too.
+#[test]
+fn geometry_fields_are_held_to_the_schema() {
+    let schema = schema();
+    let validator = Validator::new(&schema);
+    let options = GenerateOptions {
+        shape: Shape::LBracket,
+        points: 30,
+        views: 8,
+        table: true,
+        ..GenerateOptions::default()
+    };
+    let text = generate_scene(&options).unwrap().to_json_string().unwrap();
+    let doc: Value = serde_json::from_str(&text).unwrap();
+    assert!(
+        validator.errors(&doc).is_empty(),
+        "{:#?}",
+        validator.errors(&doc)
+    );
+    let mut with_file = doc.clone();
+    let occluders = with_file["occluders"].as_array_mut().unwrap();
+    occluders.push(json!({"mesh": {"path": "bin.obj", "unit": "m"},
+        "pose": {"translation": [0, 0, 0], "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}}}));
+    assert!(
+        validator.errors(&with_file).is_empty(),
+        "{:#?}",
+        validator.errors(&with_file)
+    );
+    let mut visibility = doc.clone();
+    visibility["visibility"] = json!({"self_occlusion": false});
+    assert!(validator.errors(&visibility).is_empty());
+    let bad = [
+        ("/object/points", json!([[0, 0, 0]])),
+        ("/object/mesh/path", json!("a.ply")),
+        ("/object/mesh/unit", json!("cm")),
+        ("/occluders/0/mesh", json!({"path": "a.ply", "unit": "m"})),
+        ("/visibility", json!({"self_occlusion": 1})),
+    ];
+    for (pointer, value) in bad {
+        let mut d = doc.clone();
+        let (parent, key) = pointer.rsplit_once('/').unwrap();
+        let object = d
+            .pointer_mut(parent)
+            .and_then(Value::as_object_mut)
+            .unwrap();
+        object.insert(key.into(), value);
+        assert!(
+            Scene::from_json_str(&d.to_string()).is_err(),
+            "{pointer}: the parser accepts it"
+        );
+        assert!(
+            !validator.errors(&d).is_empty(),
+            "{pointer}: the schema accepts it"
+        );
+    }
+}
+
 fn demo() -> Value {
     let text = std::fs::read_to_string(repo_root().join("examples/scenes/demo.json")).unwrap();
     serde_json::from_str(&text).unwrap()
