@@ -418,3 +418,45 @@ fn every_malformed_geometry_field_is_named() {
         assert!(got.starts_with(want), "got {got:?}\nwant {want:?}");
     }
 }
+
+#[test]
+fn the_loop_scene_plans_and_measures_with_the_scene_occlusion() {
+    let mut doc = demo_v1();
+    doc["version"] = json!(2);
+    doc["occluders"] = json!([{"plane": {"point": [0, 0, 0], "normal": [0, 0, 1]}}]);
+    let scene = Scene::from_json_str(&doc.to_string()).unwrap();
+    let loop_scene = scene.to_loop_scene().unwrap();
+    assert!(loop_scene.occlusion.is_some());
+    assert!(loop_scene.scorer().unwrap().occlusion().is_some());
+    let plain = Scene::from_json_str(&demo_v1().to_string()).unwrap();
+    assert!(plain.to_loop_scene().unwrap().occlusion.is_none());
+    // The sensor at the prior mean: a view from below the table measures nothing, and a
+    // view from above measures no point under it.
+    let truth = *loop_scene.prior.mean();
+    let mut sensor = nbv_active::sensor::SimulatedSensor::new(
+        &loop_scene.camera,
+        &loop_scene.points,
+        truth,
+        0.0,
+        1,
+    )
+    .with_occlusion(loop_scene.occlusion.clone());
+    let mut measured = 0;
+    for view in &loop_scene.candidates {
+        let z = nbv_active::sensor::Sensor::observe(&mut sensor, view).unwrap();
+        if view.t_world_camera.translation().z < 0.0 {
+            assert!(z.is_empty(), "{}", view.id);
+        }
+        for m in &z {
+            let p = truth.transform_point(&loop_scene.points.point(m.point_index).unwrap());
+            assert!(
+                p.z >= -1e-9,
+                "{}: point {} is under the table",
+                view.id,
+                m.point_index
+            );
+        }
+        measured += z.len();
+    }
+    assert!(measured > 0);
+}
