@@ -520,8 +520,8 @@ impl ViewProblem {
         Ok((j, seen))
     }
 
-    /// Per-view kernel at the belief mean: $J_v$, the seen count and, when
-    /// nothing is seen, the visibility tally ([`ViewScorer::information`]).
+    /// Per-view kernel at the belief mean: $J_v$, the seen count and the tally of the
+    /// points not seen, by reason ([`ViewScorer::information`]).
     pub(crate) fn accumulate(
         &self,
         index: usize,
