@@ -2,11 +2,11 @@
 //! `object.sample`, `occluders`, `visibility`; their errors, round trips, and the
 //! occlusion they give the ranking.
 
-use std::path::{Path, PathBuf};
-
 use nbv::rank::RankOptions;
 use nbv_scene::scene::{MeshSource, SamplingMethod, Scene, SceneOccluder};
 use serde_json::{Value, json};
+
+use crate::common::{TempDir, scene_error};
 
 fn demo_v1() -> Value {
     serde_json::from_str(include_str!("../../../../examples/scenes/demo.json")).unwrap()
@@ -39,33 +39,6 @@ fn sampled() -> Value {
         json!({"count": 60, "seed": 3, "method": "even"}),
     );
     doc
-}
-
-fn err(doc: &Value) -> String {
-    Scene::from_json_str(&doc.to_string())
-        .unwrap_err()
-        .to_string()
-}
-
-/// A fresh folder under the system temp dir, removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("nbv-scene-mesh-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Self(dir)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 #[test]
@@ -108,7 +81,7 @@ fn an_inline_mesh_is_sampled_and_written_back_as_mesh_and_sample() {
 
 #[test]
 fn a_mesh_file_resolves_against_the_scene_folder_and_is_written_as_its_path() {
-    let dir = TempDir::new("path");
+    let dir = TempDir::new("mesh-path");
     std::fs::create_dir_all(dir.path().join("models")).unwrap();
     std::fs::write(dir.path().join("models/cube.obj"), CUBE_OBJ).unwrap();
     let mut doc = sampled();
@@ -147,7 +120,9 @@ fn a_mesh_file_resolves_against_the_scene_folder_and_is_written_as_its_path() {
     );
     // A scene given as text has no folder to resolve against.
     doc["object"]["mesh"]["path"] = json!("models/cube.obj");
-    assert!(err(&doc).starts_with("object.mesh.path: \"models/cube.obj\" is a file reference"));
+    assert!(
+        scene_error(&doc).starts_with("object.mesh.path: \"models/cube.obj\" is a file reference")
+    );
 }
 
 #[test]
@@ -276,14 +251,14 @@ fn every_malformed_geometry_field_is_named() {
             _ => json!({"self_occlusion": true}),
         };
         assert_eq!(
-            err(&v1_with(name, value)),
+            scene_error(&v1_with(name, value)),
             format!("{name}: needs scene format version 2 (this file says version 1)")
         );
     }
     let edit = |f: &dyn Fn(&mut Value)| {
         let mut doc = sampled();
         f(&mut doc);
-        err(&doc)
+        scene_error(&doc)
     };
     let cases: Vec<(String, &str)> = vec![
         (

@@ -1,11 +1,11 @@
 //! Scene format version 2: `viewpoints` by file reference or inline, the viewpoint-set
 //! document, and the errors of each; version 1 files unchanged.
 
-use std::path::{Path, PathBuf};
-
 use nbv_scene::scene::Scene;
 use nbv_scene::viewpoint_set::ViewpointSet;
 use serde_json::{Value, json};
+
+use crate::common::{TempDir, scene_error};
 
 use crate::scene_schema::demo_v2_inline;
 
@@ -15,33 +15,6 @@ fn demo_text() -> &'static str {
 
 fn demo() -> Scene {
     Scene::from_json_str(demo_text()).unwrap()
-}
-
-fn err(doc: &Value) -> String {
-    Scene::from_json_str(&doc.to_string())
-        .unwrap_err()
-        .to_string()
-}
-
-/// A fresh folder under the system temp dir, removed on drop.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("nbv-scene-v2-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Self(dir)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 #[test]
@@ -56,7 +29,7 @@ fn inline_viewpoints_give_the_version_1_scene() {
 
 #[test]
 fn a_referenced_viewpoint_file_resolves_against_the_scene_folder() {
-    let dir = TempDir::new("ref");
+    let dir = TempDir::new("v2-ref");
     std::fs::create_dir_all(dir.path().join("sets")).unwrap();
     let set = ViewpointSet {
         camera: demo().camera,
@@ -77,7 +50,7 @@ fn a_referenced_viewpoint_file_resolves_against_the_scene_folder() {
         demo()
     );
     // Text without a folder cannot resolve it, and says how to.
-    let e = err(&doc);
+    let e = scene_error(&doc);
     assert!(
         e.starts_with("viewpoints: \"sets/views.json\" is a file reference")
             && e.contains("Scene::from_path"),
@@ -116,19 +89,19 @@ fn version_rules_name_the_field() {
     let mut v1 = v2.clone();
     v1["version"] = json!(1);
     assert_eq!(
-        err(&v1),
+        scene_error(&v1),
         "viewpoints: needs scene format version 2 (this file says version 1)"
     );
     let mut both = v2.clone();
     both["candidates"] = serde_json::from_str::<Value>(demo_text()).unwrap()["candidates"].clone();
     assert_eq!(
-        err(&both),
+        scene_error(&both),
         "viewpoints: give either `candidates` or `viewpoints`, not both"
     );
     let mut neither = v2.clone();
     neither.as_object_mut().unwrap().remove("viewpoints");
     assert_eq!(
-        err(&neither),
+        scene_error(&neither),
         ".: missing field `candidates` (or `viewpoints`)"
     );
     let mut other_camera = v2.clone();
@@ -136,13 +109,13 @@ fn version_rules_name_the_field() {
     camera["pixel_sigma"] = json!(2.0);
     other_camera["camera"] = camera;
     assert_eq!(
-        err(&other_camera),
+        scene_error(&other_camera),
         "camera: differs from the viewpoint set's camera; give the camera once"
     );
     let mut three = v2.clone();
     three["version"] = json!(3);
     assert_eq!(
-        err(&three),
+        scene_error(&three),
         "version: unsupported version 3 (this build reads scene format versions 1 and 2)"
     );
 }
@@ -197,7 +170,7 @@ fn inline_errors_carry_paths_under_viewpoints() {
             Value::Array(items) => items[key.parse::<usize>().unwrap()] = value,
             other => panic!("cannot edit {other}"),
         }
-        let e = err(&doc);
+        let e = scene_error(&doc);
         assert!(
             e.starts_with(expected),
             "{pointer}: {e:?} does not start with {expected:?}"
@@ -207,9 +180,9 @@ fn inline_errors_carry_paths_under_viewpoints() {
     let mut dup = v2.clone();
     dup["viewpoints"]["candidates"][4]["id"] = dup["viewpoints"]["candidates"][0]["id"].clone();
     assert!(
-        err(&dup).starts_with("viewpoints.candidates[4].id: duplicate id \"v000\" (first used by viewpoints.candidates[0])"),
+        scene_error(&dup).starts_with("viewpoints.candidates[4].id: duplicate id \"v000\" (first used by viewpoints.candidates[0])"),
         "{}",
-        err(&dup)
+        scene_error(&dup)
     );
 }
 
