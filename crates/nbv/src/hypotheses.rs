@@ -724,12 +724,78 @@ impl ViewScorer {
         let upper = pairwise_bound(&weights, |a, b| kl[a * n + b]).max(lower);
         Ok(HypothesisMi { lower, upper })
     }
+
+    /// Merges `hypotheses` under the scorer's symmetries
+    /// ([`PoseHypotheses::merge_equivalent`], `options.merge_distance`) and prepares each
+    /// for scoring with [`ViewScorer::evaluate_hypotheses`].
+    ///
+    /// Errors: invalid options; a hypothesis whose covariance the scorer cannot prepare.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// use nbv::hypotheses::{HypothesisOptions, PoseHypotheses};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 1.0)], None)?;
+    /// # let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+    /// let bad = HypothesisOptions { visibility_flip: 0.7, ..Default::default() };
+    /// assert!(scorer.prepare_hypotheses(PoseHypotheses::single(belief), bad).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn prepare_hypotheses(
+        &self,
+        hypotheses: PoseHypotheses,
+        options: HypothesisOptions,
+    ) -> Result<PreparedHypotheses, NbvError> {
+        PreparedHypotheses::new(self, hypotheses, options)
+    }
+
+    /// Candidate `index` under competing hypotheses, as ranking scores it: gain
+    /// $I_{\text{lower}}(z; h) + \sum_h w_h g_h$ (module docs), with
+    /// [`ViewEvaluation::hypothesis_mi`] set; counts, cost and posterior are the
+    /// heaviest hypothesis's.
+    ///
+    /// Errors: those of [`ViewScorer::hypothesis_mi`] and [`ViewScorer::evaluate`].
+    ///
+    /// ```
+    /// use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// use nalgebra::Point3;
+    /// use nbv::hypotheses::{HypothesisOptions, PoseHypotheses, PoseHypothesis};
+    /// use nbv::problem::Candidate;
+    /// use nbv::scorer::ViewScorer;
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let points = ObjectPoints::try_new(&[Point3::new(0.05, 0.0, 0.0), Point3::new(0.0, 0.05, 0.0)], None)?;
+    /// let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// let at = |x| PoseHypothesis { weight: 1.0, belief: PoseGaussian::try_new(Se3::from_translation(Vector3::new(x, 0.0, 1.0)), Matrix6::identity() * 1e-6).unwrap() };
+    /// let prepared = scorer.prepare_hypotheses(PoseHypotheses::try_new(vec![at(0.0), at(0.1)])?, HypothesisOptions::default())?;
+    /// let e = scorer.evaluate_hypotheses(&prepared, 0, None)?;
+    /// let mi = e.hypothesis_mi.ok_or("no bounds")?;
+    /// // ln 2 for which hypothesis, plus half of each hypothesis's own gain.
+    /// let own: f64 = prepared.merged().hypotheses().iter()
+    ///     .map(|h| Ok::<_, nbv::NbvError>(0.5 * scorer.evaluate(&scorer.prepare(&h.belief)?, 0, None)?.gain_nats))
+    ///     .sum::<Result<f64, _>>()?;
+    /// approx::assert_relative_eq!(e.gain_nats, mi.lower + own, max_relative = 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn evaluate_hypotheses(
+        &self,
+        prepared: &PreparedHypotheses,
+        index: usize,
+        current: Option<&Se3>,
+    ) -> Result<ViewEvaluation, NbvError> {
+        prepared.evaluate(self, index, current)
+    }
 }
 
-/// Hypotheses ready for ranking: merged under the scorer's symmetries, each belief
-/// prepared, with the options they were compared with.
+/// Hypotheses ready for scoring ([`ViewScorer::prepare_hypotheses`]): merged under the
+/// scorer's symmetries, each belief prepared, with the options they were compared with.
 #[derive(Debug, Clone)]
-pub(crate) struct PreparedHypotheses {
+pub struct PreparedHypotheses {
     /// As given, before merging (kept so that new symmetries can merge afresh).
     pub(crate) given: PoseHypotheses,
     pub(crate) merged: PoseHypotheses,
@@ -756,6 +822,50 @@ impl PreparedHypotheses {
             prepared,
             options,
         })
+    }
+
+    /// The hypotheses after merging, in the order they are scored (heaviest first).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// use nbv::hypotheses::{HypothesisOptions, PoseHypotheses, PoseHypothesis};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 1.0)], None)?;
+    /// # let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+    /// // The same pose twice is one hypothesis.
+    /// let twice = PoseHypotheses::try_new(vec![PoseHypothesis { weight: 1.0, belief }; 2])?;
+    /// let prepared = scorer.prepare_hypotheses(twice, HypothesisOptions::default())?;
+    /// assert_eq!(prepared.merged().hypotheses().len(), 1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn merged(&self) -> &PoseHypotheses {
+        &self.merged
+    }
+
+    /// The options the hypotheses are compared and merged with.
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::Candidate;
+    /// # use nbv::scorer::ViewScorer;
+    /// use nbv::hypotheses::{HypothesisOptions, PoseHypotheses};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.0, 0.0, 1.0)], None)?;
+    /// # let scorer = ViewScorer::try_new(vec![Candidate::new("c", Se3::identity())], camera, PixelNoise::try_new(1.0)?, points)?;
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+    /// let prepared = scorer.prepare_hypotheses(PoseHypotheses::single(belief), HypothesisOptions::default())?;
+    /// assert_eq!(prepared.options().visibility_flip, 0.1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn options(&self) -> &HypothesisOptions {
+        &self.options
     }
 
     /// Candidate `index` under every hypothesis: the dominant hypothesis's counts, cost

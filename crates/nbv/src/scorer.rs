@@ -25,7 +25,7 @@ use fisher::symmetry::{ObjectSymmetries, SymmetryQuotient};
 use mesh::{OcclusionScene, SupportedPoints};
 use nalgebra::{Matrix6, Point3};
 use pose_belief::{PoseGaussian, Se3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::NbvError;
 use crate::cost::{CostModel, WeightedMotionCost};
@@ -132,7 +132,7 @@ impl NotSeen {
 /// measurement, nats: `lower` (pairwise Bhattacharyya) ≤ I ≤ `upper` (pairwise KL) ≤ H(w).
 /// Defined here, with the evaluation that carries it; the computation is
 /// [`ViewScorer::hypothesis_mi`] in [`crate::hypotheses`]. Serialised as `{"lower": …, "upper": …}`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HypothesisMi {
     /// The Bhattacharyya lower bound, nats.
     pub lower: f64,
