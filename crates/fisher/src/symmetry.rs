@@ -662,6 +662,40 @@ impl SymmetryQuotient {
         inv
     }
 
+    /// The belief over the quotient carried back into the tangent:
+    /// $W^{-1} \operatorname{blockdiag}(P\Sigma P^\top, 0)\, W^{-\top}$, the covariance of
+    /// $\xi$ with the spread along the symmetry directions removed (the pose error after
+    /// the symmetry has been used to bring it as close as it goes). A rule that reads
+    /// standard deviations along tangent directions reads this: for a can about $z$
+    /// through the origin its spin variance is 0 and its tilts are kept; for a sphere every
+    /// rotation variance is 0.
+    ///
+    /// ```
+    /// # use fisher::symmetry::{ContinuousSymmetry, ObjectSymmetries};
+    /// # use nalgebra::{Matrix6, Vector3};
+    /// let axis = ContinuousSymmetry::try_new(Vector3::z(), Vector3::zeros())?;
+    /// let q = ObjectSymmetries::try_new(vec![axis], vec![])?.quotient()?.ok_or("quotient")?;
+    /// let mut sigma = Matrix6::identity() * 1e-4;
+    /// sigma[(5, 5)] = 1e3; // the can's angle is unknown
+    /// let c = q.tangent_covariance(&sigma);
+    /// approx::assert_relative_eq!(c[(5, 5)], 0.0, epsilon = 1e-18);
+    /// approx::assert_relative_eq!(c[(3, 3)], 1e-4, max_relative = 1e-12);
+    /// approx::assert_relative_eq!(c[(0, 0)], 1e-4, max_relative = 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn tangent_covariance(&self, sigma: &Matrix6<f64>) -> Matrix6<f64> {
+        let mut c = self.covariance(sigma);
+        for i in self.dim..6 {
+            for j in 0..6 {
+                c[(i, j)] = 0.0;
+                c[(j, i)] = 0.0;
+            }
+        }
+        let inv = self.tangent_from_coordinates();
+        let out = inv * c * inv.transpose();
+        (out + out.transpose()) * 0.5
+    }
+
     /// The quotient's standard deviations from a padded covariance (the first $m$ square
     /// roots of its diagonal), e.g. a posterior computed from [`SymmetryQuotient::covariance`]
     /// and [`SymmetryQuotient::efficient_information`]; named by
