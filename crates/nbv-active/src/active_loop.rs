@@ -16,13 +16,17 @@
 //!
 //! Derivation: `docs/derivations/estimation-and-stopping.md`, sections 1 and 5.
 
-use nbv::scorer::ViewScorer;
-use nbv::symmetry::ObjectSymmetries;
+use nbv::hypotheses::{PoseHypotheses, PreparedHypotheses};
+use nbv::scorer::{HypothesisMi, ViewScorer};
+use nbv::symmetry::{ObjectSymmetries, SymmetryQuotient};
 use pose_belief::{PoseGaussian, Se3};
 use serde::{Deserialize, Serialize};
 
 use crate::ActiveError;
-use crate::estimate::{UpdateOutcome, UpdateSettings, update_belief};
+use crate::estimate::{UpdateOutcome, UpdateReport, UpdateSettings, update_belief};
+use crate::hypotheses::{
+    HypothesisLoopSettings, HypothesisScoring, HypothesisWeight, measurement_log_likelihoods,
+};
 use crate::policy::{SelectionPolicy, ViewScore};
 use crate::sensor::Sensor;
 #[cfg(doc)]
@@ -101,10 +105,23 @@ pub struct StepLog {
     /// belief was kept.
     pub outcome: Option<UpdateOutcome>,
     /// Standard deviation per tangent axis of the updated belief,
-    /// $[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$ (metres, radians).
+    /// $[\rho_x, \rho_y, \rho_z, \phi_x, \phi_y, \phi_z]$ (metres, radians). With a
+    /// continuous symmetry ([`ViewScorer::symmetry_quotient`]), the quotient's coordinates
+    /// followed by zeros, as `nbv rank` reports them (one axis: axis point x, y, z, tilt b,
+    /// tilt c; a sphere: centre x, y, z).
     pub posterior_std: [f64; 6],
     /// Error of the updated belief against the truth, when simulated.
     pub error_after: Option<PoseErrorLog>,
+    /// With competing hypotheses ([`ActiveLoop::run_hypotheses`]): the predicted bounds on
+    /// the information about which hypothesis is true, for the view taken (`None` under
+    /// [`HypothesisScoring::Dominant`], which does not compute them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hypothesis_mi: Option<HypothesisMi>,
+    /// With competing hypotheses: the weights after the update, pruning and merging,
+    /// heaviest first. `posterior_std`, `error_after` and the update's counts are then the
+    /// heaviest hypothesis's, and the entropies the joint (hypothesis, pose) belief's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hypotheses: Option<Vec<HypothesisWeight>>,
 }
 
 /// Everything a run of the loop did.
@@ -117,7 +134,9 @@ pub struct LoopLog {
     pub policy: String,
     /// Error of the prior against the truth, when simulated.
     pub initial_error: Option<PoseErrorLog>,
-    /// Entropy of the prior, nats (`prior_entropy`, as `nbv rank` calls it).
+    /// Entropy of the prior, nats (`prior_entropy`, as `nbv rank` calls it): over the
+    /// quotient with a continuous symmetry, and of the joint (hypothesis, pose) belief with
+    /// competing hypotheses, as the steps' entropies are.
     #[serde(rename = "prior_entropy")]
     pub initial_entropy_nats: f64,
     /// The steps, in order.
@@ -126,8 +145,16 @@ pub struct LoopLog {
     pub stop_reason: StopReason,
     /// Total cost of the views taken.
     pub total_cost: f64,
-    /// The final belief.
+    /// The final belief (with competing hypotheses, the heaviest one's Gaussian).
     pub final_belief: PoseGaussian,
+    /// With competing hypotheses: the prior's weights after merging; their `label`s are
+    /// the ones the steps' weights refer to.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prior_hypotheses: Option<Vec<HypothesisWeight>>,
+    /// In a simulation with competing hypotheses: the label of the hypothesis the truth
+    /// was drawn from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub true_hypothesis: Option<usize>,
 }
 
 /// The loop's fixed inputs: the view scorer (candidates, camera, noise, points, cost model),
@@ -173,6 +200,8 @@ pub struct ActiveLoop<'a> {
     /// ([`ViewScorer::symmetries`]). Set it to judge success with the object's symmetries while
     /// planning without them (a plain-gain baseline).
     pub success_symmetries: Option<ObjectSymmetries>,
+    /// How [`ActiveLoop::run_hypotheses`] scores, prunes and merges competing hypotheses.
+    pub hypotheses: HypothesisLoopSettings,
 }
 
 /// Default step cap of [`ActiveLoop::new`].
@@ -199,6 +228,7 @@ impl<'a> ActiveLoop<'a> {
             max_steps: DEFAULT_LOOP_MAX_STEPS,
             t_world_camera_start: None,
             success_symmetries: None,
+            hypotheses: HypothesisLoopSettings::default(),
         }
     }
 
@@ -280,8 +310,175 @@ impl<'a> ActiveLoop<'a> {
         stop: &StoppingRule,
         sensor: &mut dyn Sensor,
     ) -> Result<LoopLog, ActiveError> {
+        self.run_set(PoseHypotheses::single(*prior), false, policy, stop, sensor)
+    }
+
+    /// [`ActiveLoop::run`] from a belief of competing pose hypotheses
+    /// ([`nbv::hypotheses`]), with [`ActiveLoop::hypotheses`]' settings. The prior is merged
+    /// under the scorer's symmetries first. Each step:
+    ///
+    /// 1. scores the views as [`ActiveLoop::hypotheses`]' `scoring` says (by default as
+    ///    ranking does: the information about which hypothesis is true plus the weighted
+    ///    gain within each);
+    /// 2. observes the view taken and reweighs the hypotheses by Bayes' rule with the
+    ///    likelihood of what was measured
+    ///    ([`crate::hypotheses::measurement_log_likelihoods`]: pixels and visibility; a view
+    ///    in which nothing is measured is evidence too), dropping those whose weight falls
+    ///    below `prune_below`;
+    /// 3. updates each remaining hypothesis's Gaussian with the measurements
+    ///    ([`update_belief`]; one under which no measured point projects keeps its
+    ///    Gaussian), and merges the ones that have become one pose;
+    /// 4. checks the stopping rule with [`StoppingRule::check_hypotheses`] (the robot
+    ///    commits to the heaviest hypothesis).
+    ///
+    /// With one hypothesis this is [`ActiveLoop::run`], bit for bit, and the log carries
+    /// no hypothesis fields.
+    ///
+    /// Errors: those of [`ActiveLoop::run`], and invalid hypothesis settings.
+    ///
+    /// ```
+    /// use nbv::hypotheses::{PoseHypotheses, PoseHypothesis};
+    /// use nbv_active::active_loop::ActiveLoop;
+    /// use nbv_active::policy::InformationGreedy;
+    /// use nbv_active::sensor::SimulatedSensor;
+    /// use nbv_active::stopping::StoppingRule;
+    /// use pose_belief::{PoseGaussian, Se3, So3, Vector3};
+    /// let s = nbv_active::simulate::LoopScene::standard()?;
+    /// let scorer = s.scorer()?;
+    /// let active = ActiveLoop::new(&scorer);
+    /// // The box as detected, or turned a quarter about its z axis; the truth is the first.
+    /// let quarter = Se3::from_rotation(So3::exp(&Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2)));
+    /// let h = |t: Se3| PoseHypothesis { weight: 1.0, belief: PoseGaussian::try_new(t, *s.prior.covariance()).unwrap() };
+    /// let prior = PoseHypotheses::try_new(vec![h(Se3::identity()), h(quarter)])?;
+    /// let mut sensor = SimulatedSensor::new(&s.camera, &s.points, Se3::identity(), s.sigma_px, 1);
+    /// let log = active.run_hypotheses(&prior, &mut InformationGreedy, &StoppingRule::MaxViews { views: 1 }, &mut sensor)?;
+    /// // One view tells them apart: the rival is pruned.
+    /// let weights = log.steps[0].hypotheses.clone().ok_or("no weights")?;
+    /// assert_eq!(weights.len(), 1);
+    /// assert_eq!(weights[0].label, 0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn run_hypotheses(
+        &self,
+        prior: &PoseHypotheses,
+        policy: &mut dyn SelectionPolicy,
+        stop: &StoppingRule,
+        sensor: &mut dyn Sensor,
+    ) -> Result<LoopLog, ActiveError> {
+        self.run_set(prior.clone(), true, policy, stop, sensor)
+    }
+
+    /// Scores every available view under competing hypotheses, as
+    /// [`ActiveLoop::score_views`] does for one Gaussian, with the bounds on the
+    /// information about which hypothesis is true per view (`None` under
+    /// [`HypothesisScoring::Dominant`]).
+    fn score_views_hypotheses(
+        &self,
+        prepared: &PreparedHypotheses,
+        taken: &[bool],
+        remaining_cost: f64,
+        current: Option<&Se3>,
+    ) -> Result<(Vec<ViewScore>, Vec<Option<HypothesisMi>>), ActiveError> {
+        let merged = prepared.merged();
+        let dominant = self
+            .scorer
+            .prepare(&merged.hypotheses()[merged.dominant()].belief)?;
+        let n = self.scorer.candidates().len();
+        let mut scores = Vec::with_capacity(n);
+        let mut bounds = Vec::with_capacity(n);
+        for i in 0..n {
+            if !self.allow_repeats && taken.get(i).copied().unwrap_or(false) {
+                continue;
+            }
+            if self.scorer.cost(i, current)? > remaining_cost {
+                continue;
+            }
+            let e = match self.hypotheses.scoring {
+                HypothesisScoring::Mixture => {
+                    self.scorer.evaluate_hypotheses(prepared, i, current)?
+                }
+                HypothesisScoring::Dominant => self.scorer.evaluate(&dominant, i, current)?,
+            };
+            scores.push(ViewScore {
+                candidate: i,
+                gain_nats: e.gain_nats,
+                cost: e.cost,
+                points_seen: e.seen,
+            });
+            bounds.push(e.hypothesis_mi);
+        }
+        Ok((scores, bounds))
+    }
+
+    /// One Gaussian's update; `None` when nothing was measured, or (for a hypothesis
+    /// other than the one a single-Gaussian loop updates) when no measured point projects
+    /// under it.
+    fn update_one(
+        &self,
+        belief: &PoseGaussian,
+        view: &nbv::problem::Candidate,
+        measurements: &[crate::estimate::PixelMeasurement],
+        tolerate_unprojectable: bool,
+    ) -> Result<Option<UpdateReport>, ActiveError> {
+        if measurements.is_empty() {
+            return Ok(None);
+        }
+        match update_belief(
+            belief,
+            self.scorer.camera(),
+            &view.t_world_camera,
+            self.scorer.points(),
+            measurements,
+            &self.update,
+        ) {
+            Ok(out) => Ok(Some(out)),
+            Err(ActiveError::NoProjectableMeasurements { .. }) if tolerate_unprojectable => {
+                Ok(None)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The loop over a set of hypotheses (one for [`ActiveLoop::run`]); `mixture` says
+    /// whether the log carries the hypothesis fields.
+    fn run_set(
+        &self,
+        prior: PoseHypotheses,
+        mixture: bool,
+        policy: &mut dyn SelectionPolicy,
+        stop: &StoppingRule,
+        sensor: &mut dyn Sensor,
+    ) -> Result<LoopLog, ActiveError> {
+        let settings = &self.hypotheses;
+        if !(0.0..1.0).contains(&settings.prune_below) {
+            return Err(ActiveError::InvalidProbability {
+                field: "prune_below",
+                value: settings.prune_below,
+            });
+        }
         let truth = sensor.truth();
-        let mut belief = *prior;
+        // Merged once up front; labels index this set.
+        let mut set = if mixture {
+            self.scorer
+                .prepare_hypotheses(prior, settings.options)?
+                .merged()
+                .clone()
+        } else {
+            prior
+        };
+        let mut labels: Vec<usize> = (0..set.hypotheses().len()).collect();
+        let weights_of = |set: &PoseHypotheses, labels: &[usize]| {
+            set.hypotheses()
+                .iter()
+                .zip(labels)
+                .map(|(h, &label)| HypothesisWeight {
+                    label,
+                    weight: h.weight,
+                })
+                .collect::<Vec<_>>()
+        };
+        let prior_weights = mixture.then(|| weights_of(&set, &labels));
+        let prior_dominant = set.hypotheses()[set.dominant()].belief;
         let mut progress = LoopProgress::default();
         let candidates = self.scorer.candidates();
         let mut taken = vec![false; candidates.len()];
@@ -300,9 +497,28 @@ impl<'a> ActiveLoop<'a> {
         } else {
             None
         };
+        // With a continuous symmetry, entropies and standard deviations are the quotient's,
+        // as the gains are (`docs/derivations/symmetry.md`).
+        let quotient = self.scorer.symmetry_quotient();
+        let entropy = |set: &PoseHypotheses| {
+            let of = |b: &PoseGaussian| {
+                quotient.map_or_else(|| b.entropy_nats(), |q| quotient_entropy(q, b))
+            };
+            if mixture {
+                set.weight_entropy_nats()
+                    + set
+                        .hypotheses()
+                        .iter()
+                        .map(|h| h.weight * of(&h.belief))
+                        .sum::<f64>()
+            } else {
+                of(&set.hypotheses()[0].belief)
+            }
+        };
+        let prior_entropy = entropy(&set);
         let stop_reason = loop {
             if let Some(reason) =
-                stop.check_with_model(belief.covariance(), &progress, model.as_ref())?
+                stop.check_hypotheses(&set, quotient, &progress, model.as_ref())?
             {
                 break reason;
             }
@@ -311,12 +527,19 @@ impl<'a> ActiveLoop<'a> {
                     views_taken: progress.views_taken,
                 };
             }
-            let scores = self.score_views(
-                &belief,
-                &taken,
-                cost_budget - progress.total_cost,
-                current.as_ref(),
-            )?;
+            let remaining = cost_budget - progress.total_cost;
+            let dominant_belief = set.hypotheses()[set.dominant()].belief;
+            let (scores, bounds) = if mixture && set.hypotheses().len() > 1 {
+                let prepared = self
+                    .scorer
+                    .prepare_hypotheses(set.clone(), settings.options)?;
+                self.score_views_hypotheses(&prepared, &taken, remaining, current.as_ref())?
+            } else {
+                let scores =
+                    self.score_views(&dominant_belief, &taken, remaining, current.as_ref())?;
+                let bounds = vec![None; scores.len()];
+                (scores, bounds)
+            };
             let Some(pick) = policy.choose(self.scorer, &scores) else {
                 // Views are left out of `scores` only when taken or beyond the budget: with
                 // untaken views left and none offered, the cost budget is what stopped us.
@@ -343,21 +566,56 @@ impl<'a> ActiveLoop<'a> {
                 });
             }
             let measurements = sensor.observe(view)?;
-            let entropy_before = belief.entropy_nats();
-            let (iterations, outcome, points_dropped) = if measurements.is_empty() {
-                (0, None, 0)
+            let entropy_before = entropy(&set);
+            let mut dominant_report = None;
+            if set.hypotheses().len() == 1 {
+                // One Gaussian: the update alone (Bayes' rule on one weight is 1).
+                if let Some(out) = self.update_one(&dominant_belief, view, &measurements, false)? {
+                    set = PoseHypotheses::single(out.posterior);
+                    dominant_report = Some(out);
+                }
             } else {
-                let out = update_belief(
-                    &belief,
-                    self.scorer.camera(),
+                let log_l = measurement_log_likelihoods(
+                    self.scorer,
                     &view.t_world_camera,
-                    self.scorer.points(),
+                    &set,
                     &measurements,
-                    &self.update,
+                    &settings.options,
                 )?;
-                belief = out.posterior;
-                (out.iterations, Some(out.outcome), out.points_dropped)
-            };
+                let (weighed, kept) = set.bayes_update(&log_l, settings.prune_below)?;
+                let dominant = weighed.dominant();
+                let mut updated = Vec::with_capacity(kept.len());
+                for (k, h) in weighed.hypotheses().iter().enumerate() {
+                    let out = self.update_one(&h.belief, view, &measurements, true)?;
+                    if k == dominant {
+                        dominant_report = out;
+                    }
+                    updated.push(nbv::hypotheses::PoseHypothesis {
+                        weight: h.weight,
+                        belief: out.map_or(h.belief, |o| o.posterior),
+                    });
+                }
+                let kept_labels: Vec<usize> = kept.iter().map(|&i| labels[i]).collect();
+                let (merged, into) = PoseHypotheses::try_new(updated)?
+                    .merge_equivalent(self.scorer.symmetries(), settings.options.merge_distance)?;
+                // A merged hypothesis keeps the label of the first (heaviest) one that
+                // went into it.
+                let mut merged_labels = vec![usize::MAX; merged.hypotheses().len()];
+                let mut order: Vec<usize> = (0..into.len()).collect();
+                order.sort_by(|&a, &b| {
+                    weighed.hypotheses()[b]
+                        .weight
+                        .total_cmp(&weighed.hypotheses()[a].weight)
+                        .then(a.cmp(&b))
+                });
+                for i in order {
+                    if merged_labels[into[i]] == usize::MAX {
+                        merged_labels[into[i]] = kept_labels[i];
+                    }
+                }
+                set = merged;
+                labels = merged_labels;
+            }
             taken[score.candidate] = true;
             current = Some(view.t_world_camera);
             progress.views_taken += 1;
@@ -369,29 +627,64 @@ impl<'a> ActiveLoop<'a> {
                     cost: score.cost,
                 });
             }
+            let belief = set.hypotheses()[set.dominant()].belief;
             steps.push(StepLog {
                 step: steps.len() + 1,
                 view_id: view.id.clone(),
                 predicted_gain_nats: score.gain_nats,
                 entropy_before_nats: entropy_before,
-                entropy_after_nats: belief.entropy_nats(),
+                entropy_after_nats: entropy(&set),
                 cost: score.cost,
                 measurements: measurements.len(),
-                points_dropped,
-                iterations,
-                outcome,
-                posterior_std: belief.std_per_axis().into(),
+                points_dropped: dominant_report.map_or(0, |o| o.points_dropped),
+                iterations: dominant_report.map_or(0, |o| o.iterations),
+                outcome: dominant_report.map(|o| o.outcome),
+                posterior_std: reported_std(quotient, &belief),
                 error_after: truth.map(|t| PoseErrorLog::of(&belief, &t)),
+                hypothesis_mi: if mixture { bounds[pick] } else { None },
+                hypotheses: mixture.then(|| weights_of(&set, &labels)),
             });
         };
         Ok(LoopLog {
             policy: policy.name(),
-            initial_error: truth.map(|t| PoseErrorLog::of(prior, &t)),
-            initial_entropy_nats: prior.entropy_nats(),
+            initial_error: truth.map(|t| PoseErrorLog::of(&prior_dominant, &t)),
+            initial_entropy_nats: prior_entropy,
             steps,
             stop_reason,
             total_cost: progress.total_cost,
-            final_belief: belief,
+            final_belief: set.hypotheses()[set.dominant()].belief,
+            prior_hypotheses: prior_weights,
+            true_hypothesis: None,
         })
+    }
+}
+
+/// The differential entropy of `belief` over the quotient, nats:
+/// $\tfrac12 \ln\det(2\pi e\, P\Sigma P^\top)$ over its $m$ coordinates.
+fn quotient_entropy(quotient: &SymmetryQuotient, belief: &PoseGaussian) -> f64 {
+    let padded = quotient.covariance(belief.covariance());
+    let m = quotient.dim();
+    let logdet = padded
+        .cholesky()
+        .map_or(f64::NAN, |c| 2.0 * c.l().diagonal().map(f64::ln).sum());
+    0.5 * (m as f64 * (2.0 * std::f64::consts::PI * std::f64::consts::E).ln() + logdet)
+}
+
+/// The standard deviations a step reports: per tangent axis, or with a continuous
+/// symmetry the quotient's coordinates followed by zeros, as `nbv rank` reports them
+/// ([`SymmetryQuotient::coordinate_names`]).
+fn reported_std(quotient: Option<&SymmetryQuotient>, belief: &PoseGaussian) -> [f64; 6] {
+    match quotient {
+        None => belief.std_per_axis().into(),
+        Some(q) => {
+            let mut out = [0.0; 6];
+            for (o, s) in out
+                .iter_mut()
+                .zip(q.std(&q.covariance(belief.covariance())))
+            {
+                *o = s;
+            }
+            out
+        }
     }
 }

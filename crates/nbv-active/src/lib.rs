@@ -44,6 +44,7 @@
 pub mod active_loop;
 pub mod error;
 pub mod estimate;
+pub mod hypotheses;
 pub mod policy;
 pub mod sensor;
 pub mod simulate;

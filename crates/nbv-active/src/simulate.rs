@@ -10,13 +10,14 @@ use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
 use mesh::OcclusionScene;
 use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 use nbv::cost::WeightedMotionCost;
+use nbv::hypotheses::PoseHypotheses;
 use nbv::problem::Candidate;
 use nbv::scorer::ViewScorer;
 use nbv::symmetry::ObjectSymmetries;
 use pose_belief::sampling::tangent_sample;
 use pose_belief::{PoseGaussian, Se3};
-use rand::SeedableRng;
 use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::ActiveError;
@@ -61,8 +62,12 @@ pub struct LoopScene {
     pub points: ObjectPoints,
     /// The candidate views (with their fixed costs).
     pub candidates: Vec<Candidate>,
-    /// The prior belief on `T_world_object`.
+    /// The prior belief on `T_world_object` (with `hypotheses`, the heaviest one's).
     pub prior: PoseGaussian,
+    /// Competing pose hypotheses in place of the one Gaussian `prior` (`None`: `prior`):
+    /// the loop then runs [`ActiveLoop::run_hypotheses`], and truths drawn from the prior
+    /// come from the mixture.
+    pub hypotheses: Option<PoseHypotheses>,
     /// Pixel noise per axis (pixels).
     pub sigma_px: f64,
     /// Motion cost from the camera's current pose, added to each view's fixed cost (`None`:
@@ -180,6 +185,7 @@ impl LoopScene {
             points,
             candidates,
             prior,
+            hypotheses: None,
             sigma_px: 1.0,
             motion_cost: None,
             t_world_camera_start: None,
@@ -392,6 +398,52 @@ pub fn trial_truth(prior: &PoseGaussian, truth: &TruthSpec, seed: u64, trial: us
     }
 }
 
+/// The true pose of trial `trial` under competing hypotheses, and the index of the
+/// hypothesis it was drawn from: with [`TruthSpec::SampleFromPrior`], a hypothesis drawn by
+/// weight, then a pose from its Gaussian (one stream derived from `seed` and `trial`);
+/// a fixed truth has no hypothesis (`None`).
+///
+/// ```
+/// use nbv::hypotheses::{PoseHypotheses, PoseHypothesis};
+/// use nbv_active::simulate::{TruthSpec, trial_truth_hypotheses};
+/// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+/// let at = |x, w| PoseHypothesis { weight: w, belief: PoseGaussian::try_new(Se3::from_translation(Vector3::new(x, 0.0, 0.0)), Matrix6::identity() * 1e-8).unwrap() };
+/// let set = PoseHypotheses::try_new(vec![at(0.0, 0.3), at(1.0, 0.7)])?;
+/// let drawn: Vec<usize> = (0..1000).filter_map(|i| trial_truth_hypotheses(&set, &TruthSpec::SampleFromPrior, 9, i).1).collect();
+/// let ones = drawn.iter().filter(|&&h| h == 1).count();
+/// assert!((600..800).contains(&ones), "{ones}");
+/// let (t, h) = trial_truth_hypotheses(&set, &TruthSpec::SampleFromPrior, 9, 0);
+/// assert!((t.translation().x - h.map_or(-1.0, |h| h as f64)).abs() < 1e-3);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn trial_truth_hypotheses(
+    hypotheses: &PoseHypotheses,
+    truth: &TruthSpec,
+    seed: u64,
+    trial: usize,
+) -> (Se3, Option<usize>) {
+    match truth {
+        TruthSpec::Fixed { t_world_object } => (*t_world_object, None),
+        TruthSpec::SampleFromPrior => {
+            let mut rng = StdRng::seed_from_u64(split_seed(seed, trial as u64, 1));
+            let set = hypotheses.hypotheses();
+            let u: f64 = rng.random();
+            let mut acc = 0.0;
+            let mut label = set.len() - 1;
+            for (i, h) in set.iter().enumerate() {
+                acc += h.weight;
+                if u < acc {
+                    label = i;
+                    break;
+                }
+            }
+            let belief = &set[label].belief;
+            let xi = tangent_sample(belief.cholesky_lower(), &mut rng);
+            (belief.mean().compose(&Se3::exp(&xi)), Some(label))
+        }
+    }
+}
+
 /// Runs `spec.trials` seeded trials of the loop on `scene`, calling `on_trial` after each.
 ///
 /// Trial `i` draws its truth, pixel noise and (for the random policy) view choices from
@@ -436,9 +488,22 @@ pub fn run_simulation(
         t_world_camera_start: scene.t_world_camera_start,
         ..ActiveLoop::new(&scorer)
     };
+    // Truths are drawn from the merged hypotheses, whose indices the logs' labels are.
+    let hypotheses = match &scene.hypotheses {
+        Some(h) => Some(
+            scorer
+                .prepare_hypotheses(h.clone(), active.hypotheses.options)?
+                .merged()
+                .clone(),
+        ),
+        None => None,
+    };
     let mut trials = Vec::with_capacity(spec.trials);
     for i in 0..spec.trials {
-        let truth = trial_truth(&scene.prior, &spec.truth, spec.seed, i);
+        let (truth, label) = match &hypotheses {
+            Some(h) => trial_truth_hypotheses(h, &spec.truth, spec.seed, i),
+            None => (trial_truth(&scene.prior, &spec.truth, spec.seed, i), None),
+        };
         let mut sensor = SimulatedSensor::new(
             &scene.camera,
             &scene.points,
@@ -448,7 +513,15 @@ pub fn run_simulation(
         )
         .with_occlusion(scene.occlusion.clone());
         let mut policy = spec.policy.build(split_seed(spec.seed, i as u64, 3));
-        trials.push(active.run(&scene.prior, policy.as_mut(), &spec.stop, &mut sensor)?);
+        let log = match &hypotheses {
+            Some(h) => {
+                let mut log = active.run_hypotheses(h, policy.as_mut(), &spec.stop, &mut sensor)?;
+                log.true_hypothesis = label;
+                log
+            }
+            None => active.run(&scene.prior, policy.as_mut(), &spec.stop, &mut sensor)?,
+        };
+        trials.push(log);
         on_trial(i + 1);
     }
     let summary = summarise(&trials);

@@ -31,6 +31,7 @@ use rand::rngs::StdRng;
 use serde::{Deserialize, Serialize};
 
 use crate::ActiveError;
+use fisher::symmetry::SymmetryQuotient;
 use pose_belief::sampling::tangent_sample;
 use stats::{ProportionInterval, chi_square_cdf, clopper_pearson_interval, normal_within};
 
@@ -1085,6 +1086,97 @@ impl StoppingRule {
         progress: &LoopProgress,
         model: Option<&PoseErrorModel>,
     ) -> Result<Option<StopReason>, ActiveError> {
+        self.check_belief(
+            &Committed {
+                covariance,
+                quotient_covariance: covariance,
+                weight: 1.0,
+                spread: covariance,
+            },
+            progress,
+            model,
+        )
+    }
+
+    /// [`StoppingRule::check_with_model`] for a belief of competing hypotheses, the robot
+    /// committing to the heaviest one, $d$ (`docs/derivations/hypotheses.md` §7):
+    ///
+    /// - the success-probability and pose-error rules use $w_d \, P_d$, a lower bound on
+    ///   the mixture's probability of success (success under another hypothesis is
+    ///   counted as failure), $P_d$ being the rule's lower value under hypothesis $d$'s
+    ///   Gaussian;
+    /// - the direction-std rule reads the mixture's second moment about $d$'s mean
+    ///   ([`crate::hypotheses::mixture_second_moment`]), so a competing hypothesis far away
+    ///   keeps it from stopping until its weight is small;
+    /// - the budget rules are unchanged.
+    ///
+    /// With a symmetry `quotient` (the object's continuous symmetries,
+    /// [`fisher::symmetry::ObjectSymmetries::quotient`]), the direction-std and
+    /// success-probability rules read covariances carried into it and back
+    /// ([`SymmetryQuotient::tangent_covariance`]: no spread along the symmetry, which no
+    /// view can reduce and no grasp cares about); the pose-error rules already minimise over
+    /// the symmetries and read the full covariance.
+    ///
+    /// With one hypothesis and no quotient it is [`StoppingRule::check_with_model`] on its
+    /// covariance, bit for bit.
+    ///
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use nbv::hypotheses::{PoseHypotheses, PoseHypothesis};
+    /// use nbv_active::stopping::{DirectionGroup, DirectionStdRule, LoopProgress, StoppingRule};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3};
+    /// let rule = StoppingRule::DirectionStd(DirectionStdRule::try_new(vec![
+    ///     DirectionGroup::try_new("x", vec![nalgebra::Vector6::x()], 0.005)?,
+    /// ])?);
+    /// let at = |x, w| PoseHypothesis { weight: w, belief: PoseGaussian::try_new(Se3::from_translation(Vector3::new(x, 0.0, 0.0)), Matrix6::identity() * 1e-6).unwrap() };
+    /// let p = LoopProgress::default();
+    /// // 1 mm each, but a rival 10 cm away with weight 0.2: not yet.
+    /// let two = PoseHypotheses::try_new(vec![at(0.0, 0.8), at(0.1, 0.2)])?;
+    /// assert!(rule.check_hypotheses(&two, None, &p, None)?.is_none());
+    /// // The rival at weight 1e-4 adds only (1 mm)² of variance: stop.
+    /// let two = PoseHypotheses::try_new(vec![at(0.0, 1.0 - 1e-4), at(0.1, 1e-4)])?;
+    /// assert!(rule.check_hypotheses(&two, None, &p, None)?.is_some());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn check_hypotheses(
+        &self,
+        hypotheses: &nbv::hypotheses::PoseHypotheses,
+        quotient: Option<&SymmetryQuotient>,
+        progress: &LoopProgress,
+        model: Option<&PoseErrorModel>,
+    ) -> Result<Option<StopReason>, ActiveError> {
+        let dominant = &hypotheses.hypotheses()[hypotheses.dominant()];
+        let covariance = dominant.belief.covariance();
+        if hypotheses.hypotheses().len() == 1 && quotient.is_none() {
+            return self.check_with_model(covariance, progress, model);
+        }
+        let spread = crate::hypotheses::mixture_second_moment(hypotheses);
+        let (quotient_covariance, spread) = match quotient {
+            Some(q) => (
+                q.tangent_covariance(covariance),
+                q.tangent_covariance(&spread),
+            ),
+            None => (*covariance, spread),
+        };
+        self.check_belief(
+            &Committed {
+                covariance,
+                quotient_covariance: &quotient_covariance,
+                weight: dominant.weight,
+                spread: &spread,
+            },
+            progress,
+            model,
+        )
+    }
+
+    fn check_belief(
+        &self,
+        belief: &Committed<'_>,
+        progress: &LoopProgress,
+        model: Option<&PoseErrorModel>,
+    ) -> Result<Option<StopReason>, ActiveError> {
+        let covariance = belief.covariance;
         Ok(match self {
             Self::PoseError(rule) => {
                 let model = model.ok_or_else(|| ActiveError::InvalidParameter {
@@ -1095,25 +1187,24 @@ impl StoppingRule {
                     ),
                 })?;
                 let estimate = rule.estimate(covariance, model)?;
-                (estimate.interval.lower >= rule.min_probability).then_some(
-                    StopReason::PoseErrorReached {
-                        metric: rule.metric,
-                        max_error: rule.max_error,
-                        lower_probability: estimate.interval.lower,
-                        p_hat: estimate.p_hat,
-                        min_probability: rule.min_probability,
-                    },
-                )
+                let lower = belief.weight * estimate.interval.lower;
+                (lower >= rule.min_probability).then_some(StopReason::PoseErrorReached {
+                    metric: rule.metric,
+                    max_error: rule.max_error,
+                    lower_probability: lower,
+                    p_hat: belief.weight * estimate.p_hat,
+                    min_probability: rule.min_probability,
+                })
             }
             Self::DirectionStd(rule) => {
-                let groups = rule.evaluate(covariance);
+                let groups = rule.evaluate(belief.spread);
                 groups
                     .iter()
                     .all(|g| g.satisfied)
                     .then_some(StopReason::DirectionStdReached { groups })
             }
             Self::SuccessProbability(rule) => {
-                let lower = rule.lower_probability(covariance)?;
+                let lower = belief.weight * rule.lower_probability(belief.quotient_covariance)?;
                 (lower >= rule.min_probability).then_some(StopReason::SuccessProbabilityReached {
                     lower_probability: lower,
                     min_probability: rule.min_probability,
@@ -1131,7 +1222,7 @@ impl StoppingRule {
             }
             Self::AnyOf { rules } => {
                 for r in rules {
-                    if let Some(reason) = r.check_with_model(covariance, progress, model)? {
+                    if let Some(reason) = r.check_belief(belief, progress, model)? {
                         return Ok(Some(reason));
                     }
                 }
@@ -1139,4 +1230,15 @@ impl StoppingRule {
             }
         })
     }
+}
+
+/// What the belief-dependent rules read: the committed hypothesis's covariance (in full
+/// for the pose-error rules, carried through the symmetry quotient for the
+/// success-probability rule) and weight, and the spread about its mean (through the
+/// quotient too); all three are the covariance itself for one Gaussian and no symmetry.
+struct Committed<'a> {
+    covariance: &'a Matrix6<f64>,
+    quotient_covariance: &'a Matrix6<f64>,
+    weight: f64,
+    spread: &'a Matrix6<f64>,
 }

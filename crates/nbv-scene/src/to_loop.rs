@@ -18,8 +18,11 @@ impl Scene {
     /// ranking ([`Scene::camera`], [`Scene::object_points`]), and so is the occlusion
     /// ([`Scene::occlusion_scene`]), which both the scorer and the simulated sensor use.
     ///
-    /// Errors: a scene with `object.hypotheses` (the loop does not yet update hypothesis
-    /// weights); those of the camera and the points, and a motion cost between two views (or
+    /// With `object.hypotheses`, the loop scene carries them
+    /// ([`LoopScene::hypotheses`]; `prior` is the heaviest one's Gaussian), and the loop
+    /// runs over them ([`nbv_active::active_loop::ActiveLoop::run_hypotheses`]).
+    ///
+    /// Errors: those of the camera and the points, and a motion cost between two views (or
     /// from `current_view`) that is not finite, naming the field at fault.
     ///
     /// ```
@@ -33,12 +36,6 @@ impl Scene {
     /// # Ok::<(), nbv_scene::SceneError>(())
     /// ```
     pub fn to_loop_scene(&self) -> Result<LoopScene, SceneError> {
-        if self.object.hypotheses.is_some() {
-            return Err(nbv::NbvError::NeedsSingleGaussian {
-                operation: "the active loop",
-            }
-            .into());
-        }
         let motion_cost =
             WeightedMotionCost::new(self.cost.translation_weight, self.cost.rotation_weight)?;
         self.check_motion_costs(&motion_cost)?;
@@ -51,6 +48,7 @@ impl Scene {
                 .map(|c| Candidate::new(c.id.clone(), c.t_world_camera))
                 .collect(),
             prior: self.object.belief,
+            hypotheses: self.object.hypotheses.clone(),
             sigma_px: self.camera.noise.sigma_px(),
             motion_cost: Some(motion_cost),
             t_world_camera_start: self.current_view,

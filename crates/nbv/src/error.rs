@@ -112,7 +112,7 @@ pub enum NbvError {
     /// An operation that plans with one Gaussian belief was given a problem with competing
     /// pose hypotheses ([`crate::problem::ViewProblem::with_hypotheses`]).
     #[error(
-        "{operation} needs a single Gaussian belief; with competing pose hypotheses only ranking is supported so far"
+        "{operation} needs a single Gaussian belief; with competing pose hypotheses only ranking and the active loop are supported so far"
     )]
     NeedsSingleGaussian {
         /// What was asked for (`set selection`, ...).

@@ -6,6 +6,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)] // Tests: a failure should abort.
 
 mod estimate_update;
+mod loop_hypotheses;
 mod loop_policies;
 mod sensor_occlusion;
 mod stopping_bounds;

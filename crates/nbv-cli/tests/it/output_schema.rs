@@ -259,3 +259,51 @@ fn rank_json_with_hypotheses_carries_the_bounds() {
     ]);
     assert!(plain["views"][0].get("hypothesis_mi").is_none());
 }
+
+/// `simulate` on the two-hypothesis example: the trial logs carry the prior's weights, the
+/// truth's hypothesis and each step's weights and bounds, valid against the schema; the
+/// quarter turn is told apart by the first view, so one hypothesis is left after it and it
+/// is the one the truth came from.
+#[test]
+fn simulate_json_with_hypotheses_carries_the_weights() {
+    let scene = repo_root().join("examples/scenes/hypotheses/box-two-poses.json");
+    let scene = scene.to_str().unwrap();
+    let doc = ok_json(&[
+        "simulate", scene, "--format", "json", "--stop", "views:2", "--trials", "4", "--seed", "7",
+    ]);
+    let errors = Validator::new(&command_schema(&schema(), "simulate")).errors(&doc);
+    assert!(errors.is_empty(), "{errors:#?}");
+    for trial in doc["trials"].as_array().unwrap() {
+        let prior = trial["prior_hypotheses"].as_array().unwrap();
+        assert_eq!(prior.len(), 2);
+        assert!((prior[0]["weight"].as_f64().unwrap() - 0.7).abs() < 1e-12);
+        let truth = trial["true_hypothesis"].as_u64().unwrap();
+        let first = &trial["steps"][0];
+        // Within 1e-3 of the weights' entropy, all there is to tell.
+        let h_w = -(0.7f64 * 0.7f64.ln() + 0.3 * 0.3f64.ln());
+        let lower = first["hypothesis_mi"]["lower"].as_f64().unwrap();
+        assert!(
+            (lower - h_w).abs() < 1e-3 && lower <= h_w + 1e-12,
+            "{first}"
+        );
+        let weights = first["hypotheses"].as_array().unwrap();
+        assert_eq!(weights.len(), 1, "{first}");
+        assert_eq!(weights[0]["label"].as_u64().unwrap(), truth, "{trial}");
+    }
+    // A scene without hypotheses has none of the keys.
+    let demo = repo_root().join("examples/scenes/demo.json");
+    let plain = ok_json(&[
+        "simulate",
+        demo.to_str().unwrap(),
+        "--format",
+        "json",
+        "--stop",
+        "views:1",
+    ]);
+    for key in ["prior_hypotheses", "true_hypothesis"] {
+        assert!(plain["trials"][0].get(key).is_none(), "{key}");
+    }
+    for key in ["hypotheses", "hypothesis_mi"] {
+        assert!(plain["trials"][0]["steps"][0].get(key).is_none(), "{key}");
+    }
+}

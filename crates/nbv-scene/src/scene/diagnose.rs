@@ -280,7 +280,7 @@ impl Scene {
     /// scene, computes every view's cost, information, gain and score, and every motion cost
     /// the loop may charge. A scene that passes fails later only through a flag (a `--k`, a
     /// `--policy`, a `--stop`). Errors name the field to change ([`Scene::explain`]). A scene
-    /// with `object.hypotheses` is checked for ranking only: selection and the loop refuse
+    /// with `object.hypotheses` is checked for ranking and the loop: selection refuses
     /// hypotheses ([`nbv::NbvError::NeedsSingleGaussian`]).
     ///
     /// ```
@@ -298,14 +298,12 @@ impl Scene {
         problem
             .rank(&RankOptions::default())
             .map_err(|e| self.explain(e))?;
-        if self.object.hypotheses.is_some() {
-            // Selection and the loop refuse hypotheses by design (one Gaussian only so
-            // far); the ranking above is all such a scene supports.
-            return Ok(());
+        if self.object.hypotheses.is_none() {
+            // Selection refuses hypotheses (its certificates need one Gaussian).
+            problem
+                .information_problem(Parallelism::default())
+                .map_err(|e| self.explain(e))?;
         }
-        problem
-            .information_problem(Parallelism::default())
-            .map_err(|e| self.explain(e))?;
         self.to_loop_scene()?.scorer()?;
         Ok(())
     }

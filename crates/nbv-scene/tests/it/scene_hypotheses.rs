@@ -27,15 +27,11 @@ fn the_example_reads_with_normalised_weights_and_the_heaviest_as_belief() {
     let weights: Vec<f64> = set.hypotheses().iter().map(|h| h.weight).collect();
     assert_eq!(weights, [0.7, 0.3]);
     assert_eq!(scene.object.belief, set.hypotheses()[0].belief);
-    // Selection and the loop refuse it by name; `nbv check` still passes (ranking only).
+    // `nbv check` passes; the loop scene carries the hypotheses, the heaviest as prior.
     scene.check_commands().unwrap();
-    assert!(
-        scene
-            .to_loop_scene()
-            .unwrap_err()
-            .to_string()
-            .contains("the active loop needs a single Gaussian belief")
-    );
+    let loop_scene = scene.to_loop_scene().unwrap();
+    assert_eq!(loop_scene.hypotheses.as_ref(), Some(set));
+    assert_eq!(loop_scene.prior, set.hypotheses()[0].belief);
 }
 
 #[test]
