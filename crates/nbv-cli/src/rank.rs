@@ -120,11 +120,21 @@ fn to_json(ranking: &Ranking, top: usize) -> Result<String, CliError> {
 /// scenes without occlusion stay as they were.
 fn to_table(name: &str, ranking: &Ranking, top: usize, occluded: bool) -> String {
     let (prior_t, prior_r) = max_std_mm_mrad(&ranking.prior_std);
+    // Modulo a sphere's symmetry (axes through one point) no rotation is left to report.
+    let has_rotation = ranking.std_axes[3..].iter().any(Option::is_some);
+    let rotation = |r: f64, precision: usize, width: usize| {
+        if has_rotation {
+            format!("{r:>width$.precision$}")
+        } else {
+            format!("{:>width$}", "—")
+        }
+    };
     let mut out = format!(
-        "{name}: {} views, lambda {}, prior entropy {:.3} nats, prior max std {prior_t:.2} mm / {prior_r:.2} mrad\n",
+        "{name}: {} views, lambda {}, prior entropy {:.3} nats, prior max std {prior_t:.2} mm / {} mrad\n",
         ranking.views.len(),
         ranking.lambda,
         ranking.prior_entropy_nats,
+        rotation(prior_r, 2, 0),
     );
     let id_width = ranking
         .views
@@ -169,7 +179,7 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, occluded: bool) -> String
             String::new()
         };
         out.push_str(&format!(
-            "{:>4}  {:<id_width$}  {:>10.4}  {:>8.4}  {:>10.4}  {:>6}{hidden}  {:>11.3}  {:>12.3}{mi}{note}\n",
+            "{:>4}  {:<id_width$}  {:>10.4}  {:>8.4}  {:>10.4}  {:>6}{hidden}  {:>11.3}  {:>12}{mi}{note}\n",
             i + 1,
             v.id,
             v.gain_nats,
@@ -177,7 +187,7 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, occluded: bool) -> String
             v.score,
             v.seen,
             std_t,
-            std_r,
+            rotation(std_r, 3, 12),
         ));
     }
     if hypotheses {
