@@ -72,6 +72,13 @@ impl ActiveLoop {
             }
             settings = settings.with_huber_px(k);
         }
+        // The step-by-step loop keeps one Gaussian; with competing hypotheses it would
+        // silently keep only the heaviest (`nbv simulate` runs the hypothesis loop).
+        if scene.problem.hypotheses().is_some() {
+            return Err(nbv_error(nbv::NbvError::NeedsSingleGaussian {
+                operation: "nbv.ActiveLoop (the step-by-step loop)",
+            }));
+        }
         let n = scene.problem.candidates().len();
         Ok(Self {
             problem: scene.problem.clone(),

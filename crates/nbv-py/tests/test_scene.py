@@ -52,6 +52,9 @@ def test_hypothesis_bounds_equal_the_cli(cli):
     assert np.all(bounds[:, 0] <= bounds[:, 1])
     # One Gaussian: no bounds.
     assert nbv.Scene.from_file(SCENES[0]).rank().hypothesis_mi is None
+    # The step-by-step loop keeps one Gaussian and refuses hypotheses by name.
+    with pytest.raises(ValueError, match="nbv.ActiveLoop .* needs a single Gaussian belief"):
+        nbv.ActiveLoop(nbv.Scene.from_file(path))
 
 
 def test_threads_do_not_change_the_ranking(demo_path):
