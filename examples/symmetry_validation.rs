@@ -8,12 +8,8 @@ use std::error::Error;
 fn main() -> Result<(), Box<dyn Error>> {
     let path = "docs/validation.md";
     let doc = std::fs::read_to_string(path)?;
-    let head = match doc.find("## 4. ") {
-        Some(at) => &doc[..at],
-        None => doc.as_str(),
-    };
     let section = nbv_examples::symmetric_validation::symmetry_section()?;
-    std::fs::write(path, format!("{}\n\n{section}", head.trim_end()))?;
+    std::fs::write(path, nbv_examples::replace_section(&doc, 4, &section))?;
     eprintln!("wrote section 4 of {path}");
     Ok(())
 }

@@ -444,6 +444,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     )?;
     writeln!(md)?;
     md.push_str(&nbv_examples::symmetric_validation::symmetry_section()?);
+    md.push('\n');
+    md.push_str(&nbv_examples::hypothesis_validation::hypothesis_section()?);
     std::fs::write("docs/validation.md", md)?;
     eprintln!("wrote docs/validation.md, docs/validation_error.svg, docs/validation_nees.svg");
     Ok(())
