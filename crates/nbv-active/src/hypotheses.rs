@@ -88,8 +88,8 @@ pub struct HypothesisWeight {
 /// $k = L^\top \sum H_i^\top r_i / \sigma^2$ and $r_i = z_i - m_{h,i}$,
 ///
 /// $$
-/// \ln \mathcal N = -\tfrac12 \Big[ \tfrac{1}{\sigma^2}\textstyle\sum_i \lVert r_i \rVert^2
-///   - k^\top (I + K)^{-1} k + \ln\det(I + K) \Big] - m \ln(2\pi\sigma^2).
+/// \ln \mathcal N = -\tfrac12 \Big[ \tfrac{1}{\sigma^2}\textstyle\sum_i \lVert r_i \rVert^2 -
+///   k^\top (I + K)^{-1} k + \ln\det(I + K) \Big] - m \ln(2\pi\sigma^2).
 /// $$
 ///
 /// Errors: a measurement's point index out of range or pixel not finite, invalid options,
