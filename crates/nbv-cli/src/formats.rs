@@ -100,6 +100,10 @@ pub(crate) struct BopArgs {
     /// (absent: the ground truth of scene_gt.json).
     #[arg(long, value_name = "results.csv")]
     estimate: Option<PathBuf>,
+    /// Every estimate of (S, I, O) in --estimate as a competing hypothesis (the scene's
+    /// object.hypotheses), weighted by its score (equally when every score is 0).
+    #[arg(long, requires = "estimate")]
+    hypotheses: bool,
     /// The belief's standard deviations, millimetres and degrees (isotropic).
     #[arg(
         long,
@@ -141,6 +145,7 @@ fn import_bop(args: &BopArgs) -> Result<(), CliError> {
         image_id: args.image,
         obj_id: args.object,
         estimate: args.estimate.clone(),
+        hypotheses: args.hypotheses,
         covariance,
         sampling: ModelSampling {
             count: args.points as usize,

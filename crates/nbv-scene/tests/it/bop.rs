@@ -135,6 +135,7 @@ mod scene_import {
             image_id,
             obj_id,
             estimate: None,
+            hypotheses: false,
             covariance: prior(),
             sampling: ModelSampling {
                 count: 200,
@@ -193,6 +194,58 @@ mod scene_import {
             err.starts_with("scene_gt.json: \"0\"[0].cam_R_m2c: matrix is not a rotation"),
             "{err}"
         );
+    }
+
+    /// `--hypotheses`: both estimates of (1, 0, 2) in the fixture's results file, weighted
+    /// by score (0.9 and 0.4 of 1.3), the better one first and as the scene's belief; the
+    /// other is the ground truth's rotation moved 40 mm along camera x (world +y).
+    #[test]
+    fn every_estimate_becomes_a_hypothesis_weighted_by_score() {
+        let root = dataset();
+        let mut a = args(&root, 1, 0, 2);
+        a.estimate = Some(root.join("results/fixture_bop-test.csv"));
+        let best = import_scene(&a).unwrap();
+        a.hypotheses = true;
+        let imported = import_scene(&a).unwrap();
+        assert_eq!(imported.estimate_score, Some(0.9));
+        let scene = &imported.scene;
+        let set = scene.object.hypotheses.as_ref().unwrap().hypotheses();
+        assert_eq!(set.len(), 2);
+        assert_relative_eq!(set[0].weight, 0.9 / 1.3, epsilon = 1e-15);
+        assert_relative_eq!(set[1].weight, 0.4 / 1.3, epsilon = 1e-15);
+        assert_eq!(set[0].belief, best.scene.object.belief);
+        assert_eq!(scene.object.belief, set[0].belief);
+        let other = set[1].belief.mean();
+        assert_relative_eq!(
+            *other.translation(),
+            Vector3::new(0.15, 0.04, 0.0),
+            epsilon = 1e-9
+        );
+        let r_gt =
+            nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2);
+        assert_relative_eq!(other.rotation_matrix(), *r_gt.matrix(), epsilon = 1e-6);
+        assert!(
+            imported
+                .notes
+                .iter()
+                .any(|n| n.contains("2 estimates as competing hypotheses"))
+        );
+        // It is written as a version 2 scene and reads back (the quaternions to their
+        // last bit: the file's quaternion is renormalised on reading).
+        let again =
+            nbv_scene::scene::Scene::from_json_str(&scene.to_json_string().unwrap()).unwrap();
+        let back = again.object.hypotheses.as_ref().unwrap().hypotheses();
+        assert_eq!(back.len(), 2);
+        for (a, b) in back.iter().zip(set) {
+            assert_eq!(a.weight, b.weight);
+            let d = b.belief.mean().inverse().compose(a.belief.mean()).log();
+            assert!(d.norm() < 1e-15, "{d}");
+        }
+        // Hypotheses need a results file.
+        let mut no_file = args(&root, 1, 0, 2);
+        no_file.hypotheses = true;
+        let err = import_scene(&no_file).unwrap_err().to_string();
+        assert!(err.contains("hypotheses"), "{err}");
     }
 
     #[test]

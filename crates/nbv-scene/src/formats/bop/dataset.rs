@@ -9,6 +9,7 @@ use camera::json::{CameraJson, IntrinsicsJson};
 use camera::{Camera, ObjectPoints, PinholeIntrinsics};
 use mesh::{Unit, load_mesh};
 use nalgebra::{Matrix3, Vector3};
+use nbv::hypotheses::{PoseHypotheses, PoseHypothesis};
 use pose_belief::{FILE_ROTATION_MATRIX_TOLERANCE, PoseGaussian, Se3, So3};
 use serde_json::Value;
 
@@ -413,6 +414,10 @@ pub struct BopImport {
     /// A BOP19 results file whose highest-scored estimate of (scene, image, object) is the
     /// belief mean (`None`: the ground truth).
     pub estimate: Option<PathBuf>,
+    /// With `estimate`: every estimate of (scene, image, object) becomes a competing
+    /// hypothesis (`object.hypotheses`), weighted by its score (equally when every score
+    /// is 0), each with the covariance `covariance` gives at its own mean.
+    pub hypotheses: bool,
     /// The belief's covariance.
     pub covariance: BopCovariance,
     /// How model points are sampled from the model (the scene's `object.sample`).
@@ -479,7 +484,7 @@ fn read(path: &Path) -> Result<String, SceneError> {
 /// let dataset = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/bop");
 /// let imported = import_scene(&BopImport {
 ///     dataset, split: "test".into(), camera_type: None,
-///     scene_id: 1, image_id: 0, obj_id: 2, estimate: None,
+///     scene_id: 1, image_id: 0, obj_id: 2, estimate: None, hypotheses: false,
 ///     covariance: BopCovariance::PriorStd(PriorStd { translation_m: 0.005, rotation_rad: 0.035 }),
 ///     sampling: ModelSampling { count: 100, seed: 0, method: SamplingMethod::Even },
 ///     pixel_sigma_px: 1.0,
@@ -632,34 +637,58 @@ pub fn import_scene(args: &BopImport) -> Result<BopScene, SceneError> {
         ));
     }
 
-    let (t_camera_object, estimate_score) = match &args.estimate {
+    if args.hypotheses && args.estimate.is_none() {
+        return Err(field(
+            "hypotheses",
+            "competing hypotheses come from a results file's estimates: give one",
+        ));
+    }
+    // (T_camera_object, score) of each estimate used, the highest-scored first.
+    let estimates: Vec<(Se3, f64)> = match &args.estimate {
         Some(path) => {
-            let best = read_results_csv(&read(path)?, &name(path))?
+            let mut all: Vec<BopEstimate> = read_results_csv(&read(path)?, &name(path))?
                 .into_iter()
                 .filter(|e| {
                     (e.scene_id, e.im_id, e.obj_id) == (args.scene_id, args.image_id, args.obj_id)
                 })
-                .fold(None::<BopEstimate>, |best, e| match best {
-                    Some(b) if b.score >= e.score => Some(b),
-                    _ => Some(e),
-                })
-                .ok_or_else(|| {
-                    field(
+                .collect();
+            if all.is_empty() {
+                return Err(field(
+                    name(path),
+                    format!(
+                        "no estimate for scene {}, image {}, object {}",
+                        args.scene_id, args.image_id, args.obj_id
+                    ),
+                ));
+            }
+            // Stable: equal scores keep the file's order.
+            all.sort_by(|a, b| b.score.total_cmp(&a.score));
+            if args.hypotheses {
+                if let Some(e) = all
+                    .iter()
+                    .find(|e| !(e.score.is_finite() && e.score >= 0.0))
+                {
+                    return Err(field(
                         name(path),
                         format!(
-                            "no estimate for scene {}, image {}, object {}",
-                            args.scene_id, args.image_id, args.obj_id
+                            "estimate of score {} for scene {}, image {}, object {}: a hypothesis's \
+                             weight is its score, which must be finite and non-negative",
+                            e.score, args.scene_id, args.image_id, args.obj_id
                         ),
-                    )
-                })?;
-            (best.t_camera_object, Some(best.score))
+                    ));
+                }
+            } else {
+                all.truncate(1);
+            }
+            all.iter().map(|e| (e.t_camera_object, e.score)).collect()
         }
-        None => (
+        None => vec![(
             gt_of(args.image_id).ok_or_else(|| no_gt(args.image_id))?,
-            None,
-        ),
+            f64::NAN,
+        )],
     };
-    let mean = t_world_current.compose(&t_camera_object);
+    let estimate_score = args.estimate.as_ref().map(|_| estimates[0].1);
+    let mean = t_world_current.compose(&estimates[0].0);
 
     let resolved = std::fs::canonicalize(&model_path)
         .map_err(|e| field(name(&model_path), format!("cannot resolve the path: {e}")))?;
@@ -668,23 +697,50 @@ pub fn import_scene(args: &BopImport) -> Result<BopScene, SceneError> {
         notes.push(format!("{}: {warning}", name(&model_path)));
     }
     let (points_object, normals_object) = args.sampling.sample(&loaded.mesh);
-    let covariance = match args.covariance {
-        BopCovariance::PriorStd(prior) => prior.covariance(),
-        BopCovariance::Laplace => laplace_covariance(
-            &camera,
-            &t_world_current,
-            &mean,
-            &points_object,
-            &normals_object,
-        )?,
+    let belief_at = |mean: Se3| {
+        let covariance = match args.covariance {
+            BopCovariance::PriorStd(prior) => prior.covariance(),
+            BopCovariance::Laplace => laplace_covariance(
+                &camera,
+                &t_world_current,
+                &mean,
+                &points_object,
+                &normals_object,
+            )?,
+        };
+        PoseGaussian::try_new(mean, covariance)
+            .map_err(|e| field("object.covariance", e.to_string()))
     };
-    let belief = PoseGaussian::try_new(mean, covariance)
-        .map_err(|e| field("object.covariance", e.to_string()))?;
+    let belief = belief_at(mean)?;
+    let hypotheses = if args.hypotheses {
+        let all_zero = estimates.iter().all(|(_, score)| *score == 0.0);
+        let set = estimates
+            .iter()
+            .map(|(t_camera_object, score)| {
+                Ok(PoseHypothesis {
+                    weight: if all_zero { 1.0 } else { *score },
+                    belief: belief_at(t_world_current.compose(t_camera_object))?,
+                })
+            })
+            .collect::<Result<Vec<_>, SceneError>>()?;
+        notes.push(format!(
+            "{} estimates as competing hypotheses, weighted by {}",
+            set.len(),
+            if all_zero {
+                "nothing (every score is 0: equally)"
+            } else {
+                "score"
+            }
+        ));
+        Some(PoseHypotheses::try_new(set).map_err(|e| field("object.hypotheses", e.to_string()))?)
+    } else {
+        None
+    };
     let scene = Scene {
         camera,
         object: SceneObject {
             belief,
-            hypotheses: None,
+            hypotheses,
             points_object,
             normals_object: Some(normals_object),
             symmetries,
