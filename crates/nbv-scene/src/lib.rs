@@ -36,6 +36,7 @@ pub mod output;
 pub mod rules;
 mod sampling;
 pub mod scene;
+mod strict;
 mod to_loop;
 pub mod viewpoint_set;
 

@@ -213,15 +213,32 @@ fn path_error(err: serde_path_to_error::Error<serde_json::Error>) -> SceneError 
     }
 }
 
-/// The typed parse shared by every document of the format: syntax first, then
-/// `pre` on the JSON value (the version, so a newer file says so instead of
-/// listing unknown fields; then object shapes), then the typed parse with
-/// paths. `what` names the document in the "expected a … object" message.
+/// The typed parse shared by every document of the format.
+///
+/// First one parse that reads every struct from a JSON object only ([`crate::strict`]):
+/// when it reads and `pre_passes` says that `pre` would accept what it read, that is the
+/// document. Otherwise the full reader runs and says what is wrong: syntax first, then
+/// `pre` on the JSON value (the version, so a newer file says so instead of listing
+/// unknown fields; then object shapes), then the typed parse with paths. `what` names the
+/// document in the "expected a … object" message.
+///
+/// The first parse reads a subset of what the full reader's typed parse reads, giving
+/// the same value (the same deserializer: a struct from an object reads alike as a struct
+/// or as a map), and whatever it reads is also a JSON value (it ignores no field, so
+/// every number was range-checked). `pre_passes` must hold only where `pre` passes,
+/// given that every struct was an object: the document is then accepted by both paths
+/// alike, and every document the full reader refuses keeps its error.
 pub(crate) fn parse_document<T: serde::de::DeserializeOwned>(
     json: &str,
     what: &str,
     pre: impl FnOnce(&serde_json::Value) -> Result<(), SceneError>,
+    pre_passes: impl FnOnce(&T) -> bool,
 ) -> Result<T, SceneError> {
+    if let Some(t) = crate::strict::from_str::<T>(json)
+        && pre_passes(&t)
+    {
+        return Ok(t);
+    }
     let value: serde_json::Value = match serde_json::from_str(json) {
         Ok(value) => value,
         // The typed parse fails at the same spot and knows the path there.
@@ -310,10 +327,25 @@ impl Scene {
     }
 
     fn parse(json: &str, base_dir: Option<&Path>) -> Result<Self, SceneError> {
-        let file: SceneFile = parse_document(json, "scene", |value| {
-            check::check_version(value.get("version"))?;
-            check::object_shapes(value)
-        })?;
+        Self::parse_via(json, base_dir, check::object_shapes_pass)
+    }
+
+    /// [`Scene::parse`] with the one-parse path taken where `pre_passes` holds (never:
+    /// the full reader alone, which the tests compare it with).
+    fn parse_via(
+        json: &str,
+        base_dir: Option<&Path>,
+        pre_passes: fn(&SceneFile) -> bool,
+    ) -> Result<Self, SceneError> {
+        let file: SceneFile = parse_document(
+            json,
+            "scene",
+            |value| {
+                check::check_version(value.get("version"))?;
+                check::object_shapes(value)
+            },
+            pre_passes,
+        )?;
         check::scene(&file, base_dir)
     }
 
@@ -515,4 +547,157 @@ fn symmetries_to_file(symmetries: &ObjectSymmetries) -> Option<SymmetriesFile> {
 
 pub(crate) fn pose_to_file(t: &Se3) -> PoseJson {
     PoseJson::from(*t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Scene, check};
+    use serde_json::{Value, json};
+
+    /// A version-1 scene with every kind of object the format has there.
+    fn version_1() -> Value {
+        let pose = json!({"translation": [0.0, 0.0, 0.6], "quaternion": {"w": 1.0, "x": 0.0, "y": 0.0, "z": 0.0}});
+        json!({
+            "version": 1,
+            "camera": {"intrinsics": {"fx": 600.0, "fy": 600, "cx": 320, "cy": 240, "width": 640, "height": 480},
+                       "distortion": {"k1": 0.01}, "pixel_sigma": 1.0, "near": 0.05},
+            "object": {"pose": pose,
+                       "covariance": [[1e-4,0,0,0,0,0],[0,1e-4,0,0,0,0],[0,0,1e-4,0,0,0],
+                                      [0,0,0,1e-3,0,0],[0,0,0,0,1e-3,0],[0,0,0,0,0,1e-3]],
+                       "points": [[0.01, 0.02, 0.03], [-0.01, 0.0, 0.02]],
+                       "normals": [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]},
+            "current_view": {"translation": [0.0, 0.0, 0.0], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]},
+            "candidates": [
+                {"id": "a", "pose": {"translation": [0.0, 0.0, 0.0], "quaternion": {"w": 1, "x": 0, "y": 0, "z": 0}}},
+                {"id": "b", "pose": {"translation": [0.1, 0.0, 0.0], "quaternion": {"w": 0.0, "x": 1.0, "y": 0.0, "z": 0.0}}}
+            ],
+            "lambda": 0.5,
+            "cost": {"translation_weight": 1.0, "rotation_weight": 0.1}
+        })
+    }
+
+    /// A version-2 scene: inline viewpoints, hypotheses, symmetries, an occluder, visibility.
+    fn version_2() -> Value {
+        let mut doc = version_1();
+        let v1 = doc.clone();
+        let object = &mut doc["object"];
+        let pose = object["pose"].clone();
+        let covariance = object["covariance"].clone();
+        object["hypotheses"] = json!([{"weight": 1.0, "pose": pose, "covariance": covariance}]);
+        if let Some(o) = object.as_object_mut() {
+            o.remove("pose");
+            o.remove("covariance");
+        }
+        object["symmetries"] = json!({"continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0]}],
+                                      "discrete": [[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]]});
+        doc["version"] = json!(2);
+        doc["viewpoints"] =
+            json!({"version": 1, "camera": v1["camera"], "candidates": v1["candidates"]});
+        doc["occluders"] = json!([{"plane": {"point": [0, 0, 2], "normal": [0, 0, -1]}}]);
+        doc["visibility"] = json!({"self_occlusion": false});
+        if let Some(d) = doc.as_object_mut() {
+            d.remove("candidates");
+            d.remove("camera");
+        }
+        doc
+    }
+
+    /// Every document made from `doc` by one change at one place: each value replaced by
+    /// values of other shapes (arrays where objects go, the ROS quaternion), each key removed.
+    fn mutations(doc: &Value) -> Vec<Value> {
+        fn walk(doc: &Value, at: &mut Vec<Value>, here: &mut Vec<String>) {
+            let replacements = [
+                json!([]),
+                json!([1.0, 0.0, 0.0, 0.0]),
+                json!([[0.0, 0.0, 0.0], {"w": 1, "x": 0, "y": 0, "z": 0}]),
+                json!(null),
+                json!({}),
+                json!("x"),
+                json!(3),
+                json!(-0.0),
+            ];
+            let pointer: String = here.iter().map(|k| format!("/{k}")).collect();
+            for r in &replacements {
+                let mut m = doc.clone();
+                if let Some(v) = m.pointer_mut(&pointer) {
+                    *v = r.clone();
+                    at.push(m);
+                }
+            }
+            let Some(node) = doc.pointer(&pointer) else {
+                return;
+            };
+            let children: Vec<String> = match node {
+                Value::Object(map) => map.keys().cloned().collect(),
+                Value::Array(items) => (0..items.len()).map(|i| i.to_string()).collect(),
+                _ => Vec::new(),
+            };
+            for key in children {
+                if let Value::Object(_) = node {
+                    let mut m = doc.clone();
+                    if let Some(Value::Object(parent)) = m.pointer_mut(&pointer) {
+                        parent.remove(&key);
+                    }
+                    at.push(m);
+                }
+                here.push(key);
+                walk(doc, at, here);
+                here.pop();
+            }
+        }
+        let mut out = Vec::new();
+        walk(doc, &mut out, &mut Vec::new());
+        out
+    }
+
+    /// The reader's result, as it compares: the scene or the error's text.
+    fn read(text: &str, one_parse: bool) -> Result<Scene, String> {
+        let pre_passes = if one_parse {
+            check::object_shapes_pass
+        } else {
+            |_: &super::SceneFile| false
+        };
+        Scene::parse_via(text, None, pre_passes).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn the_one_parse_path_reads_and_refuses_as_the_full_reader() {
+        let mut texts = Vec::new();
+        for doc in [version_1(), version_2()] {
+            assert!(
+                read(&doc.to_string(), true).is_ok(),
+                "{:?}",
+                read(&doc.to_string(), true)
+            );
+            texts.extend(mutations(&doc).iter().map(Value::to_string));
+        }
+        let v1 = version_1().to_string();
+        // What a `Value` cannot hold: repeated keys, numbers out of range, trailing text.
+        texts.push(v1.replacen("\"lambda\":0.5", "\"lambda\":0.5,\"lambda\":0.5", 1));
+        texts.push(v1.replacen("\"version\":1", "\"version\":1,\"version\":1", 1));
+        texts.push(v1.replacen("\"w\":1", "\"w\":1,\"w\":1", 1));
+        texts.push(v1.replacen("0.6", "1e400", 1));
+        texts.push(v1.replacen("\"lambda\":0.5", "\"lambda\":1e-400", 1));
+        texts.push(format!("{v1} x"));
+        texts.push(format!("[{v1}]"));
+        texts.push(v1.replacen("\"version\":1", "\"version\":1.0", 1));
+        texts.push(v1.replacen("\"version\":1", "\"version\":3", 1));
+        let mut refused = 0;
+        for text in &texts {
+            let (fast, full) = (read(text, true), read(text, false));
+            assert_eq!(fast, full, "{text}");
+            refused += usize::from(full.is_err());
+        }
+        // The cases reach both outcomes, and the check of arrays for objects among the refusals.
+        assert!(
+            refused > 0 && refused < texts.len(),
+            "{refused} of {}",
+            texts.len()
+        );
+        assert!(
+            texts.iter().any(|t| read(t, true)
+                .is_err_and(|e| e.contains("expected an object with named fields"))),
+            "no shape refusal among the cases"
+        );
+    }
 }

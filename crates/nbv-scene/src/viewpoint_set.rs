@@ -49,30 +49,35 @@ impl ViewpointSet {
     /// assert!(err.to_string().starts_with(".: missing field `camera`"), "{err}");
     /// ```
     pub fn from_json_str(json: &str) -> Result<Self, SceneError> {
-        let file: ViewpointSetFile = parse_document(json, "viewpoint-set", |value| {
-            match value.get("version") {
-                Some(v) if v.as_u64() == Some(u64::from(VIEWPOINT_SET_FORMAT_VERSION)) => {}
-                Some(v) => {
-                    return Err(check::field(
-                        "version",
-                        format!(
-                            "unsupported version {v} (this build reads viewpoint-set format \
+        let file: ViewpointSetFile = parse_document(
+            json,
+            "viewpoint-set",
+            |value| {
+                match value.get("version") {
+                    Some(v) if v.as_u64() == Some(u64::from(VIEWPOINT_SET_FORMAT_VERSION)) => {}
+                    Some(v) => {
+                        return Err(check::field(
+                            "version",
+                            format!(
+                                "unsupported version {v} (this build reads viewpoint-set format \
                              version {VIEWPOINT_SET_FORMAT_VERSION})"
-                        ),
-                    ));
-                }
-                None => {
-                    return Err(check::field(
-                        "version",
-                        format!(
-                            "missing (this build reads viewpoint-set format version \
+                            ),
+                        ));
+                    }
+                    None => {
+                        return Err(check::field(
+                            "version",
+                            format!(
+                                "missing (this build reads viewpoint-set format version \
                              {VIEWPOINT_SET_FORMAT_VERSION})"
-                        ),
-                    ));
+                            ),
+                        ));
+                    }
                 }
-            }
-            check::viewpoint_set_shapes(value, "")
-        })?;
+                check::viewpoint_set_shapes(value, "")
+            },
+            |file: &ViewpointSetFile| file.version == VIEWPOINT_SET_FORMAT_VERSION,
+        )?;
         check::viewpoint_set(&file, "")
     }
 

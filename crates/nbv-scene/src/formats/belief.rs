@@ -91,39 +91,47 @@ pub struct BeliefRead {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn read(json: &str) -> Result<BeliefRead, SceneError> {
-    let file: BeliefFile = parse_document(json, "belief", |value| {
-        let version = value.get("version").and_then(serde_json::Value::as_u64);
-        match version {
-            Some(v) if (1..=u64::from(NEWEST_BELIEF_FORMAT_VERSION)).contains(&v) => {}
-            _ => {
-                return Err(check::field(
-                    "version",
-                    format!(
-                        "expected {BELIEF_FORMAT_VERSION} or {NEWEST_BELIEF_FORMAT_VERSION} (this \
+    let file: BeliefFile = parse_document(
+        json,
+        "belief",
+        |value| {
+            let version = value.get("version").and_then(serde_json::Value::as_u64);
+            match version {
+                Some(v) if (1..=u64::from(NEWEST_BELIEF_FORMAT_VERSION)).contains(&v) => {}
+                _ => {
+                    return Err(check::field(
+                        "version",
+                        format!(
+                            "expected {BELIEF_FORMAT_VERSION} or {NEWEST_BELIEF_FORMAT_VERSION} (this \
                          build reads belief format versions {BELIEF_FORMAT_VERSION} and \
                          {NEWEST_BELIEF_FORMAT_VERSION}), got {}",
-                        value
-                            .get("version")
-                            .map_or("nothing".to_owned(), ToString::to_string)
-                    ),
+                            value
+                                .get("version")
+                                .map_or("nothing".to_owned(), ToString::to_string)
+                        ),
+                    ));
+                }
+            }
+            if version == Some(1) && value.get("hypotheses").is_some() {
+                return Err(check::field(
+                    "hypotheses",
+                    "needs belief format version 2 (this file says version 1)",
                 ));
             }
-        }
-        if version == Some(1) && value.get("hypotheses").is_some() {
-            return Err(check::field(
-                "hypotheses",
-                "needs belief format version 2 (this file says version 1)",
-            ));
-        }
-        check::pose_at(value.get("pose"), "pose")?;
-        if let Some(list) = value.get("hypotheses").and_then(|h| h.as_array()) {
-            for (i, h) in list.iter().enumerate() {
-                check::object_at(Some(h), &format!("hypotheses[{i}]"))?;
-                check::pose_at(h.get("pose"), &format!("hypotheses[{i}].pose"))?;
+            check::pose_at(value.get("pose"), "pose")?;
+            if let Some(list) = value.get("hypotheses").and_then(|h| h.as_array()) {
+                for (i, h) in list.iter().enumerate() {
+                    check::object_at(Some(h), &format!("hypotheses[{i}]"))?;
+                    check::pose_at(h.get("pose"), &format!("hypotheses[{i}].pose"))?;
+                }
             }
-        }
-        Ok(())
-    })?;
+            Ok(())
+        },
+        // The checks above tell `"hypotheses": null` (refused in version 1) from no
+        // `hypotheses`, which the read file cannot: a belief file (a few hundred bytes)
+        // always takes the full reader.
+        |_| false,
+    )?;
     let (belief, hypotheses) = check::belief_or_hypotheses(
         file.pose.as_ref(),
         file.covariance.as_ref(),

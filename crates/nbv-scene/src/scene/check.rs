@@ -184,6 +184,18 @@ pub(crate) fn object_shapes(doc: &serde_json::Value) -> Result<(), SceneError> {
     object_at(doc.get("cost"), "cost")
 }
 
+/// Whether [`check_version`] and [`object_shapes`] accept the document that read as `file`
+/// with every struct from a JSON object (`crate::strict`): the version is one this build
+/// reads, and an inline `viewpoints`, kept as a JSON value, has objects where its structs go.
+pub(crate) fn object_shapes_pass(file: &SceneFile) -> bool {
+    (1..=NEWEST_SCENE_FORMAT_VERSION).contains(&file.version)
+        && file
+            .viewpoints
+            .as_ref()
+            .filter(|v| v.is_object())
+            .is_none_or(|inline| viewpoint_set_shapes(inline, "viewpoints.").is_ok())
+}
+
 fn finite(path: &str, value: f64) -> Result<f64, SceneError> {
     if value.is_finite() {
         Ok(value)
