@@ -109,9 +109,17 @@ fn stderr_is_terminal() -> bool {
 
 /// `nbv rank --format json` (the document shared with the Python package).
 fn to_json(ranking: &Ranking, top: usize) -> Result<String, CliError> {
+    // Without `--top`, the ranking as it is (`top` copies every view and its id).
+    let shortened;
+    let ranking = if top >= ranking.views.len() {
+        ranking
+    } else {
+        shortened = ranking.top(top);
+        &shortened
+    };
     json_text(&RankingDocument {
         version: OUTPUT_VERSION,
-        ranking: &ranking.top(top),
+        ranking,
     })
 }
 

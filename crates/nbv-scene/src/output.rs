@@ -64,10 +64,117 @@ pub struct SelectionDocument<'a> {
 /// # Ok::<(), nbv_scene::SceneError>(())
 /// ```
 pub fn json_text<T: Serialize + ?Sized>(doc: &T) -> Result<String, SceneError> {
-    let mut text = serde_json::to_string_pretty(doc)
-        .map_err(|e| field(".", format!("cannot serialise: {e}")))?;
-    text.push('\n');
-    Ok(text)
+    let cannot = |e: &dyn std::fmt::Display| field(".", format!("cannot serialise: {e}"));
+    let mut bytes = Vec::with_capacity(INITIAL_TEXT_BYTES);
+    doc.serialize(&mut serde_json::Serializer::with_formatter(
+        &mut bytes,
+        Pretty::default(),
+    ))
+    .map_err(|e| cannot(&e))?;
+    bytes.push(b'\n');
+    // serde_json writes UTF-8 only; the check is one fast pass over the text.
+    String::from_utf8(bytes).map_err(|e| cannot(&e))
+}
+
+/// The text buffer's first size: a document of a few views fits, and a long one grows
+/// from here by doubling.
+const INITIAL_TEXT_BYTES: usize = 4096;
+
+/// serde_json's `PrettyFormatter` with its two-space indent, byte for byte, but each
+/// line break and its indent written at once: serde_json writes the indent one level at
+/// a time, and on `nbv rank`'s document (most lines four or five levels deep) those small
+/// writes were most of the writing.
+#[derive(Default)]
+struct Pretty {
+    /// Nesting depth of the value being written.
+    depth: usize,
+    /// Whether the array or object just closed had an element.
+    has_value: bool,
+}
+
+/// `",\n"` and the deepest indent written at once; deeper lines add the rest in pieces.
+const BREAK_AND_INDENT: &[u8; 2 + 2 * 32] =
+    b",\n                                                                ";
+
+impl Pretty {
+    /// A line break (after a comma unless `first`) and the indent of the current depth.
+    fn line<W: ?Sized + std::io::Write>(&self, w: &mut W, first: bool) -> std::io::Result<()> {
+        let start = usize::from(first);
+        let indent = 2 * self.depth;
+        let max_indent = BREAK_AND_INDENT.len() - 2;
+        w.write_all(&BREAK_AND_INDENT[start..2 + indent.min(max_indent)])?;
+        let mut rest = indent.saturating_sub(max_indent);
+        while rest > 0 {
+            let n = rest.min(max_indent);
+            w.write_all(&BREAK_AND_INDENT[2..2 + n])?;
+            rest -= n;
+        }
+        Ok(())
+    }
+
+    fn close<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        bracket: &[u8],
+    ) -> std::io::Result<()> {
+        self.depth -= 1;
+        if self.has_value {
+            self.line(w, true)?;
+        }
+        w.write_all(bracket)
+    }
+}
+
+impl serde_json::ser::Formatter for Pretty {
+    fn begin_array<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.depth += 1;
+        self.has_value = false;
+        w.write_all(b"[")
+    }
+
+    fn end_array<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.close(w, b"]")
+    }
+
+    fn begin_array_value<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        self.line(w, first)
+    }
+
+    fn end_array_value<W: ?Sized + std::io::Write>(&mut self, _w: &mut W) -> std::io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
+
+    fn begin_object<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.depth += 1;
+        self.has_value = false;
+        w.write_all(b"{")
+    }
+
+    fn end_object<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.close(w, b"}")
+    }
+
+    fn begin_object_key<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        self.line(w, first)
+    }
+
+    fn begin_object_value<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        w.write_all(b": ")
+    }
+
+    fn end_object_value<W: ?Sized + std::io::Write>(&mut self, _w: &mut W) -> std::io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
 }
 
 /// The text of `nbv rank --format json --top N` for `ranking` (`top = usize::MAX` for
@@ -148,5 +255,39 @@ fn check_finite<T: Serialize + ?Sized>(doc: &T) -> Result<(), SceneError> {
                  f64 arithmetic)"
             ),
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::json_text;
+
+    /// What serde_json's own pretty printer writes, with the trailing newline.
+    fn serde_json_pretty(doc: &serde_json::Value) -> String {
+        let mut text = serde_json::to_string_pretty(doc).unwrap();
+        text.push('\n');
+        text
+    }
+
+    #[test]
+    fn the_text_is_serde_json_pretty_text_byte_for_byte() {
+        let mut deep = serde_json::json!([1, {"k": []}]);
+        for depth in 0..80 {
+            deep = if depth % 2 == 0 {
+                serde_json::json!([deep, [], {}])
+            } else {
+                serde_json::json!({"a": deep, "b": {}, "c": [[]], "e": "\u{e9}\"\n"})
+            };
+        }
+        for doc in [
+            serde_json::json!(1.5),
+            serde_json::json!([]),
+            serde_json::json!({}),
+            serde_json::json!({"version": 1, "views": [{"id": "v0", "std": [0.1, -2e-300]}]}),
+            serde_json::json!([[[]], [{}], {"x": [1, [2, [3]]]}]),
+            deep,
+        ] {
+            assert_eq!(json_text(&doc).unwrap(), serde_json_pretty(&doc));
+        }
     }
 }
