@@ -346,7 +346,7 @@ impl Scene {
             },
             pre_passes,
         )?;
-        check::scene(&file, base_dir)
+        check::scene(file, base_dir)
     }
 
     /// Reads a whole document from `reader`, then parses it as
@@ -380,7 +380,7 @@ impl Scene {
         // One set of rules, one place: check the file form.
         // Mesh references as resolved (relative to the working directory when the
         // scene's folder was), since a built scene has no folder of its own.
-        check::scene(&self.to_file(true), Some(Path::new("")))?;
+        check::scene(self.to_file(true), Some(Path::new("")))?;
         // Normals are stored unit length; code must keep them so.
         if let Some(normals) = &self.object.normals_object {
             for (i, n) in normals.iter().enumerate() {

@@ -78,7 +78,7 @@ impl ViewpointSet {
             },
             |file: &ViewpointSetFile| file.version == VIEWPOINT_SET_FORMAT_VERSION,
         )?;
-        check::viewpoint_set(&file, "")
+        check::viewpoint_set(file, "")
     }
 
     /// Reads and validates the viewpoint-set file at `path`.
@@ -112,7 +112,7 @@ impl ViewpointSet {
             candidates: candidates_to_file(&self.candidates),
         };
         // Check what code may have put in: ids, finite poses.
-        check::viewpoint_set(&file, "")?;
+        check::viewpoint_set(file.clone(), "")?;
         write::viewpoint_set_to_string(&file)
             .map_err(|e| check::field(".", format!("cannot serialise: {e}")))
     }

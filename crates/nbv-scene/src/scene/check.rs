@@ -2,6 +2,7 @@
 //! validated [`Scene`], reporting the first problem with its path.
 
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Point3, Vector3};
@@ -228,7 +229,7 @@ pub(crate) fn finite3(path: impl Fn() -> String, v: &[f64; 3]) -> Result<Vector3
 /// file's folder, or nowhere (a scene given as text).
 pub(crate) type BaseDir<'a> = Option<&'a Path>;
 
-pub(crate) fn scene(file: &SceneFile, base_dir: BaseDir<'_>) -> Result<Scene, SceneError> {
+pub(crate) fn scene(file: SceneFile, base_dir: BaseDir<'_>) -> Result<Scene, SceneError> {
     let version = check_version(Some(&serde_json::Value::from(file.version)))?;
     let (camera, candidates) = match (version, &file.viewpoints) {
         (1, Some(_)) => {
@@ -257,7 +258,7 @@ pub(crate) fn scene(file: &SceneFile, base_dir: BaseDir<'_>) -> Result<Scene, Sc
                 .camera
                 .as_ref()
                 .ok_or_else(|| field(".", "missing field `camera`"))?;
-            let candidates = file.candidates.as_deref().ok_or_else(missing_candidates)?;
+            let candidates = file.candidates.ok_or_else(missing_candidates)?;
             (
                 self::camera(camera)?,
                 self::candidates(candidates, "candidates")?,
@@ -367,7 +368,7 @@ fn viewpoints_of(
                 let path = e.path().to_string();
                 field(format!("viewpoints.{path}"), e.into_inner().to_string())
             })?;
-            viewpoint_set(&file, "viewpoints.")
+            viewpoint_set(file, "viewpoints.")
         }
         other => Err(field(
             "viewpoints",
@@ -381,7 +382,7 @@ fn viewpoints_of(
 
 /// Validates a viewpoint-set document; paths are prefixed with `prefix`.
 pub(crate) fn viewpoint_set(
-    file: &ViewpointSetFile,
+    file: ViewpointSetFile,
     prefix: &str,
 ) -> Result<ViewpointSet, SceneError> {
     if file.version != VIEWPOINT_SET_FORMAT_VERSION {
@@ -394,7 +395,7 @@ pub(crate) fn viewpoint_set(
         ));
     }
     let camera = self::camera(&file.camera).map_err(|e| prefixed(e, prefix))?;
-    let candidates = candidates(&file.candidates, &format!("{prefix}candidates"))?;
+    let candidates = candidates(file.candidates, &format!("{prefix}candidates"))?;
     Ok(ViewpointSet { camera, candidates })
 }
 
@@ -705,30 +706,56 @@ pub(crate) fn belief(
     })
 }
 
-fn candidates(files: &[CandidateFile], path: &str) -> Result<Vec<SceneCandidate>, SceneError> {
+/// The candidates, their ids moved into the scene (a copy of each would cost an
+/// allocation per candidate). Problems are reported in file order, as one pass would.
+fn candidates(files: Vec<CandidateFile>, path: &str) -> Result<Vec<SceneCandidate>, SceneError> {
     if files.is_empty() {
         return Err(field(path, "empty: at least one candidate view is needed"));
     }
+    // Candidates before the first bad id are checked (a pose there fails first), then
+    // that id's error is the answer.
+    let (stop, id_error) = match first_id_error(&files, path) {
+        Some((at, e)) => (at, Some(e)),
+        None => (files.len(), None),
+    };
+    let mut out = Vec::with_capacity(stop);
+    for (i, c) in files.into_iter().take(stop).enumerate() {
+        let t_world_camera = pose_in(&c.pose, || format!("{path}[{i}].pose"))?;
+        out.push(SceneCandidate {
+            id: c.id,
+            t_world_camera,
+        });
+    }
+    match id_error {
+        Some(e) => Err(e),
+        None => Ok(out),
+    }
+}
+
+/// The index and error of the first candidate whose id is empty or used before.
+fn first_id_error(files: &[CandidateFile], path: &str) -> Option<(usize, SceneError)> {
     let mut first_use: HashMap<&str, usize> = HashMap::with_capacity(files.len());
-    let mut out = Vec::with_capacity(files.len());
     for (i, c) in files.iter().enumerate() {
         let id_path = || format!("{path}[{i}].id");
         if c.id.trim().is_empty() {
-            return Err(field(id_path(), "empty id"));
+            return Some((i, field(id_path(), "empty id")));
         }
-        if let Some(&first) = first_use.get(c.id.as_str()) {
-            return Err(field(
-                id_path(),
-                format!("duplicate id {:?} (first used by {path}[{first}])", c.id),
-            ));
+        // One hash per id: the entry either is new or names the first use.
+        match first_use.entry(&c.id) {
+            Entry::Occupied(first) => {
+                let why = format!(
+                    "duplicate id {:?} (first used by {path}[{}])",
+                    c.id,
+                    first.get()
+                );
+                return Some((i, field(id_path(), why)));
+            }
+            Entry::Vacant(entry) => {
+                entry.insert(i);
+            }
         }
-        first_use.insert(&c.id, i);
-        out.push(SceneCandidate {
-            id: c.id.clone(),
-            t_world_camera: pose_in(&c.pose, || format!("{path}[{i}].pose"))?,
-        });
     }
-    Ok(out)
+    None
 }
 
 fn cost(file: Option<&CostFile>) -> Result<SceneCost, SceneError> {
