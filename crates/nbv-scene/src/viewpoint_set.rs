@@ -49,31 +49,36 @@ impl ViewpointSet {
     /// assert!(err.to_string().starts_with(".: missing field `camera`"), "{err}");
     /// ```
     pub fn from_json_str(json: &str) -> Result<Self, SceneError> {
-        let file: ViewpointSetFile = parse_document(json, "viewpoint-set", |value| {
-            match value.get("version") {
-                Some(v) if v.as_u64() == Some(u64::from(VIEWPOINT_SET_FORMAT_VERSION)) => {}
-                Some(v) => {
-                    return Err(check::field(
-                        "version",
-                        format!(
-                            "unsupported version {v} (this build reads viewpoint-set format \
+        let file: ViewpointSetFile = parse_document(
+            json,
+            "viewpoint-set",
+            |value| {
+                match value.get("version") {
+                    Some(v) if v.as_u64() == Some(u64::from(VIEWPOINT_SET_FORMAT_VERSION)) => {}
+                    Some(v) => {
+                        return Err(check::field(
+                            "version",
+                            format!(
+                                "unsupported version {v} (this build reads viewpoint-set format \
                              version {VIEWPOINT_SET_FORMAT_VERSION})"
-                        ),
-                    ));
-                }
-                None => {
-                    return Err(check::field(
-                        "version",
-                        format!(
-                            "missing (this build reads viewpoint-set format version \
+                            ),
+                        ));
+                    }
+                    None => {
+                        return Err(check::field(
+                            "version",
+                            format!(
+                                "missing (this build reads viewpoint-set format version \
                              {VIEWPOINT_SET_FORMAT_VERSION})"
-                        ),
-                    ));
+                            ),
+                        ));
+                    }
                 }
-            }
-            check::viewpoint_set_shapes(value, "")
-        })?;
-        check::viewpoint_set(&file, "")
+                check::viewpoint_set_shapes(value, "")
+            },
+            |file: &ViewpointSetFile| file.version == VIEWPOINT_SET_FORMAT_VERSION,
+        )?;
+        check::viewpoint_set(file, "")
     }
 
     /// Reads and validates the viewpoint-set file at `path`.
@@ -107,7 +112,7 @@ impl ViewpointSet {
             candidates: candidates_to_file(&self.candidates),
         };
         // Check what code may have put in: ids, finite poses.
-        check::viewpoint_set(&file, "")?;
+        check::viewpoint_set(file.clone(), "")?;
         write::viewpoint_set_to_string(&file)
             .map_err(|e| check::field(".", format!("cannot serialise: {e}")))
     }
