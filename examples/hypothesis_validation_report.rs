@@ -40,8 +40,8 @@ const TOP_ELEVATION_RAD: f64 = 1.4;
 /// Pixel noise, pixels.
 const SIGMA_PX: f64 = 4.0;
 
-/// The scene: the standard loop scene's box, camera and 32 views, pixel noise
-/// [`SIGMA_PX`], and two hypotheses.
+/// The scene: the standard loop scene's box and camera, its 32 views plus 8 nearly
+/// overhead, a pixel noise of 4 px, and the two hypotheses (also returned).
 pub fn two_hypothesis_scene() -> Result<(LoopScene, PoseHypotheses), Box<dyn Error>> {
     let mut scene = LoopScene::standard()?;
     scene.sigma_px = SIGMA_PX;
