@@ -218,12 +218,20 @@ fn check_measurements(
     if measurements.is_empty() {
         return Err(ActiveError::NothingSeen);
     }
+    check_each_measurement(points.len(), measurements)
+}
+
+/// Every measurement names a point among the `points` and has a finite pixel.
+pub(crate) fn check_each_measurement(
+    points: usize,
+    measurements: &[PixelMeasurement],
+) -> Result<(), ActiveError> {
     for (i, m) in measurements.iter().enumerate() {
-        if m.point_index >= points.len() {
+        if m.point_index >= points {
             return Err(ActiveError::PointIndexOutOfRange {
                 measurement: i,
                 point_index: m.point_index,
-                points: points.len(),
+                points,
             });
         }
         if !(m.uv.x.is_finite() && m.uv.y.is_finite()) {

@@ -17,7 +17,7 @@ use pose_belief::Se3;
 use serde::{Deserialize, Serialize};
 
 use crate::ActiveError;
-use crate::estimate::PixelMeasurement;
+use crate::estimate::{PixelMeasurement, check_each_measurement};
 
 /// How the loop scores views when the belief is a set of hypotheses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -131,19 +131,12 @@ pub fn measurement_log_likelihoods(
 ) -> Result<Vec<f64>, ActiveError> {
     options.validate()?;
     let points = scorer.points();
+    check_each_measurement(points.len(), measurements)?;
     let mut measured = vec![false; points.len()];
-    for (i, m) in measurements.iter().enumerate() {
-        let Some(slot) = measured.get_mut(m.point_index) else {
-            return Err(ActiveError::PointIndexOutOfRange {
-                measurement: i,
-                point_index: m.point_index,
-                points: points.len(),
-            });
-        };
-        if !(m.uv.x.is_finite() && m.uv.y.is_finite()) {
-            return Err(ActiveError::NonFiniteMeasurement { measurement: i });
+    for m in measurements {
+        if let Some(slot) = measured.get_mut(m.point_index) {
+            *slot = true;
         }
-        *slot = true;
     }
     let camera = scorer.camera();
     let sigma2 = scorer.noise().sigma_px().powi(2);
