@@ -247,8 +247,24 @@ impl<'a> ActiveLoop<'a> {
         current: Option<&Se3>,
     ) -> Result<Vec<ViewScore>, ActiveError> {
         let prepared = self.scorer.prepare(belief)?;
+        let (scores, _) = self.score_available(taken, remaining_cost, current, |i| {
+            self.scorer.evaluate(&prepared, i, current)
+        })?;
+        Ok(scores)
+    }
+
+    /// The views not taken (unless repeats are allowed) whose cost from `current` fits in
+    /// `remaining_cost`, each evaluated by `evaluate`, with its hypothesis bounds.
+    fn score_available(
+        &self,
+        taken: &[bool],
+        remaining_cost: f64,
+        current: Option<&Se3>,
+        mut evaluate: impl FnMut(usize) -> Result<nbv::scorer::ViewEvaluation, nbv::NbvError>,
+    ) -> Result<(Vec<ViewScore>, Vec<Option<HypothesisMi>>), ActiveError> {
         let n = self.scorer.candidates().len();
         let mut scores = Vec::with_capacity(n);
+        let mut bounds = Vec::with_capacity(n);
         for i in 0..n {
             if !self.allow_repeats && taken.get(i).copied().unwrap_or(false) {
                 continue;
@@ -256,15 +272,16 @@ impl<'a> ActiveLoop<'a> {
             if self.scorer.cost(i, current)? > remaining_cost {
                 continue;
             }
-            let e = self.scorer.evaluate(&prepared, i, current)?;
+            let e = evaluate(i)?;
             scores.push(ViewScore {
                 candidate: i,
                 gain_nats: e.gain_nats,
                 cost: e.cost,
                 points_seen: e.seen,
             });
+            bounds.push(e.hypothesis_mi);
         }
-        Ok(scores)
+        Ok((scores, bounds))
     }
 
     /// Runs the loop from `prior` until `stop` says so, the policy declines, no view is left,
@@ -383,31 +400,12 @@ impl<'a> ActiveLoop<'a> {
         let dominant = self
             .scorer
             .prepare(&merged.hypotheses()[merged.dominant()].belief)?;
-        let n = self.scorer.candidates().len();
-        let mut scores = Vec::with_capacity(n);
-        let mut bounds = Vec::with_capacity(n);
-        for i in 0..n {
-            if !self.allow_repeats && taken.get(i).copied().unwrap_or(false) {
-                continue;
+        self.score_available(taken, remaining_cost, current, |i| {
+            match self.hypotheses.scoring {
+                HypothesisScoring::Mixture => self.scorer.evaluate_hypotheses(prepared, i, current),
+                HypothesisScoring::Dominant => self.scorer.evaluate(&dominant, i, current),
             }
-            if self.scorer.cost(i, current)? > remaining_cost {
-                continue;
-            }
-            let e = match self.hypotheses.scoring {
-                HypothesisScoring::Mixture => {
-                    self.scorer.evaluate_hypotheses(prepared, i, current)?
-                }
-                HypothesisScoring::Dominant => self.scorer.evaluate(&dominant, i, current)?,
-            };
-            scores.push(ViewScore {
-                candidate: i,
-                gain_nats: e.gain_nats,
-                cost: e.cost,
-                points_seen: e.seen,
-            });
-            bounds.push(e.hypothesis_mi);
-        }
-        Ok((scores, bounds))
+        })
     }
 
     /// One Gaussian's update; `None` when nothing was measured, or (for a hypothesis
