@@ -183,9 +183,12 @@ fn format_table(report: &SimulationReport) -> String {
     let mut out = String::new();
     if let Some(first) = report.trials.first() {
         let _ = writeln!(out, "trial 1 ({}):", first.policy);
+        // With competing hypotheses, one more column: how many are left after the step,
+        // and the heaviest one's label and weight.
+        let hypotheses = first.prior_hypotheses.is_some();
         let _ = writeln!(
             out,
-            "{:>4}  {:<16} {:>10} {:>10} {:>13} {:>13} {:>8} {:>10} {:>11} {:>8}",
+            "{:>4}  {:<16} {:>10} {:>10} {:>13} {:>13} {:>8} {:>10} {:>11} {:>8}{}",
             "step",
             "id",
             "cost",
@@ -195,7 +198,12 @@ fn format_table(report: &SimulationReport) -> String {
             "seen",
             "err t/mm",
             "err r/mrad",
-            "nees"
+            "nees",
+            if hypotheses {
+                "  hypotheses (heaviest: label weight)"
+            } else {
+                ""
+            }
         );
         for s in &first.steps {
             let (t, r, n) = s.error_after.map_or((f64::NAN, f64::NAN, f64::NAN), |e| {
@@ -205,9 +213,17 @@ fn format_table(report: &SimulationReport) -> String {
                     e.nees,
                 )
             });
+            let weights = s
+                .hypotheses
+                .as_ref()
+                .and_then(|w| {
+                    w.first()
+                        .map(|h| format!("  {:>2} ({}: {:.4})", w.len(), h.label, h.weight))
+                })
+                .unwrap_or_default();
             let _ = writeln!(
                 out,
-                "  {:>2}  {:<16} {:>10.4} {:>10.3} {:>13.3} {:>13.3} {:>8} {:>10.3} {:>11.3} {:>8.2}",
+                "  {:>2}  {:<16} {:>10.4} {:>10.3} {:>13.3} {:>13.3} {:>8} {:>10.3} {:>11.3} {:>8.2}{weights}",
                 s.step,
                 s.view_id,
                 s.cost,
@@ -225,6 +241,9 @@ fn format_table(report: &SimulationReport) -> String {
             .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(str::to_owned)))
             .unwrap_or_default();
         let _ = writeln!(out, "stopped: {reason}");
+        if let Some(truth) = first.true_hypothesis {
+            let _ = writeln!(out, "the truth was drawn from hypothesis {truth}");
+        }
     }
     let s = &report.summary;
     let _ = writeln!(out, "\nsummary over {} trials:", s.trials);
