@@ -902,6 +902,12 @@ pub fn ranking_order(a: (f64, &str), b: (f64, &str)) -> Ordering {
 /// Position of each id in ascending order; errors on duplicates.
 pub(crate) fn id_ranks<'s>(ids: impl Iterator<Item = &'s str>) -> Result<Vec<usize>, NbvError> {
     let ids: Vec<&str> = ids.collect();
+    // Ids already in strictly ascending order (the default ids, and generated scenes') are
+    // their own ranks, with no duplicate: one pass instead of a sort of 10 000 strings
+    // (about 150 instructions an id, on every `nbv.rank` call).
+    if ids.windows(2).all(|w| w[0] < w[1]) {
+        return Ok((0..ids.len()).collect());
+    }
     let mut order: Vec<usize> = (0..ids.len()).collect();
     order.sort_unstable_by(|&a, &b| ids[a].cmp(ids[b]));
     let mut rank = vec![0; ids.len()];
@@ -916,4 +922,22 @@ pub(crate) fn id_ranks<'s>(ids: impl Iterator<Item = &'s str>) -> Result<Vec<usi
         rank[window[1]] = position + 1;
     }
     Ok(rank)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn id_ranks_of_sorted_and_shuffled_ids() {
+        let ranks = |ids: &[&str]| id_ranks(ids.iter().copied()).map_err(|e| e.to_string());
+        // Already ascending: the fast path.
+        assert_eq!(ranks(&["a", "b", "c"]), Ok(vec![0, 1, 2]));
+        // Not ascending: the sort.
+        assert_eq!(ranks(&["c", "a", "b"]), Ok(vec![2, 0, 1]));
+        // Equal neighbours are not ascending, so duplicates reach the sort's check.
+        assert!(ranks(&["a", "a", "b"]).is_err());
+        assert!(ranks(&["b", "a", "b"]).is_err());
+        assert_eq!(ranks(&[]), Ok(vec![]));
+    }
 }
