@@ -123,15 +123,59 @@ impl Parallelism {
     /// # Ok::<(), nbv::NbvError>(())
     /// ```
     pub fn install<R: Send>(self, f: impl FnOnce() -> R + Send) -> Result<R, NbvError> {
-        match self.pool_size() {
-            Some(n) => {
-                let pool = rayon::ThreadPoolBuilder::new()
+        Ok(self.local_pool()?.install(f))
+    }
+
+    /// The local pool this asks for ([`Parallelism::pool_size`]), built once so that a
+    /// caller can run several steps in it: each [`LocalPool::install`] runs in the same
+    /// threads, without building a pool per step. With no local pool (serial, or rayon's
+    /// global pool) `install` runs on the caller's thread.
+    ///
+    /// Between the steps the caller's own thread can do the serial work, so that what it
+    /// allocates and frees stays in its own allocator arena: a 10 000-view problem built and
+    /// dropped on a pool worker made that worker's arena return its memory to the system on
+    /// every call, and the next call's results paid about 1200 page faults (2.4 ms) to get
+    /// it back (`docs/python.md`).
+    ///
+    /// Errors: [`NbvError::ThreadPool`] when the pool cannot be built.
+    ///
+    /// ```
+    /// use nbv::parallel::Parallelism;
+    /// let pool = Parallelism::threads(2).local_pool()?;
+    /// assert_eq!(pool.install(rayon::current_num_threads), 2);
+    /// // A second step in the same two threads.
+    /// assert!(pool.install(|| rayon::current_thread_index().is_some()));
+    /// assert_eq!(Parallelism::Serial.local_pool()?.install(|| 7), 7);
+    /// # Ok::<(), nbv::NbvError>(())
+    /// ```
+    pub fn local_pool(self) -> Result<LocalPool, NbvError> {
+        let pool = match self.pool_size() {
+            Some(n) => Some(
+                rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
                     .build()
-                    .map_err(|source| NbvError::ThreadPool { threads: n, source })?;
-                Ok(pool.install(f))
-            }
-            None => Ok(f()),
+                    .map_err(|source| NbvError::ThreadPool { threads: n, source })?,
+            ),
+            None => None,
+        };
+        Ok(LocalPool { pool })
+    }
+}
+
+/// A local rayon pool of the size a [`Parallelism`] asks for, or none (serial, or rayon's
+/// global pool): see [`Parallelism::local_pool`].
+#[derive(Debug)]
+pub struct LocalPool {
+    pool: Option<rayon::ThreadPool>,
+}
+
+impl LocalPool {
+    /// Runs `f` in the pool (rayon work inside `f` uses it), or on the caller's thread
+    /// when there is no local pool.
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(pool) => pool.install(f),
+            None => f(),
         }
     }
 }
