@@ -4,11 +4,12 @@
 use camera::{BrownConrady, Distortion, ObjectPoints, PinholeIntrinsics, PixelNoise};
 use fisher::{GaussianPrior6, Information6};
 use nbv::cost::{DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, WeightedMotionCost};
-use nbv::parallel::Parallelism;
+use nbv::parallel::{LocalPool, Parallelism};
 use nbv::problem::{Candidate, ViewProblem};
 use nbv::rank::RankOptions;
 use nbv::scorer::ViewScorer;
 use numpy::PyArrayDyn;
+use pose_belief::Se3;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
@@ -391,23 +392,28 @@ pub(crate) fn rank(
     let belief = belief.belief;
     let parallelism = Parallelism::from_count(threads);
     let ranking = py.detach(move || {
-        parallelism
-            .install(move || {
-                let candidates = candidates_from_row_major(ids, &pose_data, parallelism)?;
-                ViewProblem::try_new(candidates, camera, noise, belief, points)
-                    .and_then(|p| p.with_current_view(current_view))
-                    .and_then(|p| p.with_lambda(lam))
-                    .map(|p| p.with_cost_model(cost))
-                    // The pool (if any) is the one `install` built.
-                    .and_then(|p| p.rank(&RankOptions::new(in_pool(parallelism))))
-                    .map_err(nbv_error)
-            })
-            .map_err(nbv_error)?
+        // One pool for the conversion and the ranking. Only the parallel steps run in it:
+        // the problem is built and dropped on this thread, so that a pool worker allocates
+        // no more than in `Scene.rank`. Built and dropped on a worker, the problem (and the
+        // conversion's scratch) pushed the worker's allocator arena past glibc's trim
+        // threshold, which handed the memory back to the system on every call; the next
+        // call's ranking then paid ~1200 page faults (~2.4 ms, 2 threads) to get it back.
+        let pool = parallelism.local_pool().map_err(nbv_error)?;
+        let candidates = candidates_from_row_major(ids, &pose_data, &pool, parallelism)?;
+        drop(pose_data);
+        let problem = ViewProblem::try_new(candidates, camera, noise, belief, points)
+            .and_then(|p| p.with_current_view(current_view))
+            .and_then(|p| p.with_lambda(lam))
+            .map(|p| p.with_cost_model(cost))
+            .map_err(nbv_error)?;
+        // The pool (if any) is the one built above.
+        pool.install(|| problem.rank(&RankOptions::new(in_pool(parallelism))))
+            .map_err(nbv_error)
     });
     Ok(Ranking { ranking: ranking? })
 }
 
-/// The parallelism to ask for inside [`Parallelism::install`]: the installed pool
+/// The parallelism to ask for inside [`LocalPool::install`]: the installed pool
 /// (`Available`), or serial when serial was asked for.
 fn in_pool(parallelism: Parallelism) -> Parallelism {
     if parallelism.is_serial() {
@@ -417,12 +423,13 @@ fn in_pool(parallelism: Parallelism) -> Parallelism {
     }
 }
 
-/// Candidates from ids and their row-major 4×4 `T_world_camera`s (16 entries each), on
-/// the current pool unless `parallelism` is serial; an error names the first bad pose
+/// Candidates from ids and their row-major 4×4 `T_world_camera`s (16 entries each),
+/// converted in `pool` unless `parallelism` is serial; an error names the first bad pose
 /// (`candidates[3]`).
 fn candidates_from_row_major(
     ids: Vec<String>,
     data: &[f64],
+    pool: &LocalPool,
     parallelism: Parallelism,
 ) -> PyResult<Vec<Candidate>> {
     let convert = |(i, (id, m)): (usize, (String, &[f64]))| {
@@ -430,23 +437,34 @@ fn candidates_from_row_major(
             .map(|t| Candidate::new(id, t))
             .map_err(|e| arg_error(&format!("candidates[{i}]"), e))
     };
-    if parallelism.is_serial() {
+    let serial = |ids: Vec<String>| -> PyResult<Vec<Candidate>> {
         ids.into_iter()
             .zip(data.chunks_exact(16))
             .enumerate()
             .map(convert)
             .collect()
-    } else {
-        // Collected in full, then the first error in input order is reported, as on
-        // the serial path (a parallel `collect` into a `Result` may return any one).
-        let all: Vec<PyResult<Candidate>> = ids
-            .into_par_iter()
-            .zip(data.par_chunks_exact(16))
-            .enumerate()
-            .map(convert)
-            .collect();
-        all.into_iter().collect()
+    };
+    if parallelism.is_serial() {
+        return serial(ids);
     }
+    // The poses are converted in the pool into a buffer this thread allocated (so it
+    // stays in this thread's allocator arena), as `Option`s; the ids are moved in here.
+    // A bad pose is found again serially, for the first error in input order with its
+    // message (a parallel `collect` into a `Result` may return any one).
+    let mut converted: Vec<Option<Se3>> = Vec::with_capacity(ids.len());
+    pool.install(|| {
+        data.par_chunks_exact(16)
+            .map(|m| pose_from_row_major(m).ok())
+            .collect_into_vec(&mut converted);
+    });
+    if converted.iter().any(Option::is_none) {
+        return serial(ids);
+    }
+    Ok(ids
+        .into_iter()
+        .zip(converted.into_iter().flatten())
+        .map(|(id, t)| Candidate::new(id, t))
+        .collect())
 }
 
 /// Default ids: the input positions, zero-padded to one width so that the id tie rule
