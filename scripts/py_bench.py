@@ -14,7 +14,11 @@ Times, on the same generated scene and thread count:
 
 in ``--rounds`` interleaved rounds, and prints each side's best time and the Python
 overhead over ``nbv bench`` (best against best, and the median over rounds of the
-same-round ratio), as JSON lines and a table. Run it on a quiet machine, with a release build of both:
+same-round ratio), as JSON lines and a table. Each Python call also gets its overhead
+over ``Scene.rank`` in the same process (best against best: what building the problem
+from arrays adds, which another process's drift cannot blur) and its page faults per
+call (a call that hands memory back to the system and faults it in again shows here
+first); the table ends with the load average before and after and the CPU. Run it on a quiet machine, with a release build of both:
 
     cargo build --release -p nbv-cli
     pip install ./crates/nbv-py            # release build of the extension
@@ -33,6 +37,7 @@ checks that both runs gave the same records.
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -50,13 +55,27 @@ def default_nbv():
     return target / "release" / "nbv"
 
 
-def min_seconds(f, repeat):
+def min_seconds(f, repeat, faults):
+    """The best of `repeat` calls of `f`; adds the calls' minor page faults to `faults[0]`."""
     best = float("inf")
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
     for _ in range(repeat):
         start = time.perf_counter()
         f()
         best = min(best, time.perf_counter() - start)
+    faults[0] += resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
     return best
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            info = dict(
+                (k.strip(), v.strip()) for k, _, v in (line.partition(":") for line in f) if v
+            )
+    except OSError:
+        return "unknown CPU"
+    return f"{info.get('model name', '?')} (family {info.get('cpu family', '?')} model {info.get('model', '?')})"
 
 
 def main():
@@ -96,6 +115,7 @@ def main():
             translation_weight=scene.translation_weight, rotation_weight=scene.rotation_weight,
         )
         rows = []
+        load_before = os.getloadavg()
         for threads in args.threads:
             # One untimed call each, as `nbv bench` warms nothing either but the first
             # call from Python also builds the thread pool's stacks and pages the code.
@@ -116,6 +136,7 @@ def main():
             # per round: the overhead is the median over rounds of best Python / best Rust
             # in the same round, and the best over all rounds of each side.
             rust_best, py_best = [], {name: [] for name in timed}
+            faults = {name: [0] for name in timed}
             for _ in range(args.rounds):
                 out = subprocess.run(
                     [str(args.nbv), "bench", str(scene_path), "--threads", str(threads),
@@ -124,7 +145,8 @@ def main():
                 )
                 rust_best.append(json.loads(out.stdout)["min_time"])
                 for name, f in timed.items():
-                    py_best[name].append(min_seconds(f, args.repeat))
+                    py_best[name].append(min_seconds(f, args.repeat, faults[name]))
+            scene_best = min(py_best["Scene.rank"])
             for name in timed:
                 ratios = [py / rust for py, rust in zip(py_best[name], rust_best)]
                 row = {
@@ -138,15 +160,23 @@ def main():
                     "python_best_s": min(py_best[name]),
                     "overhead_best_percent": 100.0 * (min(py_best[name]) / min(rust_best) - 1.0),
                     "overhead_median_round_percent": 100.0 * (statistics.median(ratios) - 1.0),
+                    "over_scene_rank_best_percent": 100.0 * (min(py_best[name]) / scene_best - 1.0),
+                    "page_faults_per_call": faults[name][0] / (args.rounds * args.repeat),
+                    "load_average_1min": os.getloadavg()[0],
                 }
                 rows.append(row)
                 print(json.dumps(row), flush=True)
     print()
-    print(f"{'call':<22} {'threads':>7} {'nbv bench/s':>12} {'python/s':>10} {'best/best':>10} {'median round':>13}")
+    print(f"{'call':<22} {'threads':>7} {'nbv bench/s':>12} {'python/s':>10} {'best/best':>10} "
+          f"{'median round':>13} {'vs Scene.rank':>14} {'faults/call':>12}")
     for r in rows:
         print(f"{r['call']:<22} {r['threads']:>7} {r['rust_best_s']:>12.6f} "
               f"{r['python_best_s']:>10.6f} {r['overhead_best_percent']:>9.2f}% "
-              f"{r['overhead_median_round_percent']:>12.2f}%")
+              f"{r['overhead_median_round_percent']:>12.2f}% "
+              f"{r['over_scene_rank_best_percent']:>13.2f}% {r['page_faults_per_call']:>12.0f}")
+    load_after = os.getloadavg()
+    print(f"load average (1, 5, 15 min) before {', '.join(f'{x:.2f}' for x in load_before)}; "
+          f"after {', '.join(f'{x:.2f}' for x in load_after)}; {cpu_model()}, {os.cpu_count()} CPUs")
 
 
 def suite_bench(args):
