@@ -9,7 +9,6 @@ use nbv::problem::{Candidate, ViewProblem};
 use nbv::rank::RankOptions;
 use nbv::scorer::ViewScorer;
 use numpy::PyArrayDyn;
-use pose_belief::Se3;
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
@@ -437,34 +436,42 @@ fn candidates_from_row_major(
             .map(|t| Candidate::new(id, t))
             .map_err(|e| arg_error(&format!("candidates[{i}]"), e))
     };
-    let serial = |ids: Vec<String>| -> PyResult<Vec<Candidate>> {
-        ids.into_iter()
+    if parallelism.is_serial() {
+        return ids
+            .into_iter()
             .zip(data.chunks_exact(16))
             .enumerate()
             .map(convert)
-            .collect()
-    };
-    if parallelism.is_serial() {
-        return serial(ids);
+            .collect();
     }
-    // The poses are converted in the pool into a buffer this thread allocated (so it
-    // stays in this thread's allocator arena), as `Option`s; the ids are moved in here.
-    // A bad pose is found again serially, for the first error in input order with its
+    // Converted in the pool into a buffer this thread allocated (so it stays in this
+    // thread's allocator arena), as `Option`s that become the candidates in place. A bad
+    // pose is looked for again serially, for the first error in input order with its
     // message (a parallel `collect` into a `Result` may return any one).
-    let mut converted: Vec<Option<Se3>> = Vec::with_capacity(ids.len());
+    let mut converted: Vec<Option<Candidate>> = Vec::with_capacity(ids.len());
     pool.install(|| {
-        data.par_chunks_exact(16)
-            .map(|m| pose_from_row_major(m).ok())
+        ids.into_par_iter()
+            .zip(data.par_chunks_exact(16))
+            .map(|(id, m)| pose_from_row_major(m).ok().map(|t| Candidate::new(id, t)))
             .collect_into_vec(&mut converted);
     });
-    if converted.iter().any(Option::is_none) {
-        return serial(ids);
+    match converted.into_iter().collect::<Option<Vec<Candidate>>>() {
+        Some(candidates) => Ok(candidates),
+        None => Err(first_bad_pose(data)),
     }
-    Ok(ids
-        .into_iter()
-        .zip(converted.into_iter().flatten())
-        .map(|(id, t)| Candidate::new(id, t))
-        .collect())
+}
+
+/// The error for the first pose of `data` (row-major 4×4s) that is not a rigid
+/// transform: `candidates[3]: ...`, as the serial conversion reports it.
+fn first_bad_pose(data: &[f64]) -> PyErr {
+    data.chunks_exact(16)
+        .enumerate()
+        .find_map(|(i, m)| {
+            pose_from_row_major(m)
+                .err()
+                .map(|e| arg_error(&format!("candidates[{i}]"), e))
+        })
+        .unwrap_or_else(|| arg_error("candidates", "a pose failed to convert only in the pool"))
 }
 
 /// Default ids: the input positions, zero-padded to one width so that the id tie rule
