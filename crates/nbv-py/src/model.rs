@@ -4,7 +4,7 @@
 use camera::{BrownConrady, Distortion, ObjectPoints, PinholeIntrinsics, PixelNoise};
 use fisher::{GaussianPrior6, Information6};
 use nbv::cost::{DEFAULT_ROTATION_WEIGHT, DEFAULT_TRANSLATION_WEIGHT, WeightedMotionCost};
-use nbv::parallel::Parallelism;
+use nbv::parallel::{LocalPool, Parallelism};
 use nbv::problem::{Candidate, ViewProblem};
 use nbv::rank::RankOptions;
 use nbv::scorer::ViewScorer;
@@ -391,23 +391,28 @@ pub(crate) fn rank(
     let belief = belief.belief;
     let parallelism = Parallelism::from_count(threads);
     let ranking = py.detach(move || {
-        parallelism
-            .install(move || {
-                let candidates = candidates_from_row_major(ids, &pose_data, parallelism)?;
-                ViewProblem::try_new(candidates, camera, noise, belief, points)
-                    .and_then(|p| p.with_current_view(current_view))
-                    .and_then(|p| p.with_lambda(lam))
-                    .map(|p| p.with_cost_model(cost))
-                    // The pool (if any) is the one `install` built.
-                    .and_then(|p| p.rank(&RankOptions::new(in_pool(parallelism))))
-                    .map_err(nbv_error)
-            })
-            .map_err(nbv_error)?
+        // One pool for the conversion and the ranking. Only the parallel steps run in it:
+        // the problem is built and dropped on this thread, so that a pool worker allocates
+        // no more than in `Scene.rank`. Built and dropped on a worker, the problem (and the
+        // conversion's scratch) pushed the worker's allocator arena past glibc's trim
+        // threshold, which handed the memory back to the system on every call; the next
+        // call's ranking then paid ~1200 page faults (~2.4 ms, 2 threads) to get it back.
+        let pool = parallelism.local_pool().map_err(nbv_error)?;
+        let candidates = candidates_from_row_major(ids, &pose_data, &pool, parallelism)?;
+        drop(pose_data);
+        let problem = ViewProblem::try_new(candidates, camera, noise, belief, points)
+            .and_then(|p| p.with_current_view(current_view))
+            .and_then(|p| p.with_lambda(lam))
+            .map(|p| p.with_cost_model(cost))
+            .map_err(nbv_error)?;
+        // The pool (if any) is the one built above.
+        pool.install(|| problem.rank(&RankOptions::new(in_pool(parallelism))))
+            .map_err(nbv_error)
     });
     Ok(Ranking { ranking: ranking? })
 }
 
-/// The parallelism to ask for inside [`Parallelism::install`]: the installed pool
+/// The parallelism to ask for inside [`LocalPool::install`]: the installed pool
 /// (`Available`), or serial when serial was asked for.
 fn in_pool(parallelism: Parallelism) -> Parallelism {
     if parallelism.is_serial() {
@@ -417,12 +422,13 @@ fn in_pool(parallelism: Parallelism) -> Parallelism {
     }
 }
 
-/// Candidates from ids and their row-major 4×4 `T_world_camera`s (16 entries each), on
-/// the current pool unless `parallelism` is serial; an error names the first bad pose
+/// Candidates from ids and their row-major 4×4 `T_world_camera`s (16 entries each),
+/// converted in `pool` unless `parallelism` is serial; an error names the first bad pose
 /// (`candidates[3]`).
 fn candidates_from_row_major(
     ids: Vec<String>,
     data: &[f64],
+    pool: &LocalPool,
     parallelism: Parallelism,
 ) -> PyResult<Vec<Candidate>> {
     let convert = |(i, (id, m)): (usize, (String, &[f64]))| {
@@ -431,29 +437,64 @@ fn candidates_from_row_major(
             .map_err(|e| arg_error(&format!("candidates[{i}]"), e))
     };
     if parallelism.is_serial() {
-        ids.into_iter()
+        return ids
+            .into_iter()
             .zip(data.chunks_exact(16))
             .enumerate()
             .map(convert)
-            .collect()
-    } else {
-        // Collected in full, then the first error in input order is reported, as on
-        // the serial path (a parallel `collect` into a `Result` may return any one).
-        let all: Vec<PyResult<Candidate>> = ids
-            .into_par_iter()
-            .zip(data.par_chunks_exact(16))
-            .enumerate()
-            .map(convert)
             .collect();
-        all.into_iter().collect()
     }
+    // Converted in the pool into a buffer this thread allocated (so it stays in this
+    // thread's allocator arena), as `Option`s that become the candidates in place. A bad
+    // pose is looked for again serially, for the first error in input order with its
+    // message (a parallel `collect` into a `Result` may return any one).
+    let mut converted: Vec<Option<Candidate>> = Vec::with_capacity(ids.len());
+    pool.install(|| {
+        ids.into_par_iter()
+            .zip(data.par_chunks_exact(16))
+            .map(|(id, m)| pose_from_row_major(m).ok().map(|t| Candidate::new(id, t)))
+            .collect_into_vec(&mut converted);
+    });
+    match converted.into_iter().collect::<Option<Vec<Candidate>>>() {
+        Some(candidates) => Ok(candidates),
+        None => Err(first_bad_pose(data)),
+    }
+}
+
+/// The error for the first pose of `data` (row-major 4×4s) that is not a rigid
+/// transform: `candidates[3]: ...`, as the serial conversion reports it.
+fn first_bad_pose(data: &[f64]) -> PyErr {
+    data.chunks_exact(16)
+        .enumerate()
+        .find_map(|(i, m)| {
+            pose_from_row_major(m)
+                .err()
+                .map(|e| arg_error(&format!("candidates[{i}]"), e))
+        })
+        .unwrap_or_else(|| arg_error("candidates", "a pose failed to convert only in the pool"))
 }
 
 /// Default ids: the input positions, zero-padded to one width so that the id tie rule
 /// keeps the input order.
 pub(crate) fn default_ids(k: usize) -> Vec<String> {
     let width = k.saturating_sub(1).to_string().len();
-    (0..k).map(|i| format!("{i:0width$}")).collect()
+    // The decimal digits of `i`, counted up like an odometer rather than formatted: 10 000
+    // ids took 5.2 M instructions with `format!`, 4.2 M now (callgrind), nearly all of it
+    // the one allocation each id needs.
+    let mut digits = vec![b'0'; width];
+    let mut ids = Vec::with_capacity(k);
+    for _ in 0..k {
+        ids.push(digits.iter().map(|&d| char::from(d)).collect());
+        for d in digits.iter_mut().rev() {
+            if *d == b'9' {
+                *d = b'0';
+            } else {
+                *d += 1;
+                break;
+            }
+        }
+    }
+    ids
 }
 
 /// The Fisher information J (6×6, over ξ = [ρ; φ] of the object pose, right
@@ -519,5 +560,11 @@ mod tests {
         sorted.sort();
         assert_eq!(sorted, ids);
         assert!(default_ids(0).is_empty());
+        // The odometer gives what `format!` gives, across every change of width.
+        for k in [1, 2, 9, 10, 11, 99, 100, 101, 1000, 1001] {
+            let width = (k - 1).to_string().len();
+            let formatted: Vec<String> = (0..k).map(|i| format!("{i:0width$}")).collect();
+            assert_eq!(default_ids(k), formatted, "k = {k}");
+        }
     }
 }
