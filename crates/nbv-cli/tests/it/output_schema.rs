@@ -293,8 +293,14 @@ fn simulate_json_with_hypotheses_carries_the_weights() {
     // The table adds the count and the heaviest hypothesis per step.
     let table = run(&["simulate", scene, "--stop", "views:1", "--seed", "7"]);
     let text = String::from_utf8(table.stdout).unwrap();
-    assert!(text.contains("hypotheses (heaviest: label weight)"), "{text}");
-    assert!(text.contains("the truth was drawn from hypothesis"), "{text}");
+    assert!(
+        text.contains("hypotheses (heaviest: label weight)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("the truth was drawn from hypothesis"),
+        "{text}"
+    );
     // A scene without hypotheses has none of the keys.
     let demo = repo_root().join("examples/scenes/demo.json");
     let plain = ok_json(&[
