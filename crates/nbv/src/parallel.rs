@@ -193,12 +193,25 @@ where
     T: Send,
     F: Fn(usize) -> Result<T, NbvError> + Sync,
 {
+    // Collected into vectors sized once: collecting `Result`s grows a vector by
+    // doubling (its size hint is 0), and each regrowth of a megabyte-sized buffer
+    // writes, and on a fresh heap faults in, new pages.
     let values = match (parallel, progress) {
         (true, None) => {
             let all: Vec<Result<T, NbvError>> = (0..n).into_par_iter().map(&eval).collect();
-            all.into_iter().collect::<Result<_, _>>()?
+            let mut values = Vec::with_capacity(n);
+            for value in all {
+                values.push(value?);
+            }
+            values
         }
-        (false, None) => (0..n).map(&eval).collect::<Result<_, _>>()?,
+        (false, None) => {
+            let mut values = Vec::with_capacity(n);
+            for index in 0..n {
+                values.push(eval(index)?);
+            }
+            values
+        }
         (parallel, Some(counter)) => {
             // Only views evaluated without an error count as done.
             let counted = |tally: &mut ProgressTally<'_, '_>, index: usize| {
