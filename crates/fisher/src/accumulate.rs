@@ -409,7 +409,9 @@ fn pinhole_information_occluded(
     information_from_totals(view, points, noise, &totals)
 }
 
-/// The [`ViewInformation`] of the kernel's totals.
+/// The [`ViewInformation`] of the kernel's totals (inlined: its 300-byte result is
+/// then built in place rather than copied out).
+#[inline]
 fn information_from_totals(
     view: &PinholeView,
     points: &ObjectPoints,
@@ -723,8 +725,15 @@ impl<H: OcclusionHook> pulp::WithSimd for PinholeKernel<'_, H> {
         let seen = simd.reduce_sum_f64s(sums.seen);
         let front = simd.reduce_sum_f64s(sums.front);
         let framed = simd.reduce_sum_f64s(sums.framed);
+        // A loop, not `sums.s.map(..)`: the closure through `map` is not inlined here,
+        // so it loses the target features and every reduction becomes calls (~690
+        // instructions per view against ~130). Same reductions, same sums.
+        let mut upper = [0.0; UNIQUE];
+        for (total, &lanes) in upper.iter_mut().zip(&sums.s) {
+            *total = simd.reduce_sum_f64s(lanes);
+        }
         KernelTotals {
-            upper: sums.s.map(|lanes| simd.reduce_sum_f64s(lanes)),
+            upper,
             seen,
             behind: p.len() as f64 - front,
             outside: front - framed,
