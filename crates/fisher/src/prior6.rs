@@ -90,12 +90,33 @@ impl Information6 {
     /// assert!(fisher::Information6::try_from_sum_of_outer_products(&nan).is_err());
     /// # Ok::<(), fisher::FisherError>(())
     /// ```
+    // Inlined across the crate boundary: as a call, returning the 288-byte Result costs
+    // two `memcpy`s per view.
+    #[inline]
     pub fn try_from_sum_of_outer_products(j: &Matrix6<f64>) -> Result<Self, FisherError> {
-        check_finite("information", DIM6, DIM6, |r, c| j[(r, c)])?;
+        // One branch-free pass over the 36 entries (no early exit, so it vectorises);
+        // the located error is looked for only when it fails. Cheaper per view than
+        // `check_finite`'s entry-by-entry walk, same verdict.
+        // On the columns as a plain array: nalgebra's element iterator is not unrolled.
+        let columns: &[[f64; DIM6]; DIM6] = &j.data.0;
+        let mut finite = true;
+        for column in columns {
+            for x in column {
+                finite &= x.is_finite();
+            }
+        }
+        if !finite {
+            check_finite("information", DIM6, DIM6, |r, c| j[(r, c)])?;
+        }
         // The fused kernel's J is exactly symmetric already; midpoint(a, a) = a, so
         // skipping the symmetrisation then changes nothing (and saves ~500 instructions
-        // per view).
-        let exactly_symmetric = (0..DIM6).all(|r| (r + 1..DIM6).all(|c| j[(r, c)] == j[(c, r)]));
+        // per view). Branch-free as well.
+        let mut exactly_symmetric = true;
+        for r in 0..DIM6 {
+            for c in r + 1..DIM6 {
+                exactly_symmetric &= columns[c][r] == columns[r][c];
+            }
+        }
         Ok(Self {
             matrix: if exactly_symmetric {
                 *j

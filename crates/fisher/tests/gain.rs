@@ -932,3 +932,37 @@ fn accumulated_information_passes_validation_and_matches_the_measurement_space_g
     );
     assert_relative_eq!(state, measurement, max_relative = 1e-11);
 }
+
+/// The kernel-information check (one branch-free pass, then the located error) names
+/// the first non-finite entry, wherever it is, and keeps a finite matrix's bits (an
+/// exactly symmetric one as it is, another symmetrised).
+#[test]
+fn kernel_information_locates_every_non_finite_entry() {
+    let h = Vector6::new(1.0, -0.5, 0.25, 3.0, 0.0, 2.0);
+    let base = h * h.transpose() + Matrix6::from_diagonal_element(0.5);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for r in 0..6 {
+            for c in 0..6 {
+                let mut j = base;
+                j[(r, c)] = bad;
+                // Column-major walk: the first non-finite entry is this one.
+                match Information6::try_from_sum_of_outer_products(&j) {
+                    Err(FisherError::NonFinite {
+                        matrix: "information",
+                        row,
+                        col,
+                        ..
+                    }) => assert_eq!((row, col), (r, c)),
+                    other => panic!("({r}, {c}) = {bad}: {other:?}"),
+                }
+            }
+        }
+    }
+    let ok = Information6::try_from_sum_of_outer_products(&base).unwrap();
+    assert_eq!(ok.matrix(), &base);
+    let mut skew = base;
+    skew[(0, 3)] += 0.25;
+    let ok = Information6::try_from_sum_of_outer_products(&skew).unwrap();
+    assert_eq!(ok.matrix()[(0, 3)], base[(0, 3)].midpoint(skew[(0, 3)]));
+    assert_eq!(ok.matrix()[(3, 0)], ok.matrix()[(0, 3)]);
+}
