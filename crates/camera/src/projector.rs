@@ -112,7 +112,7 @@ fn check_pose(which: &'static str, t: &Se3) -> Result<(), CameraError> {
 
 impl ViewProjector {
     /// Precomputes $R_{co}$, $t_{co}$ and the camera centre in the object frame.
-    /// Allocation-free. Fails if either pose is not finite.
+    /// Allocation-free. Fails if either pose is not finite, or their composition overflows.
     ///
     /// ```
     /// use camera::{Camera, PinholeIntrinsics, ViewProjector};
@@ -129,12 +129,30 @@ impl ViewProjector {
         t_world_camera: &Se3,
         t_world_object: &Se3,
     ) -> Result<Self, CameraError> {
-        check_pose("t_world_camera", t_world_camera)?;
-        check_pose("t_world_object", t_world_object)?;
         let t_camera_object = t_world_camera.inverse().compose(t_world_object);
         let r = t_camera_object.rotation_matrix();
         let t = *t_camera_object.translation();
         let centre_object = -(r.transpose() * t);
+        // A NaN or infinity in either pose reaches every entry of R_co or of t_co (each
+        // is a sum of products that takes in every input entry), so checking the 15
+        // derived values, branch-free, catches what checking both poses (and building
+        // both rotation matrices) did; the input poses are named only on failure.
+        // As plain arrays (R's columns, t, the centre): nalgebra's element iterators
+        // are not unrolled.
+        let [r0, r1, r2] = r.data.0;
+        let derived = [r0, r1, r2, t.data.0[0], centre_object.data.0[0]];
+        let mut finite = true;
+        for v in derived.as_flattened() {
+            finite &= v.is_finite();
+        }
+        if !finite {
+            check_pose("t_world_camera", t_world_camera)?;
+            check_pose("t_world_object", t_world_object)?;
+            // Finite poses whose composition overflows.
+            return Err(CameraError::NonFinitePose {
+                which: "t_camera_object",
+            });
+        }
         let k = camera.intrinsics();
         let view = PinholeView {
             r_camera_object: [

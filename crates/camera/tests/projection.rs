@@ -398,6 +398,36 @@ fn invalid_inputs_are_errors() {
             which: "t_world_object"
         })
     ));
+    // The finiteness check runs on the composed pose; each bad input is still named.
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for axis in 0..3 {
+            let mut t = [0.1, -0.2, 2.0];
+            t[axis] = bad;
+            let bad_pose = Se3::from_parts(So3::identity(), v3(t));
+            let good = Se3::from_parts(So3::exp(&v3([0.1, 0.2, 0.3])), v3([0.0, 0.0, 1.0]));
+            assert!(matches!(
+                ViewProjector::try_new(&pinhole(), &bad_pose, &good),
+                Err(CameraError::NonFinitePose {
+                    which: "t_world_camera"
+                })
+            ));
+            assert!(matches!(
+                ViewProjector::try_new(&pinhole(), &good, &bad_pose),
+                Err(CameraError::NonFinitePose {
+                    which: "t_world_object"
+                })
+            ));
+        }
+    }
+    // Finite poses whose composition overflows.
+    let far = Se3::from_parts(So3::identity(), v3([f64::MAX, 0.0, 0.0]));
+    let far_back = Se3::from_parts(So3::identity(), v3([-f64::MAX, 0.0, 0.0]));
+    assert!(matches!(
+        ViewProjector::try_new(&pinhole(), &far_back, &far),
+        Err(CameraError::NonFinitePose {
+            which: "t_camera_object"
+        })
+    ));
     assert!(matches!(
         ObjectPoints::from_columns(vec![0.0, f64::NAN], vec![0.0; 2], vec![0.0; 2], None),
         Err(CameraError::NonFinitePoint {
