@@ -324,7 +324,12 @@ where
         }
         order.push((score, index));
     }
-    order.sort_by(|&(sa, a), &(sb, b)| ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref())));
+    // Unstable is exact here: the ids are distinct (checked when the problem is
+    // built), so (score, id) is a strict total order and every sort gives the same
+    // order; pdqsort needs no scratch buffer and fewer moves than the stable sort.
+    order.sort_unstable_by(|&(sa, a), &(sb, b)| {
+        ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref()))
+    });
     let view = |(position, &(score, index)): (usize, &(f64, usize))| {
         let e = &evaluations[index];
         RankedView {

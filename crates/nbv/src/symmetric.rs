@@ -32,6 +32,9 @@ pub(crate) fn scoring_covariance(
 /// The information the gain sees: `information` itself, or the padded efficient
 /// information $\operatorname{blockdiag}(I_v, 0)$, validated again (it is PSD in exact
 /// arithmetic; the check catches overflow).
+// Inlined: the common no-symmetry case is a move, which as a call is two 288-byte
+// `memcpy`s of the Result.
+#[inline]
 pub(crate) fn scoring_information(
     quotient: Option<&SymmetryQuotient>,
     id: &str,
