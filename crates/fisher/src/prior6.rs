@@ -339,7 +339,9 @@ impl GaussianPrior6 {
     }
 
     /// Cholesky factor $C$ of $I + S^\top J S$ and $\tfrac12 \log\det$ of it.
-    #[inline]
+    // Always inlined: as a call (it was not inlined into `score_view`), its Result
+    // and the Cholesky's are copied out once more per view.
+    #[inline(always)]
     fn factor_update(&self, j: &Information6) -> Result<(Matrix6<f64>, f64), FisherError> {
         // Only the lower triangle of K is read by the factorisation.
         let k = self.factor.transpose() * (j.matrix * self.factor);

@@ -753,6 +753,8 @@ impl ViewScorer {
     /// approx::assert_relative_eq!(j[(0, 0)], 250.0 * 250.0 / 4.0, max_relative = 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
+    // Inlined into `evaluate`: as a call, its 330-byte Result is copied out per view.
+    #[inline]
     pub fn information(
         &self,
         index: usize,
