@@ -409,7 +409,7 @@ fn pinhole_information_occluded(
     information_from_totals(view, points, noise, &totals)
 }
 
-/// The [`ViewInformation`] of the kernel's totals (inlined: its 300-byte result is
+/// The [`ViewInformation`] of the kernel's totals (inlined: its ~340-byte result is
 /// then built in place rather than copied out).
 #[inline]
 fn information_from_totals(
