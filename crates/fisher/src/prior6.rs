@@ -93,6 +93,7 @@ impl Information6 {
     // Inlined across the crate boundary: as a call, returning the 288-byte Result costs
     // two `memcpy`s per view.
     #[inline]
+    #[allow(clippy::needless_range_loop)] // see the symmetry loop
     pub fn try_from_sum_of_outer_products(j: &Matrix6<f64>) -> Result<Self, FisherError> {
         // One branch-free pass over the 36 entries (no early exit, so it vectorises);
         // the located error is looked for only when it fails. Cheaper per view than
@@ -112,6 +113,9 @@ impl Information6 {
         // skipping the symmetrisation then changes nothing (and saves ~500 instructions
         // per view). Branch-free as well.
         let mut exactly_symmetric = true;
+        // j[(r, c)] = columns[c][r] against j[(c, r)] = columns[r][c], for r < c. Index
+        // loops on purpose: they unroll to 15 compares, where the iterator form clippy
+        // suggests (`zip`, `skip`) cost ~250 more instructions per view.
         for r in 0..DIM6 {
             for c in r + 1..DIM6 {
                 exactly_symmetric &= columns[c][r] == columns[r][c];
