@@ -59,8 +59,7 @@ pub enum CameraError {
     /// A pose held a NaN or infinite value.
     #[error("pose {which} is not finite")]
     NonFinitePose {
-        /// Which pose (`"t_world_camera"`, `"t_world_object"`, or `"t_camera_object"`
-        /// when both are finite but their composition overflows).
+        /// Which pose (`"t_world_camera"` or `"t_world_object"`).
         which: &'static str,
     },
     /// Undistortion found no normalized point in the distortion's domain that maps to the

@@ -112,7 +112,7 @@ fn check_pose(which: &'static str, t: &Se3) -> Result<(), CameraError> {
 
 impl ViewProjector {
     /// Precomputes $R_{co}$, $t_{co}$ and the camera centre in the object frame.
-    /// Allocation-free. Fails if either pose is not finite, or their composition overflows.
+    /// Allocation-free. Fails if either pose is not finite.
     ///
     /// ```
     /// use camera::{Camera, PinholeIntrinsics, ViewProjector};
@@ -148,10 +148,8 @@ impl ViewProjector {
         if !finite {
             check_pose("t_world_camera", t_world_camera)?;
             check_pose("t_world_object", t_world_object)?;
-            // Finite poses whose composition overflows.
-            return Err(CameraError::NonFinitePose {
-                which: "t_camera_object",
-            });
+            // Finite poses whose composition overflows: as before, not an error (such
+            // a view sees nothing; the cull reports its points).
         }
         let k = camera.intrinsics();
         let view = PinholeView {

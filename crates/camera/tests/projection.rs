@@ -419,15 +419,11 @@ fn invalid_inputs_are_errors() {
             ));
         }
     }
-    // Finite poses whose composition overflows.
+    // Finite poses whose composition overflows are not an error (as before the check
+    // moved to the composed pose).
     let far = Se3::from_parts(So3::identity(), v3([f64::MAX, 0.0, 0.0]));
     let far_back = Se3::from_parts(So3::identity(), v3([-f64::MAX, 0.0, 0.0]));
-    assert!(matches!(
-        ViewProjector::try_new(&pinhole(), &far_back, &far),
-        Err(CameraError::NonFinitePose {
-            which: "t_camera_object"
-        })
-    ));
+    assert!(ViewProjector::try_new(&pinhole(), &far_back, &far).is_ok());
     assert!(matches!(
         ObjectPoints::from_columns(vec![0.0, f64::NAN], vec![0.0; 2], vec![0.0; 2], None),
         Err(CameraError::NonFinitePoint {
