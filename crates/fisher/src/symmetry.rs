@@ -63,6 +63,9 @@
 //! ```
 
 use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Unit, Vector3, Vector6};
+
+/// $\ln(2\pi e)$, the per-coordinate constant of a Gaussian's differential entropy.
+const LN_2_PI_E: f64 = 2.837_877_066_409_345_3;
 use pose_belief::Se3;
 use pose_belief::so3::hat;
 
@@ -696,6 +699,42 @@ impl SymmetryQuotient {
         (out + out.transpose()) * 0.5
     }
 
+    /// The differential entropy of a Gaussian $\mathcal N(\bar\xi, \Sigma)$ over the
+    /// quotient's $m$ coordinates $y = P\xi$, nats:
+    ///
+    /// $$
+    /// H(y) = \tfrac12 \ln\det(2\pi e\, P \Sigma P^\top)
+    ///      = \tfrac m2 \ln(2\pi e) + \sum_{i<m} \ln \ell_{ii},
+    /// $$
+    ///
+    /// $\ell_{ii}$ the Cholesky diagonal of $P\Sigma P^\top$ (the leading block of
+    /// [`SymmetryQuotient::covariance`]). This is the entropy that ranking, selection and
+    /// the loop report with a continuous symmetry: the quotient's gains reduce it, and the
+    /// variance along the symmetry (which no view can reduce) does not enter it.
+    ///
+    /// # Errors
+    /// [`FisherError::NotPositiveDefinite`] (`matrix: "P Sigma P^T"`) when $P\Sigma P^\top$
+    /// is not positive definite, e.g. for a `sigma` that is not.
+    ///
+    /// ```
+    /// # use fisher::symmetry::{ContinuousSymmetry, ObjectSymmetries};
+    /// # use nalgebra::{Matrix6, Vector3};
+    /// let axis = ContinuousSymmetry::try_new(Vector3::z(), Vector3::zeros())?;
+    /// let q = ObjectSymmetries::try_new(vec![axis], vec![])?.quotient()?.ok_or("quotient")?;
+    /// let mut sigma = Matrix6::identity() * 1e-4;
+    /// sigma[(5, 5)] = 1e3; // the spin: no part of the quotient's entropy
+    /// let ln_2pi_e = (2.0 * std::f64::consts::PI * std::f64::consts::E).ln();
+    /// let expected = 0.5 * 5.0 * (ln_2pi_e + 1e-4f64.ln());
+    /// approx::assert_relative_eq!(q.entropy_nats(&sigma)?, expected, max_relative = 1e-14);
+    /// assert!(q.entropy_nats(&Matrix6::zeros()).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn entropy_nats(&self, sigma: &Matrix6<f64>) -> Result<f64, FisherError> {
+        let factor = crate::fixed6::llt6(&self.covariance(sigma), "P Sigma P^T")?;
+        let log_diagonal: f64 = (0..self.dim).map(|i| factor[(i, i)].ln()).sum();
+        Ok(0.5 * self.dim as f64 * LN_2_PI_E + log_diagonal)
+    }
+
     /// The quotient's standard deviations from a padded covariance (the first $m$ square
     /// roots of its diagonal), e.g. a posterior computed from [`SymmetryQuotient::covariance`]
     /// and [`SymmetryQuotient::efficient_information`]; named by
@@ -741,6 +780,43 @@ mod tests {
         let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
         let a = Matrix6::from_fn(|_, _| rng.random_range(-1.0..1.0));
         a * a.transpose() + Matrix6::identity() * 0.1
+    }
+
+    /// The quotient's entropy against ½ ln det(2πe P Σ Pᵀ) with the 5×5 block formed and
+    /// its determinant taken directly (LU), on random priors; and adding variance along the
+    /// symmetry's tangent changes nothing (P s = 0).
+    #[test]
+    fn quotient_entropy_equals_the_determinant_of_p_sigma_p_t() {
+        let q = can();
+        let w = q.coordinates_from_tangent();
+        let p = w.fixed_rows::<5>(0).into_owned();
+        let s = ContinuousSymmetry::try_new(
+            Vector3::new(0.3, -0.2, 0.9),
+            Vector3::new(0.02, 0.05, 0.1),
+        )
+        .unwrap()
+        .tangent();
+        for seed in 0..20 {
+            let sigma = random_spd(seed) * 1e-3;
+            let block = p * sigma * p.transpose();
+            let expected = 0.5 * (5.0 * LN_2_PI_E + block.determinant().ln());
+            let got = q.entropy_nats(&sigma).unwrap();
+            approx::assert_relative_eq!(got, expected, max_relative = 1e-12);
+            let spun = sigma + s * s.transpose() * 10.0;
+            approx::assert_relative_eq!(q.entropy_nats(&spun).unwrap(), got, max_relative = 1e-9);
+        }
+        assert!(
+            (LN_2_PI_E - (2.0 * std::f64::consts::PI * std::f64::consts::E).ln()).abs() < 1e-15
+        );
+        let mut indefinite = Matrix6::identity();
+        indefinite[(0, 0)] = -1.0;
+        assert!(matches!(
+            q.entropy_nats(&indefinite),
+            Err(FisherError::NotPositiveDefinite {
+                matrix: "P Sigma P^T",
+                ..
+            })
+        ));
     }
 
     #[test]

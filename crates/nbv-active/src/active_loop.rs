@@ -498,22 +498,9 @@ impl<'a> ActiveLoop<'a> {
         // With a continuous symmetry, entropies and standard deviations are the quotient's,
         // as the gains are (`docs/derivations/symmetry.md`).
         let quotient = self.scorer.symmetry_quotient();
-        let entropy = |set: &PoseHypotheses| {
-            let of = |b: &PoseGaussian| {
-                quotient.map_or_else(|| b.entropy_nats(), |q| quotient_entropy(q, b))
-            };
-            if mixture {
-                set.weight_entropy_nats()
-                    + set
-                        .hypotheses()
-                        .iter()
-                        .map(|h| h.weight * of(&h.belief))
-                        .sum::<f64>()
-            } else {
-                of(&set.hypotheses()[0].belief)
-            }
-        };
-        let prior_entropy = entropy(&set);
+        // One hypothesis (`run`) has weight 1, so this is its own entropy exactly.
+        let entropy = |set: &PoseHypotheses| set.entropy_nats_in(quotient);
+        let prior_entropy = entropy(&set)?;
         let stop_reason = loop {
             if let Some(reason) =
                 stop.check_hypotheses(&set, quotient, &progress, model.as_ref())?
@@ -564,7 +551,7 @@ impl<'a> ActiveLoop<'a> {
                 });
             }
             let measurements = sensor.observe(view)?;
-            let entropy_before = entropy(&set);
+            let entropy_before = entropy(&set)?;
             let mut dominant_report = None;
             if set.hypotheses().len() == 1 {
                 // One Gaussian: the update alone (Bayes' rule on one weight is 1).
@@ -631,7 +618,7 @@ impl<'a> ActiveLoop<'a> {
                 view_id: view.id.clone(),
                 predicted_gain_nats: score.gain_nats,
                 entropy_before_nats: entropy_before,
-                entropy_after_nats: entropy(&set),
+                entropy_after_nats: entropy(&set)?,
                 cost: score.cost,
                 measurements: measurements.len(),
                 points_dropped: dominant_report.map_or(0, |o| o.points_dropped),
@@ -655,17 +642,6 @@ impl<'a> ActiveLoop<'a> {
             true_hypothesis: None,
         })
     }
-}
-
-/// The differential entropy of `belief` over the quotient, nats:
-/// $\tfrac12 \ln\det(2\pi e\, P\Sigma P^\top)$ over its $m$ coordinates.
-fn quotient_entropy(quotient: &SymmetryQuotient, belief: &PoseGaussian) -> f64 {
-    let padded = quotient.covariance(belief.covariance());
-    let m = quotient.dim();
-    let logdet = padded
-        .cholesky()
-        .map_or(f64::NAN, |c| 2.0 * c.l().diagonal().map(f64::ln).sum());
-    0.5 * (m as f64 * (2.0 * std::f64::consts::PI * std::f64::consts::E).ln() + logdet)
 }
 
 /// The standard deviations a step reports: per tangent axis, or with a continuous

@@ -124,7 +124,7 @@ impl ActiveLoop {
     /// ξ = [ρ; φ] at the new mean) and moves the camera there. With no measurements
     /// (M = 0) the belief is kept. Returns a dict: ``view_id``, ``cost``, ``measurements``,
     /// ``iterations``, ``outcome``, ``points_dropped``, ``rms_residual_px``,
-    /// ``entropy_before``, ``entropy_after`` (nats). Runs without the GIL.
+    /// ``entropy_before``, ``entropy_after`` (nats; over the quotient with a continuous symmetry, as ``nbv simulate`` logs them). Runs without the GIL.
     fn update<'py>(
         &mut self,
         py: Python<'py>,
@@ -176,6 +176,8 @@ impl ActiveLoop {
             })
             .collect();
         let prior = *self.problem.belief();
+        // With a continuous symmetry, the quotient's entropy (as `nbv simulate` logs it).
+        let entropy_before = self.problem.prior_entropy_nats().map_err(nbv_error)?;
         let problem = &self.problem;
         let settings = self.settings;
         let report = py.detach(|| {
@@ -200,6 +202,7 @@ impl ActiveLoop {
             .with_belief(posterior)
             .and_then(|p| p.with_current_view(Some(t_world_camera)))
             .map_err(nbv_error)?;
+        let entropy_after = self.problem.prior_entropy_nats().map_err(nbv_error)?;
         self.taken[index] = true;
         self.taken_ids.push(view_id.to_owned());
         self.progress = LoopProgress {
@@ -210,8 +213,8 @@ impl ActiveLoop {
         out.set_item("view_id", view_id)?;
         out.set_item("cost", cost)?;
         out.set_item("measurements", measurements.len())?;
-        out.set_item("entropy_before", prior.entropy_nats())?;
-        out.set_item("entropy_after", posterior.entropy_nats())?;
+        out.set_item("entropy_before", entropy_before)?;
+        out.set_item("entropy_after", entropy_after)?;
         match &report {
             Some(r) => {
                 out.set_item("iterations", r.iterations)?;
@@ -294,11 +297,13 @@ impl ActiveLoop {
     }
 
     fn __repr__(&self) -> String {
+        let entropy = self
+            .problem
+            .prior_entropy_nats()
+            .map_or_else(|e| format!("unavailable ({e})"), |h| format!("{h:.4} nats"));
         format!(
-            "ActiveLoop({} views taken, total cost {:.4}, entropy {:.4} nats)",
-            self.progress.views_taken,
-            self.progress.total_cost,
-            self.problem.belief().entropy_nats()
+            "ActiveLoop({} views taken, total cost {:.4}, entropy {entropy})",
+            self.progress.views_taken, self.progress.total_cost,
         )
     }
 }

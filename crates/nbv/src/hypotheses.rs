@@ -48,7 +48,8 @@ use pose_belief::{Matrix6, PoseGaussian, Se3};
 use crate::NbvError;
 pub use crate::scorer::HypothesisMi;
 use crate::scorer::{PreparedBelief, ViewEvaluation, ViewScorer};
-use crate::symmetry::ObjectSymmetries;
+use crate::symmetric::quotient_entropy;
+use crate::symmetry::{ObjectSymmetries, SymmetryQuotient};
 use camera::ViewProjector;
 use nalgebra::Point3;
 
@@ -218,6 +219,43 @@ impl PoseHypotheses {
                 .iter()
                 .map(|h| h.weight * h.belief.entropy_nats())
                 .sum::<f64>()
+    }
+
+    /// [`PoseHypotheses::entropy_nats`] over the quotient by the object's continuous
+    /// symmetries: each hypothesis's entropy is its quotient's,
+    /// [`SymmetryQuotient::entropy_nats`] (`None`: the full tangent, `entropy_nats` itself).
+    /// What the ranking's and the loop's `prior_entropy` report with a continuous symmetry.
+    ///
+    /// Errors: [`NbvError::InvalidCovariance`] when a hypothesis's $P\Sigma P^\top$ cannot
+    /// be factored (it can for every valid covariance, up to overflow).
+    ///
+    /// ```
+    /// use fisher::symmetry::{ContinuousSymmetry, ObjectSymmetries};
+    /// use nbv::hypotheses::{PoseHypotheses, PoseHypothesis};
+    /// use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// let belief = PoseGaussian::try_new(Se3::identity(), Matrix6::identity() * 1e-4)?;
+    /// let two = PoseHypotheses::try_new(vec![PoseHypothesis { weight: 1.0, belief }; 2])?;
+    /// assert_eq!(two.entropy_nats_in(None)?, two.entropy_nats());
+    /// let axis = ContinuousSymmetry::try_new(Vector3::z(), Vector3::zeros())?;
+    /// let q = ObjectSymmetries::try_new(vec![axis], vec![])?.quotient()?.ok_or("quotient")?;
+    /// // Five coordinates of variance 1e-4 each, and the weights' ln 2.
+    /// let per_axis = 0.5 * ((2.0 * std::f64::consts::PI * std::f64::consts::E).ln() + 1e-4f64.ln());
+    /// approx::assert_relative_eq!(
+    ///     two.entropy_nats_in(Some(&q))?,
+    ///     std::f64::consts::LN_2 + 5.0 * per_axis,
+    ///     max_relative = 1e-14
+    /// );
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn entropy_nats_in(&self, quotient: Option<&SymmetryQuotient>) -> Result<f64, NbvError> {
+        let Some(q) = quotient else {
+            return Ok(self.entropy_nats());
+        };
+        let mut within = 0.0;
+        for h in &self.hypotheses {
+            within += h.weight * quotient_entropy(q, &h.belief)?;
+        }
+        Ok(self.weight_entropy_nats() + within)
     }
 
     /// Merges hypotheses that are one pose under the object's symmetries: $b$ joins $a$

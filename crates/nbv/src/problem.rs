@@ -502,6 +502,36 @@ impl ViewProblem {
         &self.belief
     }
 
+    /// The entropy that a ranking of this problem reports as `prior_entropy`, nats: the
+    /// belief's, $\tfrac12\ln\det(2\pi e\,\Sigma)$; with a continuous symmetry the
+    /// quotient's ([`fisher::symmetry::SymmetryQuotient::entropy_nats`]), which is what the
+    /// gains reduce; with hypotheses the joint entropy of the merged set
+    /// ([`crate::hypotheses::PoseHypotheses::entropy_nats_in`]).
+    ///
+    /// Errors: [`NbvError::InvalidCovariance`] when a quotient covariance cannot be
+    /// factored (only by overflow).
+    ///
+    /// ```
+    /// # use camera::{Camera, ObjectPoints, PinholeIntrinsics, PixelNoise};
+    /// # use nalgebra::Point3;
+    /// # use nbv::problem::{Candidate, ViewProblem};
+    /// # use pose_belief::{Matrix6, PoseGaussian, Se3, Vector3};
+    /// # let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 510.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// # let points = ObjectPoints::try_new(&[Point3::new(0.1, 0.0, 0.0), Point3::new(0.0, 0.2, 0.0)], None)?;
+    /// # let belief = PoseGaussian::try_new(Se3::from_translation(Vector3::new(0.0, 0.0, 2.0)), Matrix6::identity() * 1e-4)?;
+    /// # let candidates = vec![Candidate::new("c", Se3::identity())];
+    /// let problem = ViewProblem::try_new(candidates, camera, PixelNoise::try_new(0.5)?, belief, points)?;
+    /// assert_eq!(problem.prior_entropy_nats()?, belief.entropy_nats());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn prior_entropy_nats(&self) -> Result<f64, NbvError> {
+        let quotient = self.scorer.symmetry_quotient();
+        match self.prepared_hypotheses() {
+            None => crate::symmetric::reported_entropy(quotient, &self.belief),
+            Some(h) => h.merged.entropy_nats_in(quotient),
+        }
+    }
+
     /// The object points (object frame), with optional normals.
     ///
     /// ```

@@ -113,7 +113,9 @@ pub struct RankedView {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Ranking {
     /// Differential entropy of the prior belief,
-    /// $\tfrac12 \log((2\pi e)^6 \det \Sigma)$, nats.
+    /// $\tfrac12 \log((2\pi e)^6 \det \Sigma)$, nats; with a continuous symmetry the
+    /// quotient's, $\tfrac12 \log\det(2\pi e\, P\Sigma P^\top)$, and with hypotheses the
+    /// joint entropy $H(w) + \sum_h w_h H_h$ ([`ViewProblem::prior_entropy_nats`]).
     #[serde(rename = "prior_entropy")]
     pub prior_entropy_nats: f64,
     /// Prior standard deviation per tangent axis (metres, radians), or per coordinate of
@@ -274,10 +276,9 @@ impl ViewProblem {
             })
         })??;
         Ok(Ranking {
-            // With hypotheses, the entropy of the joint (hypothesis, pose) belief, which
-            // the gain I(z; h) + Σ w_h g_h reduces.
-            prior_entropy_nats: hypotheses
-                .map_or_else(|| self.belief().entropy_nats(), |h| h.merged.entropy_nats()),
+            // What the gains reduce: the quotient's with a continuous symmetry, the joint
+            // (hypothesis, pose) entropy with hypotheses.
+            prior_entropy_nats: self.prior_entropy_nats()?,
             prior_std,
             std_axes: belief.std_axes(),
             lambda: self.lambda(),

@@ -11,6 +11,7 @@
 use fisher::Information6;
 use fisher::symmetry::SymmetryQuotient;
 use nalgebra::Matrix6;
+use pose_belief::PoseGaussian;
 
 use crate::NbvError;
 
@@ -53,6 +54,31 @@ pub(crate) fn scoring_information(
         .efficient_information(information.matrix())
         .map_err(invalid)?;
     Information6::try_new(&efficient).map_err(invalid)
+}
+
+/// The entropy of `belief` over the quotient, [`SymmetryQuotient::entropy_nats`], with its
+/// error as this crate's.
+pub(crate) fn quotient_entropy(
+    quotient: &SymmetryQuotient,
+    belief: &PoseGaussian,
+) -> Result<f64, NbvError> {
+    quotient
+        .entropy_nats(belief.covariance())
+        .map_err(|source| NbvError::InvalidCovariance {
+            context: "quotient entropy: ",
+            source,
+        })
+}
+
+/// The entropy a ranking reports for `belief`: the full tangent's, or the quotient's.
+pub(crate) fn reported_entropy(
+    quotient: Option<&SymmetryQuotient>,
+    belief: &PoseGaussian,
+) -> Result<f64, NbvError> {
+    match quotient {
+        None => Ok(belief.entropy_nats()),
+        Some(q) => quotient_entropy(q, belief),
+    }
 }
 
 /// Names of the tangent axes, in the order of ξ = [ρ; φ]: what `std_axes` holds in the

@@ -225,8 +225,21 @@ fn the_gain_ignores_the_prior_variance_along_the_symmetry() {
                 &format!("{} {}", case.name, a.id),
             );
         }
-        // The ordinary gain, in contrast, grows by nats.
+        // So does the prior entropy the ranking reports: the quotient's, which the gains
+        // reduce (`nbv simulate` logs the same).
+        close(
+            again.prior_entropy_nats,
+            base.prior_entropy_nats,
+            PRIOR_ALONG_S_REL_TOL,
+            &format!("{} prior entropy", case.name),
+        );
+        // The ordinary gain and entropy, in contrast, grow by nats.
         let plain = case.problem.rank(&RankOptions::default()).unwrap();
+        assert!(
+            plain_again.prior_entropy_nats > plain.prior_entropy_nats + 1.0,
+            "{}",
+            case.name
+        );
         assert!(
             plain_again.views[0].gain_nats > plain.views[0].gain_nats + 1.0,
             "{}",
