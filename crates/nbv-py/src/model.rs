@@ -391,12 +391,14 @@ pub(crate) fn rank(
     let belief = belief.belief;
     let parallelism = Parallelism::from_count(threads);
     let ranking = py.detach(move || {
-        // One pool for the conversion and the ranking. Only the parallel steps run in it:
-        // the problem is built and dropped on this thread, so that a pool worker allocates
-        // no more than in `Scene.rank`. Built and dropped on a worker, the problem (and the
-        // conversion's scratch) pushed the worker's allocator arena past glibc's trim
-        // threshold, which handed the memory back to the system on every call; the next
-        // call's ranking then paid ~1200 page faults (~2.4 ms, 2 threads) to get it back.
+        // One pool for the conversion and the ranking (nbv keeps one pool per size, so
+        // the ranking's `local_pool` is this one). Only the parallel steps run in it: the
+        // problem is built and dropped on this thread, and the ranking allocates its
+        // buffers here too, so that a pool worker allocates no more than in `Scene.rank`.
+        // Built and dropped on a worker, the problem (and the conversion's scratch) pushed
+        // the worker's allocator arena past glibc's trim threshold, which handed the memory
+        // back to the system on every call; the next call's ranking then paid ~1200 page
+        // faults (~2.4 ms, 2 threads) to get it back.
         let pool = parallelism.local_pool().map_err(nbv_error)?;
         let candidates = candidates_from_row_major(ids, &pose_data, &pool, parallelism)?;
         drop(pose_data);
@@ -405,21 +407,11 @@ pub(crate) fn rank(
             .and_then(|p| p.with_lambda(lam))
             .map(|p| p.with_cost_model(cost))
             .map_err(nbv_error)?;
-        // The pool (if any) is the one built above.
-        pool.install(|| problem.rank(&RankOptions::new(in_pool(parallelism))))
+        problem
+            .rank(&RankOptions::new(parallelism))
             .map_err(nbv_error)
     });
     Ok(Ranking { ranking: ranking? })
-}
-
-/// The parallelism to ask for inside [`LocalPool::install`]: the installed pool
-/// (`Available`), or serial when serial was asked for.
-fn in_pool(parallelism: Parallelism) -> Parallelism {
-    if parallelism.is_serial() {
-        Parallelism::Serial
-    } else {
-        Parallelism::Available
-    }
 }
 
 /// Candidates from ids and their row-major 4×4 `T_world_camera`s (16 entries each),

@@ -1,6 +1,9 @@
 """Scenes: rankings and selections equal the `nbv` command's JSON exactly."""
 
 import json
+import os
+import signal
+import time
 
 import numpy as np
 import pytest
@@ -61,6 +64,32 @@ def test_threads_do_not_change_the_ranking(demo_path):
     scene = nbv.Scene.from_file(demo_path)
     serial = scene.rank(threads=1)
     assert serial.to_json() == scene.rank(threads=2).to_json() == scene.rank().to_json()
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+def test_a_forked_child_ranks_on_two_threads(demo_path):
+    # The parent now keeps a two-thread pool (nbv::parallel keeps one per size). A fork
+    # copies the pool but not its threads: the child must build its own, not wait on
+    # threads that are not there.
+    scene = nbv.Scene.from_file(demo_path)
+    expected = scene.rank(threads=2).to_json()
+    pid = os.fork()
+    if pid == 0:
+        ok = False
+        try:
+            ok = nbv.Scene.from_file(demo_path).rank(threads=2).to_json() == expected
+        finally:
+            os._exit(0 if ok else 1)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            assert os.waitstatus_to_exitcode(status) == 0, "the child's ranking differed"
+            return
+        time.sleep(0.05)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    pytest.fail("a forked child hung ranking on two threads")
 
 
 def test_lambda_override_equals_the_cli_flag(demo_path, cli):

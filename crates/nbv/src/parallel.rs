@@ -4,6 +4,7 @@
 //! bit-identical to a serial one.
 
 use std::num::NonZeroUsize;
+use std::sync::{Arc, Mutex, PoisonError};
 
 use rayon::prelude::*;
 
@@ -126,16 +127,22 @@ impl Parallelism {
         Ok(self.local_pool()?.install(f))
     }
 
-    /// The local pool this asks for ([`Parallelism::pool_size`]), built once so that a
-    /// caller can run several steps in it: each [`LocalPool::install`] runs in the same
-    /// threads, without building a pool per step. With no local pool (serial, or rayon's
-    /// global pool) `install` runs on the caller's thread.
+    /// The local pool this asks for ([`Parallelism::pool_size`]), so that a caller can run
+    /// several steps in it: each [`LocalPool::install`] runs in the same threads. With no
+    /// local pool (serial, or rayon's global pool) `install` runs on the caller's thread.
+    ///
+    /// A pool of each size is built on first use and kept for the life of the process (at
+    /// most [`CACHED_POOLS`] sizes), as rayon keeps its global pool: building one per call
+    /// started two threads for every ranking, and each new worker's allocator arena faulted
+    /// its pages in again (about 800 page faults per 10 000-view ranking on 2 threads,
+    /// `docs/python.md`). In a process forked from one that had pools, the pools are built
+    /// anew (a fork copies the pool but not its threads).
     ///
     /// Between the steps the caller's own thread can do the serial work, so that what it
     /// allocates and frees stays in its own allocator arena: a 10 000-view problem built and
     /// dropped on a pool worker made that worker's arena return its memory to the system on
     /// every call, and the next call's results paid about 1200 page faults (2.4 ms) to get
-    /// it back (`docs/python.md`).
+    /// it back.
     ///
     /// Errors: [`NbvError::ThreadPool`] when the pool cannot be built.
     ///
@@ -145,28 +152,95 @@ impl Parallelism {
     /// assert_eq!(pool.install(rayon::current_num_threads), 2);
     /// // A second step in the same two threads.
     /// assert!(pool.install(|| rayon::current_thread_index().is_some()));
+    /// // A second request for two threads gets the same pool.
+    /// let again = Parallelism::threads(2).local_pool()?;
+    /// assert_eq!(
+    ///     pool.install(|| std::thread::current().id()),
+    ///     again.install(|| std::thread::current().id()),
+    /// );
     /// assert_eq!(Parallelism::Serial.local_pool()?.install(|| 7), 7);
     /// # Ok::<(), nbv::NbvError>(())
     /// ```
     pub fn local_pool(self) -> Result<LocalPool, NbvError> {
         let pool = match self.pool_size() {
-            Some(n) => Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build()
-                    .map_err(|source| NbvError::ThreadPool { threads: n, source })?,
-            ),
+            Some(n) => Some(shared_pool(n)?),
             None => None,
         };
         Ok(LocalPool { pool })
     }
 }
 
+/// How many pool sizes [`Parallelism::local_pool`] keeps; asking for a further size drops
+/// the pool asked for least recently (its threads end once no caller holds it).
+pub const CACHED_POOLS: usize = 4;
+
+/// The pools [`Parallelism::local_pool`] keeps, most recently asked for last, and the
+/// process they were built in (generic over the pool so that the rule is tested alone).
+struct PoolCache<P> {
+    process: u32,
+    pools: Vec<(usize, P)>,
+}
+
+impl<P: Clone> PoolCache<P> {
+    const fn new() -> Self {
+        Self {
+            process: 0,
+            pools: Vec::new(),
+        }
+    }
+
+    /// The kept pool of `n` threads in process `process`, made by `build` if there is none.
+    fn get<E>(
+        &mut self,
+        n: usize,
+        process: u32,
+        build: impl FnOnce(usize) -> Result<P, E>,
+    ) -> Result<P, E> {
+        if self.process != process {
+            // A forked child (or the first call): the pools listed, if any, are copies
+            // whose threads stayed in the parent. Dropping one would signal a registry
+            // with no threads behind it, so they are leaked instead (a few hundred bytes).
+            for stale in self.pools.drain(..) {
+                std::mem::forget(stale);
+            }
+            self.process = process;
+        }
+        if let Some(at) = self.pools.iter().position(|(size, _)| *size == n) {
+            let entry = self.pools.remove(at);
+            let pool = entry.1.clone();
+            self.pools.push(entry);
+            return Ok(pool);
+        }
+        let pool = build(n)?;
+        if self.pools.len() >= CACHED_POOLS {
+            self.pools.remove(0);
+        }
+        self.pools.push((n, pool.clone()));
+        Ok(pool)
+    }
+}
+
+static POOLS: Mutex<PoolCache<Arc<rayon::ThreadPool>>> = Mutex::new(PoolCache::new());
+
+/// The kept pool of `n` threads, built if there is none.
+fn shared_pool(n: usize) -> Result<Arc<rayon::ThreadPool>, NbvError> {
+    // A panic while the lock was held left the list whole (every change is one push or
+    // remove), so a poisoned lock is safe to use.
+    let mut cache = POOLS.lock().unwrap_or_else(PoisonError::into_inner);
+    cache.get(n, std::process::id(), |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(Arc::new)
+            .map_err(|source| NbvError::ThreadPool { threads: n, source })
+    })
+}
+
 /// A local rayon pool of the size a [`Parallelism`] asks for, or none (serial, or rayon's
 /// global pool): see [`Parallelism::local_pool`].
 #[derive(Debug)]
 pub struct LocalPool {
-    pool: Option<rayon::ThreadPool>,
+    pool: Option<Arc<rayon::ThreadPool>>,
 }
 
 impl LocalPool {
@@ -180,12 +254,20 @@ impl LocalPool {
     }
 }
 
-/// `eval(0..n)` collected in input order, serially or on the current rayon
-/// pool, with optional progress reporting: only views evaluated without an
-/// error count as done, and the final count is reported on success.
+/// `eval(0..n)` collected in input order: serially on this thread (`pool` `None`), or in
+/// `pool` (its [`LocalPool::install`]: a kept local pool, or the current rayon pool), with
+/// optional progress reporting: only views evaluated without an error count as done, and
+/// the final count is reported on success.
+///
+/// Only the parallel map runs in the pool; the result buffers are allocated on this
+/// thread and filled in place. Run whole inside the pool, the megabyte-sized buffers of a
+/// 10 000-view ranking came from a pool worker's allocator arena, and freeing them (when
+/// the caller dropped the ranking) left that arena more free memory than glibc's trim
+/// threshold, which it returned to the system: the next call faulted it in again, a few
+/// hundred page faults a call.
 pub(crate) fn evaluate_all<T, F>(
     n: usize,
-    parallel: bool,
+    pool: Option<&LocalPool>,
     progress: Option<&ProgressCounter<'_>>,
     eval: F,
 ) -> Result<Vec<T>, NbvError>
@@ -196,23 +278,24 @@ where
     // Collected into vectors sized once: collecting `Result`s grows a vector by
     // doubling (its size hint is 0), and each regrowth of a megabyte-sized buffer
     // writes, and on a fresh heap faults in, new pages.
-    let values = match (parallel, progress) {
-        (true, None) => {
-            let all: Vec<Result<T, NbvError>> = (0..n).into_par_iter().map(&eval).collect();
+    let values = match (pool, progress) {
+        (Some(pool), None) => {
+            let mut all: Vec<Result<T, NbvError>> = Vec::with_capacity(n);
+            pool.install(|| (0..n).into_par_iter().map(&eval).collect_into_vec(&mut all));
             let mut values = Vec::with_capacity(n);
             for value in all {
                 values.push(value?);
             }
             values
         }
-        (false, None) => {
+        (None, None) => {
             let mut values = Vec::with_capacity(n);
             for index in 0..n {
                 values.push(eval(index)?);
             }
             values
         }
-        (parallel, Some(counter)) => {
+        (pool, Some(counter)) => {
             // Only views evaluated without an error count as done.
             let counted = |tally: &mut ProgressTally<'_, '_>, index: usize| {
                 let value = eval(index);
@@ -221,18 +304,21 @@ where
                 }
                 value
             };
-            if parallel {
-                (0..n)
-                    .into_par_iter()
-                    .map_init(|| counter.tally(), counted)
-                    .collect::<Result<_, _>>()?
-            } else {
-                let mut tally = counter.tally();
-                let values = (0..n)
-                    .map(|index| counted(&mut tally, index))
-                    .collect::<Result<_, _>>()?;
-                drop(tally);
-                values
+            match pool {
+                Some(pool) => pool.install(|| {
+                    (0..n)
+                        .into_par_iter()
+                        .map_init(|| counter.tally(), counted)
+                        .collect::<Result<_, _>>()
+                })?,
+                None => {
+                    let mut tally = counter.tally();
+                    let values = (0..n)
+                        .map(|index| counted(&mut tally, index))
+                        .collect::<Result<_, _>>()?;
+                    drop(tally);
+                    values
+                }
             }
         }
     };
@@ -240,4 +326,59 @@ where
         counter.finish();
     }
     Ok(values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cache of numbered fake pools: the same size gets the same pool back; more sizes
+    /// than the cache keeps drop the one asked for least recently, which is then built
+    /// anew; a new process id (a fork) drops everything.
+    #[test]
+    fn pools_are_kept_per_size_and_the_least_recent_is_dropped() {
+        let mut cache = PoolCache::<u32>::new();
+        let mut built = 0;
+        let mut get = |cache: &mut PoolCache<u32>, n: usize, process: u32| {
+            cache
+                .get(n, process, |_| -> Result<u32, ()> {
+                    built += 1;
+                    Ok(built)
+                })
+                .expect("the fake build cannot fail")
+        };
+        assert_eq!(get(&mut cache, 2, 7), 1);
+        assert_eq!(get(&mut cache, 2, 7), 1);
+        for n in 3..=CACHED_POOLS + 1 {
+            get(&mut cache, n, 7);
+        }
+        assert_eq!(cache.pools.len(), CACHED_POOLS);
+        // Size 2 is the least recent; asking for it makes size 3 the least recent.
+        assert_eq!(get(&mut cache, 2, 7), 1);
+        let size3 = get(&mut cache, 3, 7);
+        get(&mut cache, 2, 7);
+        for n in 4..=CACHED_POOLS + 1 {
+            get(&mut cache, n, 7);
+        }
+        // Now 3 is the least recent: a new size drops it, and 3 is built again.
+        let fresh = get(&mut cache, 99, 7);
+        assert_eq!(cache.pools.len(), CACHED_POOLS);
+        assert!(get(&mut cache, 3, 7) > fresh);
+        assert_ne!(get(&mut cache, 3, 7), size3);
+        // In another process every pool is built anew.
+        let before = get(&mut cache, 2, 7);
+        assert!(get(&mut cache, 2, 8) > before);
+        assert_eq!(cache.pools.len(), 1);
+    }
+
+    /// The shared pools run on their own threads and come back the same.
+    #[test]
+    fn shared_pools_are_reused() {
+        let a = shared_pool(3).expect("three threads");
+        let b = shared_pool(3).expect("three threads");
+        assert_eq!(a.current_num_threads(), 3);
+        // Another test may evict size 3 between the two calls only by asking for
+        // CACHED_POOLS other sizes; no test does.
+        assert!(Arc::ptr_eq(&a, &b));
+    }
 }

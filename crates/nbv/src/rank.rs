@@ -21,7 +21,7 @@ use pose_belief::Se3;
 use serde::Serialize;
 
 use crate::NbvError;
-use crate::parallel::{Parallelism, evaluate_all, with_threads};
+use crate::parallel::{LocalPool, Parallelism, evaluate_all};
 use crate::problem::ViewProblem;
 pub use crate::progress::Progress;
 use crate::progress::ProgressCounter;
@@ -267,14 +267,19 @@ impl ViewProblem {
         let current = self.current_view();
         let poses: Vec<Se3> = self.candidates().iter().map(|c| c.t_world_camera).collect();
         let hypotheses = self.prepared_hypotheses();
-        let views = with_threads(options.parallelism, || {
-            rank_evaluations(&ids, &poses, self.lambda(), parallel, progress, |index| {
-                match hypotheses {
-                    None => scorer.evaluate(belief, index, current),
-                    Some(h) => h.evaluate(scorer, index, current),
-                }
-            })
-        })??;
+        // Only the parallel steps run in the pool (see `evaluate_all`).
+        let pool = options.parallelism.local_pool()?;
+        let views = rank_evaluations(
+            &ids,
+            &poses,
+            self.lambda(),
+            parallel.then_some(&pool),
+            progress,
+            |index| match hypotheses {
+                None => scorer.evaluate(belief, index, current),
+                Some(h) => h.evaluate(scorer, index, current),
+            },
+        )?;
         Ok(Ranking {
             // What the gains reduce: the quotient's with a continuous symmetry, the joint
             // (hypothesis, pose) entropy with hypotheses.
@@ -300,7 +305,7 @@ pub(crate) fn rank_evaluations<S, F>(
     ids: &[S],
     poses: &[Se3],
     lambda: f64,
-    parallel: bool,
+    pool: Option<&LocalPool>,
     progress: Option<&ProgressCounter<'_>>,
     eval: F,
 ) -> Result<Vec<RankedView>, NbvError>
@@ -309,7 +314,7 @@ where
     F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
 {
     use rayon::prelude::*;
-    let evaluations = evaluate_all(ids.len(), parallel, progress, eval)?;
+    let evaluations = evaluate_all(ids.len(), pool, progress, eval)?;
     // Sort (score, index) keys, not the ~150-byte results: moving those dominated
     // the sort. One serial sort for both paths (10 000 keys take well under a
     // millisecond), so the order cannot depend on the thread count.
@@ -348,11 +353,18 @@ where
             hypothesis_mi: e.hypothesis_mi,
         }
     };
-    let views = if parallel {
-        order.par_iter().enumerate().map(view).collect()
-    } else {
-        order.iter().enumerate().map(view).collect()
-    };
+    // Filled in place, into a buffer this thread allocated (as in `evaluate_all`).
+    let mut views = Vec::with_capacity(order.len());
+    match pool {
+        Some(pool) => pool.install(|| {
+            order
+                .par_iter()
+                .enumerate()
+                .map(view)
+                .collect_into_vec(&mut views)
+        }),
+        None => views.extend(order.iter().enumerate().map(view)),
+    }
     Ok(views)
 }
 
@@ -384,7 +396,7 @@ mod tests {
             eval(2.0, 0.0),
             eval(5.0, 0.0),
         ];
-        let views = rank_evaluations(&ids, &[Se3::identity(); 4], 0.5, false, None, |i| {
+        let views = rank_evaluations(&ids, &[Se3::identity(); 4], 0.5, None, None, |i| {
             Ok(values[i])
         })
         .unwrap();
@@ -400,8 +412,9 @@ mod tests {
         let ids: Vec<String> = (0..500).map(|i| format!("v{i:03}")).collect();
         let f = |i: usize| Ok(eval(((i * 7919) % 101) as f64 / 7.0, (i % 13) as f64 / 3.0));
         let poses = [Se3::identity(); 500];
-        let serial = rank_evaluations(&ids, &poses, 0.3, false, None, f).unwrap();
-        let parallel = rank_evaluations(&ids, &poses, 0.3, true, None, f).unwrap();
+        let serial = rank_evaluations(&ids, &poses, 0.3, None, None, f).unwrap();
+        let pool = Parallelism::threads(2).local_pool().unwrap();
+        let parallel = rank_evaluations(&ids, &poses, 0.3, Some(&pool), None, f).unwrap();
         assert_eq!(serial, parallel);
     }
 
@@ -409,7 +422,7 @@ mod tests {
     fn a_score_that_overflows_is_an_error_naming_the_view() {
         let ids: Vec<String> = vec!["a".into(), "b".into()];
         let values = [eval(1.0, 0.5), eval(1.0, 2.0)];
-        let err = rank_evaluations(&ids, &[Se3::identity(); 2], 1e308, false, None, |i| {
+        let err = rank_evaluations(&ids, &[Se3::identity(); 2], 1e308, None, None, |i| {
             Ok(values[i])
         })
         .unwrap_err();
@@ -418,7 +431,7 @@ mod tests {
             "the score of candidate \"b\" is not finite: lambda 1e308 times its cost 2 overflows"
         );
         // Half of it still fits in an f64.
-        let views = rank_evaluations(&ids, &[Se3::identity(); 2], 0.5e308, false, None, |i| {
+        let views = rank_evaluations(&ids, &[Se3::identity(); 2], 0.5e308, None, None, |i| {
             Ok(values[i])
         })
         .unwrap();
@@ -428,13 +441,20 @@ mod tests {
     #[test]
     fn errors_propagate() {
         let ids: Vec<String> = vec!["a".into(), "b".into()];
-        let r = rank_evaluations(&ids, &[Se3::identity(); 2], 0.0, true, None, |i| {
-            if i == 1 {
-                Err(NbvError::EmptyObjectPoints)
-            } else {
-                Ok(eval(0.0, 0.0))
-            }
-        });
+        let r = rank_evaluations(
+            &ids,
+            &[Se3::identity(); 2],
+            0.0,
+            Some(&Parallelism::Available.local_pool().unwrap()),
+            None,
+            |i| {
+                if i == 1 {
+                    Err(NbvError::EmptyObjectPoints)
+                } else {
+                    Ok(eval(0.0, 0.0))
+                }
+            },
+        );
         assert!(matches!(r, Err(NbvError::EmptyObjectPoints)));
     }
 }

@@ -459,9 +459,9 @@ impl ViewProblem {
             })
         };
         let terms: Vec<InformationTerm> = if parallelism.is_serial() {
-            evaluate_all(n, false, progress, term)?
+            evaluate_all(n, None, progress, term)?
         } else {
-            with_threads(parallelism, || evaluate_all(n, true, progress, term))??
+            evaluate_all(n, Some(&parallelism.local_pool()?), progress, term)?
         };
         let quotient = self.scorer().symmetry_quotient();
         let mut problem = InformationProblem::new(
