@@ -407,8 +407,9 @@ pub(crate) fn rank(
             .and_then(|p| p.with_lambda(lam))
             .map(|p| p.with_cost_model(cost))
             .map_err(nbv_error)?;
+        // Built for this call only: its ids move into the ranking.
         problem
-            .rank(&RankOptions::new(parallelism))
+            .into_ranking(&RankOptions::new(parallelism))
             .map_err(nbv_error)
     });
     Ok(Ranking { ranking: ranking? })

@@ -424,6 +424,12 @@ impl ViewProblem {
         &self.scorer
     }
 
+    /// Moves the candidates' ids out (see [`ViewScorer`]'s `take_candidate_ids`): only for
+    /// a problem dropped next ([`ViewProblem::into_ranking`]).
+    pub(crate) fn take_candidate_ids(&mut self) -> Vec<String> {
+        self.scorer.take_candidate_ids()
+    }
+
     /// The belief, prepared for scoring (its factor, and the mean it linearises at).
     ///
     /// ```

@@ -253,67 +253,123 @@ impl ViewProblem {
         self.rank_reporting(options, Some(&counter))
     }
 
+    /// [`ViewProblem::rank`] for a problem that is not needed afterwards (built for one
+    /// ranking, as `nbv.rank` from arrays builds one per call): the same ranking, bit for
+    /// bit, but each view's id is moved into its [`RankedView`] instead of copied, so a
+    /// 10 000-view ranking allocates (and the problem's drop frees) 10 000 strings fewer.
+    ///
+    /// Errors: as [`ViewProblem::rank`].
+    ///
+    /// ```
+    /// use nbv_scene::generate::{generate_scene, GenerateOptions};
+    /// use nbv::rank::RankOptions;
+    /// let problem = generate_scene(&GenerateOptions { points: 20, views: 50, ..Default::default() })?.to_problem()?;
+    /// let ranking = problem.rank(&RankOptions::default())?;
+    /// assert_eq!(problem.into_ranking(&RankOptions::with_threads(Some(1)))?, ranking);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn into_ranking(mut self, options: &RankOptions) -> Result<Ranking, NbvError> {
+        let pool = options.parallelism.local_pool()?;
+        let pool = (!options.parallelism.is_serial()).then_some(&pool);
+        let (evaluations, order) = self.evaluate_in_order(pool, None)?;
+        let mut ranking = self.empty_ranking()?;
+        // The ids leave the problem here, in rank order; it is dropped at the end.
+        let mut ids = self.take_candidate_ids();
+        let moved = order
+            .iter()
+            .map(|&(_, index)| std::mem::take(&mut ids[index]))
+            .collect();
+        let candidates = self.candidates();
+        ranking.views = assemble_views(
+            &evaluations,
+            &order,
+            pool,
+            |index| candidates[index].t_world_camera,
+            RankedIds::<&str>::Moved(moved),
+        );
+        Ok(ranking)
+    }
+
     fn rank_reporting(
         &self,
         options: &RankOptions,
         progress: Option<&ProgressCounter<'_>>,
     ) -> Result<Ranking, NbvError> {
+        // Only the parallel steps run in the pool (see `evaluate_all`).
+        let pool = options.parallelism.local_pool()?;
+        let pool = (!options.parallelism.is_serial()).then_some(&pool);
+        let (evaluations, order) = self.evaluate_in_order(pool, progress)?;
+        let mut ranking = self.empty_ranking()?;
+        let candidates = self.candidates();
         // Borrowed, not cloned: each id is copied once, into its `RankedView`.
+        let ids: Vec<&str> = candidates.iter().map(|c| c.id.as_str()).collect();
+        ranking.views = assemble_views(
+            &evaluations,
+            &order,
+            pool,
+            |index| candidates[index].t_world_camera,
+            RankedIds::Copied(&ids),
+        );
+        Ok(ranking)
+    }
+
+    /// Every view's evaluation (input order) and the rank order of `(score, index)`.
+    fn evaluate_in_order(
+        &self,
+        pool: Option<&LocalPool>,
+        progress: Option<&ProgressCounter<'_>>,
+    ) -> Result<Evaluated, NbvError> {
         let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
-        let parallel = !options.parallelism.is_serial();
-        let prior_std = self.prepared_belief().prior_std();
         let scorer = self.scorer();
         let belief = self.prepared_belief();
         let current = self.current_view();
-        let poses: Vec<Se3> = self.candidates().iter().map(|c| c.t_world_camera).collect();
         let hypotheses = self.prepared_hypotheses();
-        // Only the parallel steps run in the pool (see `evaluate_all`).
-        let pool = options.parallelism.local_pool()?;
-        let views = rank_evaluations(
+        evaluate_in_order(
             &ids,
-            &poses,
             self.lambda(),
-            parallel.then_some(&pool),
+            pool,
             progress,
             |index| match hypotheses {
                 None => scorer.evaluate(belief, index, current),
                 Some(h) => h.evaluate(scorer, index, current),
             },
-        )?;
+        )
+    }
+
+    /// The ranking's header (prior entropy and spread, axes, trade-off), no views yet.
+    fn empty_ranking(&self) -> Result<Ranking, NbvError> {
+        let belief = self.prepared_belief();
         Ok(Ranking {
             // What the gains reduce: the quotient's with a continuous symmetry, the joint
             // (hypothesis, pose) entropy with hypotheses.
             prior_entropy_nats: self.prior_entropy_nats()?,
-            prior_std,
+            prior_std: belief.prior_std(),
             std_axes: belief.std_axes(),
             lambda: self.lambda(),
-            views,
+            views: Vec::new(),
         })
     }
 }
 
-/// Evaluates views `0..ids.len()` with `eval` (serially or on the current
-/// rayon pool), collects them in input order, then sorts them; `poses[i]` is view `i`'s
-/// camera pose. With
-/// `progress`, each worker counts its views and reports once per chunk;
-/// without it the loops are exactly the plain ones.
+/// Evaluates views `0..ids.len()` with `eval` (serially, or in `pool`), collects them in
+/// input order, and sorts `(score, index)` keys into rank order. With `progress`, each
+/// worker counts its views and reports once per chunk; without it the loops are exactly
+/// the plain ones.
 ///
 /// With 10 000 views the serial tail (copying ids, sorting the results) was several
 /// percent of the whole ranking and capped the two-thread speed-up: now only keys
-/// are sorted, and with `parallel` the results are assembled on the pool.
-pub(crate) fn rank_evaluations<S, F>(
+/// are sorted, and with a pool the results are assembled on it ([`assemble_views`]).
+pub(crate) fn evaluate_in_order<S, F>(
     ids: &[S],
-    poses: &[Se3],
     lambda: f64,
     pool: Option<&LocalPool>,
     progress: Option<&ProgressCounter<'_>>,
     eval: F,
-) -> Result<Vec<RankedView>, NbvError>
+) -> Result<Evaluated, NbvError>
 where
     S: AsRef<str> + Sync,
     F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
 {
-    use rayon::prelude::*;
     let evaluations = evaluate_all(ids.len(), pool, progress, eval)?;
     // Sort (score, index) keys, not the ~150-byte results: moving those dominated
     // the sort. One serial sort for both paths (10 000 keys take well under a
@@ -336,10 +392,37 @@ where
     order.sort_unstable_by(|&(sa, a), &(sb, b)| {
         ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref()))
     });
-    let view = |(position, &(score, index)): (usize, &(f64, usize))| {
+    Ok((evaluations, order))
+}
+
+/// Every view's evaluation in input order, and the rank order as `(score, index)` keys.
+pub(crate) type Evaluated = (Vec<ViewEvaluation>, Vec<(f64, usize)>);
+
+/// Where the ranked views' ids come from: copied from the candidates' (input order), or
+/// moved out of them already in rank order.
+pub(crate) enum RankedIds<'a, S> {
+    Copied(&'a [S]),
+    Moved(Vec<String>),
+}
+
+/// The ranked views in rank order (`order` from [`evaluate_in_order`]), assembled in `pool`
+/// when there is one, into a buffer this thread allocated (as in `evaluate_all`);
+/// `pose_of(i)` is view `i`'s camera pose.
+pub(crate) fn assemble_views<S>(
+    evaluations: &[ViewEvaluation],
+    order: &[(f64, usize)],
+    pool: Option<&LocalPool>,
+    pose_of: impl Fn(usize) -> Se3 + Sync,
+    ids: RankedIds<'_, S>,
+) -> Vec<RankedView>
+where
+    S: AsRef<str> + Sync,
+{
+    use rayon::prelude::*;
+    let view = |position: usize, &(score, index): &(f64, usize), id: String| {
         let e = &evaluations[index];
         RankedView {
-            id: ids[index].as_ref().to_string(),
+            id,
             rank: position + 1,
             index,
             gain_nats: e.gain_nats,
@@ -348,24 +431,68 @@ where
             seen: e.seen,
             hidden: e.hidden,
             posterior_std: e.posterior_std,
-            t_world_camera: poses[index],
+            t_world_camera: pose_of(index),
             not_seen: e.not_seen,
             hypothesis_mi: e.hypothesis_mi,
         }
     };
-    // Filled in place, into a buffer this thread allocated (as in `evaluate_all`).
     let mut views = Vec::with_capacity(order.len());
-    match pool {
-        Some(pool) => pool.install(|| {
+    match (ids, pool) {
+        (RankedIds::Copied(ids), Some(pool)) => pool.install(|| {
             order
                 .par_iter()
                 .enumerate()
-                .map(view)
+                .map(|(p, key)| view(p, key, ids[key.1].as_ref().to_string()))
                 .collect_into_vec(&mut views)
         }),
-        None => views.extend(order.iter().enumerate().map(view)),
+        (RankedIds::Copied(ids), None) => views.extend(
+            order
+                .iter()
+                .enumerate()
+                .map(|(p, key)| view(p, key, ids[key.1].as_ref().to_string())),
+        ),
+        (RankedIds::Moved(moved), Some(pool)) => pool.install(|| {
+            order
+                .par_iter()
+                .zip(moved)
+                .enumerate()
+                .map(|(p, (key, id))| view(p, key, id))
+                .collect_into_vec(&mut views)
+        }),
+        (RankedIds::Moved(moved), None) => views.extend(
+            order
+                .iter()
+                .zip(moved)
+                .enumerate()
+                .map(|(p, (key, id))| view(p, key, id)),
+        ),
     }
-    Ok(views)
+    views
+}
+
+/// [`evaluate_in_order`] then [`assemble_views`] with copied ids: the whole ranking of
+/// `eval`'s views; `poses[i]` is view `i`'s camera pose.
+#[cfg(test)]
+fn rank_evaluations<S, F>(
+    ids: &[S],
+    poses: &[Se3],
+    lambda: f64,
+    pool: Option<&LocalPool>,
+    progress: Option<&ProgressCounter<'_>>,
+    eval: F,
+) -> Result<Vec<RankedView>, NbvError>
+where
+    S: AsRef<str> + Sync,
+    F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
+{
+    let (evaluations, order) = evaluate_in_order(ids, lambda, pool, progress, eval)?;
+    Ok(assemble_views(
+        &evaluations,
+        &order,
+        pool,
+        |index| poses[index],
+        RankedIds::Copied(ids),
+    ))
 }
 
 #[cfg(test)]

@@ -685,6 +685,15 @@ impl ViewScorer {
         PreparedBelief::try_new_in(belief, self.symmetry.as_ref())
     }
 
+    /// Moves every candidate's id out (input order), leaving empty ids behind: only for a
+    /// scorer that is dropped next ([`ViewProblem::into_ranking`](crate::problem::ViewProblem::into_ranking)).
+    pub(crate) fn take_candidate_ids(&mut self) -> Vec<String> {
+        self.candidates
+            .iter_mut()
+            .map(|c| std::mem::take(&mut c.id))
+            .collect()
+    }
+
     fn candidate(&self, index: usize) -> Result<&Candidate, NbvError> {
         self.candidates.get(index).ok_or(NbvError::IndexOutOfRange {
             index,

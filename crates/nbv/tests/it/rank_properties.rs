@@ -559,3 +559,40 @@ fn rank_names_the_candidate_whose_gain_overflows() {
         }
     }
 }
+
+/// The consuming ranking (`into_ranking`, what `nbv.rank` from arrays calls) moves the ids
+/// and is otherwise the same ranking, serially and on two threads, with and without costs,
+/// and with competing hypotheses.
+#[test]
+fn into_ranking_equals_rank() {
+    use nbv_scene::generate::{GenerateOptions, generate_scene};
+    let problem = generate_scene(&GenerateOptions {
+        points: 30,
+        views: 300,
+        ..Default::default()
+    })
+    .unwrap()
+    .to_problem()
+    .unwrap();
+    let current = problem.candidates()[7].t_world_camera;
+    let with_cost = problem
+        .clone()
+        .with_current_view(Some(current))
+        .and_then(|p| p.with_lambda(0.3))
+        .unwrap();
+    let hypotheses = nbv_scene::scene::Scene::from_path(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/scenes/hypotheses/box-two-poses.json"
+    )))
+    .unwrap()
+    .to_problem()
+    .unwrap();
+    assert!(hypotheses.hypotheses().is_some());
+    for p in [problem, with_cost, hypotheses] {
+        let expected = p.rank(&RankOptions::default()).unwrap();
+        for threads in [1, 2] {
+            let options = RankOptions::with_threads(Some(threads));
+            assert_eq!(p.clone().into_ranking(&options).unwrap(), expected);
+        }
+    }
+}
