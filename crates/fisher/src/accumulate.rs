@@ -554,6 +554,21 @@ impl<H: OcclusionHook> pulp::WithSimd for PinholeKernel<'_, H> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) -> KernelTotals {
+        // Decided once per view, not per register: with the test inside the loop, each
+        // register's normals were loaded in one branch and spilled to the stack for the
+        // facing test in the next (three extra loads and stores per register).
+        if self.points.normals().is_some() {
+            self.run::<S, true>(simd)
+        } else {
+            self.run::<S, false>(simd)
+        }
+    }
+}
+
+impl<H: OcclusionHook> PinholeKernel<'_, H> {
+    /// The kernel body for points with (`NORMALS`) or without normals.
+    #[inline(always)]
+    fn run<S: pulp::Simd, const NORMALS: bool>(self, simd: S) -> KernelTotals {
         let mut hook = self.hook;
         let mut hidden = 0usize;
         let mut base = 0usize;
@@ -575,7 +590,6 @@ impl<H: OcclusionHook> pulp::WithSimd for PinholeKernel<'_, H> {
         let (zs, z_tail) = S::as_simd_f64s(p.zs());
         // Without normals the normal columns are stand-ins (the coordinates, same
         // lengths, so the six columns zip without bounds checks) and never read.
-        let has_normals = p.normals().is_some();
         let (nxs, nys, nzs, n_tails) = match p.normals() {
             Some(n) => {
                 let (nx, nx_tail) = S::as_simd_f64s(n.nx);
@@ -585,96 +599,57 @@ impl<H: OcclusionHook> pulp::WithSimd for PinholeKernel<'_, H> {
             }
             None => (xs, ys, zs, None),
         };
-        // Whole chunks of CHUNK_BLOCKS registers: staged straight into an array
-        // (nothing to zero first), then accumulated with the sums in registers.
+        // Whole chunks of CHUNK_BLOCKS registers: each register staged into a buffer in
+        // memory, then the chunk accumulated with the sums in registers.
         let (xc, x_rest) = xs.as_chunks::<CHUNK_BLOCKS>();
         let (yc, y_rest) = ys.as_chunks::<CHUNK_BLOCKS>();
         let (zc, z_rest) = zs.as_chunks::<CHUNK_BLOCKS>();
         let (nxc, nx_rest) = nxs.as_chunks::<CHUNK_BLOCKS>();
         let (nyc, ny_rest) = nys.as_chunks::<CHUNK_BLOCKS>();
         let (nzc, nz_rest) = nzs.as_chunks::<CHUNK_BLOCKS>();
-        let chunks = xc.iter().zip(yc).zip(zc).zip(nxc).zip(nyc).zip(nzc);
-        for (((((x, y), z), nx), ny), nz) in chunks {
-            // Written out, not `array::from_fn`: a closure called through `from_fn`
-            // is not inlined into this function and so loses its target features
-            // (every intrinsic becomes a call; 5x the instructions).
-            let b = |i: usize| Block {
-                p: [x[i], y[i], z[i]],
-                n: [nx[i], ny[i], nz[i]],
-            };
-            let mut occ = Occ {
-                points: p,
-                hook: &mut hook,
-                hidden: &mut hidden,
-            };
-            let staged: CacheAligned<[Staged<S>; CHUNK_BLOCKS]> = CacheAligned([
-                stage_block(&view, b(0), has_normals, all, &mut sums, &mut occ, base),
-                stage_block(
-                    &view,
-                    b(1),
-                    has_normals,
-                    all,
-                    &mut sums,
-                    &mut occ,
-                    base + step,
-                ),
-                stage_block(
-                    &view,
-                    b(2),
-                    has_normals,
-                    all,
-                    &mut sums,
-                    &mut occ,
-                    base + 2 * step,
-                ),
-                stage_block(
-                    &view,
-                    b(3),
-                    has_normals,
-                    all,
-                    &mut sums,
-                    &mut occ,
-                    base + 3 * step,
-                ),
-                stage_block(
-                    &view,
-                    b(4),
-                    has_normals,
-                    all,
-                    &mut sums,
-                    &mut occ,
-                    base + 4 * step,
-                ),
-                stage_block(
-                    &view,
-                    b(5),
-                    has_normals,
-                    all,
-                    &mut sums,
-                    &mut occ,
-                    base + 5 * step,
-                ),
-                stage_block(
-                    &view,
-                    b(6),
-                    has_normals,
-                    all,
-                    &mut sums,
-                    &mut occ,
-                    base + 6 * step,
-                ),
-                stage_block(
-                    &view,
-                    b(7),
-                    has_normals,
-                    all,
-                    &mut sums,
-                    &mut occ,
-                    base + 7 * step,
-                ),
-            ]);
-            accumulate(simd, &staged.0, &mut sums);
-            base += CHUNK_BLOCKS * step;
+        if !xc.is_empty() {
+            // Written once per view that has a whole chunk (80 stores), then reused: the
+            // staging loop below overwrites every entry before `accumulate` reads it.
+            let mut staged: CacheAligned<[Staged<S>; CHUNK_BLOCKS]> =
+                CacheAligned([[zero; STAGED]; CHUNK_BLOCKS]);
+            let chunks = xc.iter().zip(yc).zip(zc).zip(nxc).zip(nyc).zip(nzc);
+            for (((((x, y), z), nx), ny), nz) in chunks {
+                let mut occ = Occ {
+                    points: p,
+                    hook: &mut hook,
+                    hidden: &mut hidden,
+                };
+                // A loop, not eight written-out calls: unrolled, the eight registers'
+                // projections were scheduled into one another and the compiler ran out
+                // of the 16 AVX2 registers (about 19 spill stores and 31 reloads per
+                // register of points, which bound the loop on Zen 1's two load/store
+                // units). Rolled, each register's staging is one block with its
+                // constants as memory operands and its rows stored straight into
+                // `staged`. Same operations in the same order, so the same bits.
+                for (i, slot) in staged.0.iter_mut().enumerate() {
+                    let block = Block {
+                        p: [x[i], y[i], z[i]],
+                        n: [nx[i], ny[i], nz[i]],
+                    };
+                    *slot = stage_block::<S, H, NORMALS>(
+                        &view,
+                        block,
+                        all,
+                        &mut sums,
+                        &mut occ,
+                        base + i * step,
+                    );
+                }
+                // Through `black_box`, so that the compiler does not see the chunk's
+                // length: knowing it, it unrolled the two passes and then computed them
+                // one sum at a time over all eight registers, holding each staged row in a
+                // register and spilling it to a second stack slot (some 20 more stores
+                // and loads per register). As a loop of unknown length each pass keeps
+                // its ten sums in registers and reads the rows from `staged`. The same
+                // operations in the same order.
+                accumulate(simd, core::hint::black_box(&staged.0[..]), &mut sums);
+                base += CHUNK_BLOCKS * step;
+            }
         }
         // The remaining whole registers, one at a time.
         let rest = x_rest
@@ -694,14 +669,8 @@ impl<H: OcclusionHook> pulp::WithSimd for PinholeKernel<'_, H> {
                 hook: &mut hook,
                 hidden: &mut hidden,
             };
-            let staged = CacheAligned([stage_block(
-                &view,
-                block,
-                has_normals,
-                all,
-                &mut sums,
-                &mut occ,
-                base,
+            let staged = CacheAligned([stage_block::<S, H, NORMALS>(
+                &view, block, all, &mut sums, &mut occ, base,
             )]);
             accumulate(simd, &staged.0, &mut sums);
             base += step;
@@ -769,12 +738,11 @@ struct Block<V> {
     n: [V; 3],
 }
 
-/// [`stage`] of a whole register, with or without its normals.
+/// [`stage`] of a whole register, with (`NORMALS`) or without its normals.
 #[inline(always)]
-fn stage_block<S: pulp::Simd, H: OcclusionHook>(
+fn stage_block<S: pulp::Simd, H: OcclusionHook, const NORMALS: bool>(
     view: &PinholeLanes<SimdLanes<S>>,
     block: Block<S::f64s>,
-    has_normals: bool,
     all: SimdLanes<S>,
     sums: &mut LaneSums<S>,
     occ: &mut Occ<'_, '_, H>,
@@ -788,11 +756,7 @@ fn stage_block<S: pulp::Simd, H: OcclusionHook>(
             SimdLanes::new(simd, z),
         ]
     };
-    let n = if has_normals {
-        Some(lanes(block.n))
-    } else {
-        None
-    };
+    let n = if NORMALS { Some(lanes(block.n)) } else { None };
     stage(view, lanes(block.p), n, all, sums, occ, base)
 }
 
