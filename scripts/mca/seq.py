@@ -5,7 +5,9 @@
 
 concatenates the 1-based inclusive line ranges A-B of FILE.s, each repeated N times (default 1),
 drops labels and directives, points every direct branch at one label and drops indirect ones.
-docs/performance.md, "What bounds the AVX2 kernel (session 10)", lists the ranges used.
+The ranges depend on the build: find the loop labels (`.LBB...`) and their back edges in the
+function, then give the loop head, each loop body times its trip count, and the glue between
+them in order (docs/performance.md, "What bounds the AVX2 kernel (session 10)").
 """
 import sys,re
 # seq.py FILE.s a-b[xN] ...: concatenates line ranges (1-based, inclusive), each repeated N times,
