@@ -3,7 +3,10 @@
 use nalgebra::{Matrix6, Vector6};
 
 use crate::FisherError;
-use crate::fixed6::{DIM6, llt_identity_plus6, llt6, right_solve_lower_transpose6};
+use crate::fixed6::{
+    Columns6, DIM6, congruence_lower_triangular6, is_lower_triangular6, llt_identity_plus6_columns,
+    llt6, right_solve_lower_transpose6_columns, row_norms6,
+};
 use crate::validate::{
     check_finite, check_symmetric, psd_diagonal_roots, psd_shift, shifted_correlation,
 };
@@ -262,6 +265,11 @@ pub struct ViewScore6 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianPrior6 {
     factor: Matrix6<f64>,
+    /// Whether every entry of `factor` above the diagonal is exactly 0 (always after
+    /// [`GaussianPrior6::try_new`], almost never after an update): then $S^\top J S$ takes
+    /// the fast path that skips $S$'s zeros. A function of `factor`, so `PartialEq` is
+    /// unaffected.
+    lower_triangular: bool,
 }
 
 impl GaussianPrior6 {
@@ -295,11 +303,14 @@ impl GaussianPrior6 {
         check_finite(NAME, DIM6, DIM6, get)?;
         check_symmetric(NAME, DIM6, get)?;
         let factor = llt6(sigma, NAME)?;
-        Ok(Self { factor })
+        Ok(Self::from_factor_unchecked(factor))
     }
 
     pub(crate) fn from_factor_unchecked(factor: Matrix6<f64>) -> Self {
-        Self { factor }
+        Self {
+            lower_triangular: is_lower_triangular6(&factor.data.0),
+            factor,
+        }
     }
 
     /// The stored square root $S$, $\Sigma = S S^\top$ (lower triangular until the first update).
@@ -342,19 +353,33 @@ impl GaussianPrior6 {
         row_norms(&self.factor)
     }
 
-    /// Cholesky factor $C$ of $I + S^\top J S$ and $\tfrac12 \log\det$ of it.
+    /// Cholesky factor $C$ of $I + S^\top J S$ (columns) and $\tfrac12 \log\det$ of it.
     // Always inlined: as a call (it was not inlined into `score_view`), its Result
     // and the Cholesky's are copied out once more per view.
     #[inline(always)]
-    fn factor_update(&self, j: &Information6) -> Result<(Matrix6<f64>, f64), FisherError> {
-        // Only the lower triangle of K is read by the factorisation.
-        let k = self.factor.transpose() * (j.matrix * self.factor);
-        match llt_identity_plus6(&k) {
+    fn factor_update(&self, j: &Information6) -> Result<(Columns6, f64), FisherError> {
+        // Only the lower triangle of K is read by the factorisation. With a triangular S
+        // (every prior from `try_new`, so every ranking) it is all that is computed, with
+        // the same bits as the general product.
+        let k = if self.lower_triangular {
+            congruence_lower_triangular6(&self.factor.data.0, &j.matrix.data.0)
+        } else {
+            (self.factor.transpose() * (j.matrix * self.factor)).data.0
+        };
+        match llt_identity_plus6_columns(&k) {
             Ok((c, half_logdet)) if half_logdet.is_finite() => Ok((c, half_logdet)),
             _ => Err(FisherError::NonFiniteResult {
                 quantity: "I + S^T J S",
             }),
         }
+    }
+
+    /// The updated square root $S' = S C^{-\top}$.
+    #[inline(always)]
+    fn updated_factor(&self, c: &Columns6) -> Self {
+        Self::from_factor_unchecked(Matrix6::from_data(nalgebra::ArrayStorage(
+            right_solve_lower_transpose6_columns(&self.factor.data.0, c),
+        )))
     }
 
     /// D gain of one view (the entropy reduction of the Gaussian), in nats:
@@ -409,10 +434,13 @@ impl GaussianPrior6 {
     /// ```
     pub fn score_view(&self, j: &Information6) -> Result<ViewScore6, FisherError> {
         let (c, gain_nats) = self.factor_update(j)?;
-        let posterior_factor = right_solve_lower_transpose6(&self.factor, &c);
+        // Σ'_rr is the squared norm of row r of S' = S C^{-T}: column i of S' is
+        // (s_i - Σ_{m<i} c_im s'_m) / c_ii with s_i column i of S, so the substitution runs
+        // on whole columns and the norms accumulate across them, both vectorised over r.
+        let posterior_factor = right_solve_lower_transpose6_columns(&self.factor.data.0, &c);
         Ok(ViewScore6 {
             gain_nats,
-            posterior_std: row_norms(&posterior_factor),
+            posterior_std: Vector6::from(row_norms6(&posterior_factor)),
         })
     }
 
@@ -434,9 +462,7 @@ impl GaussianPrior6 {
     /// ```
     pub fn posterior(&self, j: &Information6) -> Result<Self, FisherError> {
         let (c, _) = self.factor_update(j)?;
-        Ok(Self {
-            factor: right_solve_lower_transpose6(&self.factor, &c),
-        })
+        Ok(self.updated_factor(&c))
     }
 
     /// Conditions this prior on a chosen view in place and returns that view's gain in nats
@@ -459,7 +485,7 @@ impl GaussianPrior6 {
     /// ```
     pub fn condition(&mut self, j: &Information6) -> Result<f64, FisherError> {
         let (c, gain) = self.factor_update(j)?;
-        self.factor = right_solve_lower_transpose6(&self.factor, &c);
+        *self = self.updated_factor(&c);
         Ok(gain)
     }
 
