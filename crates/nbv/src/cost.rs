@@ -145,6 +145,14 @@ impl CostModel for WeightedMotionCost {
             return 0.0;
         };
         let distance_m = (t_world_camera.translation() - current.translation()).norm();
+        // With no weight on rotation (the default) the angle, an atan2 and a quaternion
+        // product (~230 instructions of a 6-point view's fixed cost), is not needed: for two
+        // finite rotations it is finite and in [0, π], so 0 · angle is +0 and the cost is
+        // the same bits without it. Non-finite rotations still take the full formula (NaN).
+        let finite = |t: &Se3| t.rotation().quaternion_wxyz().iter().all(|q| q.is_finite());
+        if self.rotation_weight == 0.0 && finite(t_world_camera) && finite(current) {
+            return self.translation_weight * distance_m + 0.0;
+        }
         let angle_rad = rotation_angle_rad(current, t_world_camera);
         self.translation_weight * distance_m + self.rotation_weight * angle_rad
     }
@@ -212,6 +220,31 @@ mod tests {
         );
         let tiny = Se3::from_parts(So3::exp(&Vector3::new(1e-9, 0.0, 0.0)), Vector3::zeros());
         assert_relative_eq!(rotation_angle_rad(&a, &tiny), 1e-9, max_relative = 1e-9);
+    }
+
+    /// A zero rotation weight skips the angle; the cost keeps the full formula's bits, and a
+    /// non-finite rotation still gives NaN.
+    #[test]
+    fn zero_rotation_weight_skips_the_angle_with_the_same_bits() {
+        let cost = WeightedMotionCost::new(1.7, 0.0).unwrap();
+        let current = Se3::from_parts(
+            So3::exp(&Vector3::new(0.3, -0.1, 0.2)),
+            Vector3::new(0.0, 1.0, 0.0),
+        );
+        for k in 0..50 {
+            let x = f64::from(k) * 0.37;
+            let view = Se3::from_parts(
+                So3::exp(&Vector3::new(x.sin(), x.cos(), 0.5 * x)),
+                Vector3::new(x, -x * 0.5, 2.0 - x),
+            );
+            let full = 1.7 * (view.translation() - current.translation()).norm()
+                + 0.0 * rotation_angle_rad(&current, &view);
+            assert_eq!(cost.cost(&view, Some(&current)).to_bits(), full.to_bits());
+        }
+        assert_eq!(
+            cost.cost(&current, Some(&current)).to_bits(),
+            0f64.to_bits()
+        );
     }
 
     #[test]
