@@ -103,11 +103,19 @@ impl Information6 {
         // `check_finite`'s entry-by-entry walk, same verdict.
         // On the columns as a plain array: nalgebra's element iterator is not unrolled.
         let columns: &[[f64; DIM6]; DIM6] = &j.data.0;
-        let mut finite = true;
+        // x - x is +0 for a finite x and NaN for an infinity or a NaN, and a NaN survives
+        // every sum: so the six row sums of (x - x) are all 0 exactly when every entry is
+        // finite. Two vector operations per pair of entries, about 100 instructions a view
+        // fewer than the `is_finite` fold (which did not vectorise as well).
+        let mut nan_if_not_finite = [0.0; DIM6];
         for column in columns {
-            for x in column {
-                finite &= x.is_finite();
+            for (acc, x) in nan_if_not_finite.iter_mut().zip(column) {
+                *acc += x - x;
             }
+        }
+        let mut finite = true;
+        for acc in nan_if_not_finite {
+            finite &= acc == 0.0;
         }
         if !finite {
             check_finite("information", DIM6, DIM6, |r, c| j[(r, c)])?;

@@ -79,6 +79,8 @@ impl PreparedCovariance {
 /// Validates a view's information matrix from the fused kernel: finite (it is a sum of
 /// outer products, so positive semidefinite by construction; see
 /// [`Information6::try_from_sum_of_outer_products`]).
+// Inlined into the scorer: as a call, its 288-byte Result is copied out once per view.
+#[inline]
 pub(crate) fn kernel_information(
     id: &str,
     index: usize,
