@@ -26,7 +26,7 @@ use crate::problem::ViewProblem;
 pub use crate::progress::Progress;
 use crate::progress::ProgressCounter;
 pub use crate::scorer::NotSeen;
-use crate::scorer::{HypothesisMi, ViewEvaluation, ranking_order};
+use crate::scorer::{HypothesisMi, ViewEvaluation};
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -312,7 +312,12 @@ where
     // Sort (score, index) keys, not the ~150-byte results: moving those dominated
     // the sort. One serial sort for both paths (10 000 keys take well under a
     // millisecond), so the order cannot depend on the thread count.
-    let mut order: Vec<(f64, usize)> = Vec::with_capacity(evaluations.len());
+    //
+    // The key is the score's `f64::total_cmp` order as an integer, negated so that the
+    // best score sorts first: comparing two keys is one integer compare, where
+    // `total_cmp` transforms both bit patterns on every comparison (~100 instructions a
+    // view over the sort). The order is exactly `ranking_order`'s.
+    let mut order: Vec<(i64, usize)> = Vec::with_capacity(evaluations.len());
     for (index, e) in evaluations.iter().enumerate() {
         let score = e.score(lambda);
         if !score.is_finite() {
@@ -322,16 +327,19 @@ where
                 cost: e.cost,
             });
         }
-        order.push((score, index));
+        order.push((descending_key(score), index));
     }
     // Unstable is exact here: the ids are distinct (checked when the problem is
     // built), so (score, id) is a strict total order and every sort gives the same
     // order; pdqsort needs no scratch buffer and fewer moves than the stable sort.
-    order.sort_unstable_by(|&(sa, a), &(sb, b)| {
-        ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref()))
+    order.sort_unstable_by(|&(ka, a), &(kb, b)| {
+        ka.cmp(&kb)
+            .then_with(|| ids[a].as_ref().cmp(ids[b].as_ref()))
     });
-    let view = |(position, &(score, index)): (usize, &(f64, usize))| {
+    let view = |(position, &(_, index)): (usize, &(i64, usize))| {
         let e = &evaluations[index];
+        // The same bits as the score the key was made from.
+        let score = e.score(lambda);
         RankedView {
             id: ids[index].as_ref().to_string(),
             rank: position + 1,
@@ -355,10 +363,53 @@ where
     Ok(views)
 }
 
+/// An integer whose ascending order is `score`'s descending [`f64::total_cmp`] order:
+/// `total_cmp`'s own transform of the bits, then a bitwise not (which reverses the order
+/// of every `i64`).
+fn descending_key(score: f64) -> i64 {
+    let bits = score.to_bits() as i64;
+    // As in `f64::total_cmp`: flip the magnitude bits of negative numbers, so that the
+    // signed integers order like the floats (-0 just below +0).
+    let total = bits ^ (((bits >> 63) as u64) >> 1) as i64;
+    !total
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scorer::ViewEvaluation;
+    use crate::scorer::{ViewEvaluation, ranking_order};
+
+    /// The integer keys order scores exactly as `ranking_order` does (ties aside).
+    #[test]
+    fn descending_key_is_ranking_order() {
+        let scores = [
+            -f64::MAX,
+            -1e300,
+            -2.5,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -5e-324,
+            -0.0,
+            0.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            1e-300,
+            0.5,
+            1.0,
+            1.0 + f64::EPSILON,
+            3e8,
+            f64::MAX,
+        ];
+        for a in scores {
+            for b in scores {
+                assert_eq!(
+                    descending_key(a).cmp(&descending_key(b)),
+                    ranking_order((a, "x"), (b, "x")),
+                    "{a} vs {b}"
+                );
+            }
+        }
+    }
 
     const DIM: usize = 6;
 
