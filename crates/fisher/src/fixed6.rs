@@ -180,8 +180,8 @@ fn pivot<const J: usize>(
     det_minus_one: &mut f64,
 ) -> Result<(), PivotFailure> {
     let mut e = k[J][J];
-    for m in 0..J {
-        e -= c[m][J] * c[m][J];
+    for column in &c[..J] {
+        e -= column[J] * column[J];
     }
     if !e.is_finite() {
         return Err((J, 1.0 + e));
@@ -194,8 +194,8 @@ fn pivot<const J: usize>(
     let inv = 1.0 / c_jj;
     for i in (J + 1)..DIM6 {
         let mut s = k[J][i];
-        for m in 0..J {
-            s -= c[m][i] * c[m][J];
+        for column in &c[..J] {
+            s -= column[i] * column[J];
         }
         c[J][i] = s * inv;
     }
@@ -453,9 +453,7 @@ mod tests {
                         k_ref[(i, c)]
                     );
                 }
-                for i in 0..c {
-                    assert_eq!(k[c][i], 0.0);
-                }
+                assert!(k[c][..c].iter().all(|x| *x == 0.0));
             }
             let (c_ref, h_ref) = reference::llt_identity_plus(&k_ref).unwrap();
             let (c, h) = llt_identity_plus6_columns(&k).unwrap();

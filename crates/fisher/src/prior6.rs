@@ -97,6 +97,7 @@ impl Information6 {
     // two `memcpy`s per view.
     #[inline]
     #[allow(clippy::needless_range_loop)] // see the symmetry loop
+    #[allow(clippy::eq_op)] // `x - x` on purpose: the finiteness test
     pub fn try_from_sum_of_outer_products(j: &Matrix6<f64>) -> Result<Self, FisherError> {
         // One branch-free pass over the 36 entries (no early exit, so it vectorises);
         // the located error is looked for only when it fails. Cheaper per view than
