@@ -3,7 +3,10 @@
 use nalgebra::{Matrix6, Vector6};
 
 use crate::FisherError;
-use crate::fixed6::{DIM6, llt_identity_plus6, llt6, right_solve_lower_transpose6};
+use crate::fixed6::{
+    Columns6, DIM6, congruence_lower_triangular6, is_lower_triangular6, llt_identity_plus6_columns,
+    llt6, right_solve_lower_transpose6_columns, row_norms6,
+};
 use crate::validate::{
     check_finite, check_symmetric, psd_diagonal_roots, psd_shift, shifted_correlation,
 };
@@ -94,17 +97,26 @@ impl Information6 {
     // two `memcpy`s per view.
     #[inline]
     #[allow(clippy::needless_range_loop)] // see the symmetry loop
+    #[allow(clippy::eq_op)] // `x - x` on purpose: the finiteness test
     pub fn try_from_sum_of_outer_products(j: &Matrix6<f64>) -> Result<Self, FisherError> {
         // One branch-free pass over the 36 entries (no early exit, so it vectorises);
         // the located error is looked for only when it fails. Cheaper per view than
         // `check_finite`'s entry-by-entry walk, same verdict.
         // On the columns as a plain array: nalgebra's element iterator is not unrolled.
         let columns: &[[f64; DIM6]; DIM6] = &j.data.0;
-        let mut finite = true;
+        // x - x is +0 for a finite x and NaN for an infinity or a NaN, and a NaN survives
+        // every sum: so the six row sums of (x - x) are all 0 exactly when every entry is
+        // finite. Two vector operations per pair of entries, about 100 instructions a view
+        // fewer than the `is_finite` fold (which did not vectorise as well).
+        let mut nan_if_not_finite = [0.0; DIM6];
         for column in columns {
-            for x in column {
-                finite &= x.is_finite();
+            for (acc, x) in nan_if_not_finite.iter_mut().zip(column) {
+                *acc += x - x;
             }
+        }
+        let mut finite = true;
+        for acc in nan_if_not_finite {
+            finite &= acc == 0.0;
         }
         if !finite {
             check_finite("information", DIM6, DIM6, |r, c| j[(r, c)])?;
@@ -262,6 +274,11 @@ pub struct ViewScore6 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaussianPrior6 {
     factor: Matrix6<f64>,
+    /// Whether every entry of `factor` above the diagonal is exactly 0 (always after
+    /// [`GaussianPrior6::try_new`], almost never after an update): then $S^\top J S$ takes
+    /// the fast path that skips $S$'s zeros. A function of `factor`, so `PartialEq` is
+    /// unaffected.
+    lower_triangular: bool,
 }
 
 impl GaussianPrior6 {
@@ -295,11 +312,14 @@ impl GaussianPrior6 {
         check_finite(NAME, DIM6, DIM6, get)?;
         check_symmetric(NAME, DIM6, get)?;
         let factor = llt6(sigma, NAME)?;
-        Ok(Self { factor })
+        Ok(Self::from_factor_unchecked(factor))
     }
 
     pub(crate) fn from_factor_unchecked(factor: Matrix6<f64>) -> Self {
-        Self { factor }
+        Self {
+            lower_triangular: is_lower_triangular6(&factor.data.0),
+            factor,
+        }
     }
 
     /// The stored square root $S$, $\Sigma = S S^\top$ (lower triangular until the first update).
@@ -342,19 +362,33 @@ impl GaussianPrior6 {
         row_norms(&self.factor)
     }
 
-    /// Cholesky factor $C$ of $I + S^\top J S$ and $\tfrac12 \log\det$ of it.
+    /// Cholesky factor $C$ of $I + S^\top J S$ (columns) and $\tfrac12 \log\det$ of it.
     // Always inlined: as a call (it was not inlined into `score_view`), its Result
     // and the Cholesky's are copied out once more per view.
     #[inline(always)]
-    fn factor_update(&self, j: &Information6) -> Result<(Matrix6<f64>, f64), FisherError> {
-        // Only the lower triangle of K is read by the factorisation.
-        let k = self.factor.transpose() * (j.matrix * self.factor);
-        match llt_identity_plus6(&k) {
+    fn factor_update(&self, j: &Information6) -> Result<(Columns6, f64), FisherError> {
+        // Only the lower triangle of K is read by the factorisation. With a triangular S
+        // (every prior from `try_new`, so every ranking) it is all that is computed, with
+        // the same bits as the general product.
+        let k = if self.lower_triangular {
+            congruence_lower_triangular6(&self.factor.data.0, &j.matrix.data.0)
+        } else {
+            (self.factor.transpose() * (j.matrix * self.factor)).data.0
+        };
+        match llt_identity_plus6_columns(&k) {
             Ok((c, half_logdet)) if half_logdet.is_finite() => Ok((c, half_logdet)),
             _ => Err(FisherError::NonFiniteResult {
                 quantity: "I + S^T J S",
             }),
         }
+    }
+
+    /// The updated square root $S' = S C^{-\top}$.
+    #[inline(always)]
+    fn updated_factor(&self, c: &Columns6) -> Self {
+        Self::from_factor_unchecked(Matrix6::from_data(nalgebra::ArrayStorage(
+            right_solve_lower_transpose6_columns(&self.factor.data.0, c),
+        )))
     }
 
     /// D gain of one view (the entropy reduction of the Gaussian), in nats:
@@ -409,10 +443,13 @@ impl GaussianPrior6 {
     /// ```
     pub fn score_view(&self, j: &Information6) -> Result<ViewScore6, FisherError> {
         let (c, gain_nats) = self.factor_update(j)?;
-        let posterior_factor = right_solve_lower_transpose6(&self.factor, &c);
+        // Σ'_rr is the squared norm of row r of S' = S C^{-T}: column i of S' is
+        // (s_i - Σ_{m<i} c_im s'_m) / c_ii with s_i column i of S, so the substitution runs
+        // on whole columns and the norms accumulate across them, both vectorised over r.
+        let posterior_factor = right_solve_lower_transpose6_columns(&self.factor.data.0, &c);
         Ok(ViewScore6 {
             gain_nats,
-            posterior_std: row_norms(&posterior_factor),
+            posterior_std: Vector6::from(row_norms6(&posterior_factor)),
         })
     }
 
@@ -434,9 +471,7 @@ impl GaussianPrior6 {
     /// ```
     pub fn posterior(&self, j: &Information6) -> Result<Self, FisherError> {
         let (c, _) = self.factor_update(j)?;
-        Ok(Self {
-            factor: right_solve_lower_transpose6(&self.factor, &c),
-        })
+        Ok(self.updated_factor(&c))
     }
 
     /// Conditions this prior on a chosen view in place and returns that view's gain in nats
@@ -459,7 +494,7 @@ impl GaussianPrior6 {
     /// ```
     pub fn condition(&mut self, j: &Information6) -> Result<f64, FisherError> {
         let (c, gain) = self.factor_update(j)?;
-        self.factor = right_solve_lower_transpose6(&self.factor, &c);
+        *self = self.updated_factor(&c);
         Ok(gain)
     }
 

@@ -26,7 +26,7 @@ use crate::problem::ViewProblem;
 pub use crate::progress::Progress;
 use crate::progress::ProgressCounter;
 pub use crate::scorer::NotSeen;
-use crate::scorer::{HypothesisMi, ViewEvaluation, ranking_order};
+use crate::scorer::{HypothesisMi, ViewEvaluation};
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -283,6 +283,7 @@ impl ViewProblem {
         ranking.views = assemble_views(
             &evaluations,
             &order,
+            self.lambda(),
             pool,
             |index| candidates[index].t_world_camera,
             RankedIds::<&str>::Moved(moved),
@@ -306,6 +307,7 @@ impl ViewProblem {
         ranking.views = assemble_views(
             &evaluations,
             &order,
+            self.lambda(),
             pool,
             |index| candidates[index].t_world_camera,
             RankedIds::Copied(&ids),
@@ -313,7 +315,7 @@ impl ViewProblem {
         Ok(ranking)
     }
 
-    /// Every view's evaluation (input order) and the rank order of `(score, index)`.
+    /// Every view's evaluation (input order) and the rank order of `(key, index)`.
     fn evaluate_in_order(
         &self,
         pool: Option<&LocalPool>,
@@ -352,7 +354,7 @@ impl ViewProblem {
 }
 
 /// Evaluates views `0..ids.len()` with `eval` (serially, or in `pool`), collects them in
-/// input order, and sorts `(score, index)` keys into rank order. With `progress`, each
+/// input order, and sorts `(key, index)` pairs into rank order. With `progress`, each
 /// worker counts its views and reports once per chunk; without it the loops are exactly
 /// the plain ones.
 ///
@@ -371,10 +373,15 @@ where
     F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
 {
     let evaluations = evaluate_all(ids.len(), pool, progress, eval)?;
-    // Sort (score, index) keys, not the ~150-byte results: moving those dominated
+    // Sort (key, index) pairs, not the ~150-byte results: moving those dominated
     // the sort. One serial sort for both paths (10 000 keys take well under a
     // millisecond), so the order cannot depend on the thread count.
-    let mut order: Vec<(f64, usize)> = Vec::with_capacity(evaluations.len());
+    //
+    // The key is the score's `f64::total_cmp` order as an integer, negated so that the
+    // best score sorts first: comparing two keys is one integer compare, where
+    // `total_cmp` transforms both bit patterns on every comparison (~100 instructions a
+    // view over the sort). The order is exactly `ranking_order`'s.
+    let mut order: Vec<(i64, usize)> = Vec::with_capacity(evaluations.len());
     for (index, e) in evaluations.iter().enumerate() {
         let score = e.score(lambda);
         if !score.is_finite() {
@@ -384,19 +391,21 @@ where
                 cost: e.cost,
             });
         }
-        order.push((score, index));
+        order.push((descending_key(score), index));
     }
     // Unstable is exact here: the ids are distinct (checked when the problem is
     // built), so (score, id) is a strict total order and every sort gives the same
     // order; pdqsort needs no scratch buffer and fewer moves than the stable sort.
-    order.sort_unstable_by(|&(sa, a), &(sb, b)| {
-        ranking_order((sa, ids[a].as_ref()), (sb, ids[b].as_ref()))
+    order.sort_unstable_by(|&(ka, a), &(kb, b)| {
+        ka.cmp(&kb)
+            .then_with(|| ids[a].as_ref().cmp(ids[b].as_ref()))
     });
     Ok((evaluations, order))
 }
 
-/// Every view's evaluation in input order, and the rank order as `(score, index)` keys.
-pub(crate) type Evaluated = (Vec<ViewEvaluation>, Vec<(f64, usize)>);
+/// Every view's evaluation in input order, and the rank order as `(key, index)` pairs
+/// (`descending_key` of the score).
+pub(crate) type Evaluated = (Vec<ViewEvaluation>, Vec<(i64, usize)>);
 
 /// Where the ranked views' ids come from: copied from the candidates' (input order), or
 /// moved out of them already in rank order.
@@ -410,7 +419,8 @@ pub(crate) enum RankedIds<'a, S> {
 /// `pose_of(i)` is view `i`'s camera pose.
 pub(crate) fn assemble_views<S>(
     evaluations: &[ViewEvaluation],
-    order: &[(f64, usize)],
+    order: &[(i64, usize)],
+    lambda: f64,
     pool: Option<&LocalPool>,
     pose_of: impl Fn(usize) -> Se3 + Sync,
     ids: RankedIds<'_, S>,
@@ -419,8 +429,10 @@ where
     S: AsRef<str> + Sync,
 {
     use rayon::prelude::*;
-    let view = |position: usize, &(score, index): &(f64, usize), id: String| {
+    let view = |position: usize, &(_, index): &(i64, usize), id: String| {
         let e = &evaluations[index];
+        // The same bits as the score the key was made from.
+        let score = e.score(lambda);
         RankedView {
             id,
             rank: position + 1,
@@ -489,16 +501,60 @@ where
     Ok(assemble_views(
         &evaluations,
         &order,
+        lambda,
         pool,
         |index| poses[index],
         RankedIds::Copied(ids),
     ))
 }
 
+/// An integer whose ascending order is `score`'s descending [`f64::total_cmp`] order:
+/// `total_cmp`'s own transform of the bits, then a bitwise not (which reverses the order
+/// of every `i64`).
+fn descending_key(score: f64) -> i64 {
+    let bits = score.to_bits() as i64;
+    // As in `f64::total_cmp`: flip the magnitude bits of negative numbers, so that the
+    // signed integers order like the floats (-0 just below +0).
+    let total = bits ^ (((bits >> 63) as u64) >> 1) as i64;
+    !total
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scorer::ViewEvaluation;
+    use crate::scorer::{ViewEvaluation, ranking_order};
+
+    /// The integer keys order scores exactly as `ranking_order` does (ties aside).
+    #[test]
+    fn descending_key_is_ranking_order() {
+        let scores = [
+            -f64::MAX,
+            -1e300,
+            -2.5,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -5e-324,
+            -0.0,
+            0.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            1e-300,
+            0.5,
+            1.0,
+            1.0 + f64::EPSILON,
+            3e8,
+            f64::MAX,
+        ];
+        for a in scores {
+            for b in scores {
+                assert_eq!(
+                    descending_key(a).cmp(&descending_key(b)),
+                    ranking_order((a, "x"), (b, "x")),
+                    "{a} vs {b}"
+                );
+            }
+        }
+    }
 
     const DIM: usize = 6;
 
