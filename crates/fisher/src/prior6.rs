@@ -1,5 +1,7 @@
 //! The fixed-size (6-dimensional) path: validated information and a prepared pose prior.
 
+use std::sync::LazyLock;
+
 use nalgebra::{Matrix6, Vector6};
 
 use crate::FisherError;
@@ -442,6 +444,18 @@ impl GaussianPrior6 {
     /// assert_relative_eq!(score.gain_nats, 6.0 * 0.5 * 4f64.ln(), max_relative = 1e-14);
     /// ```
     pub fn score_view(&self, j: &Information6) -> Result<ViewScore6, FisherError> {
+        // Compiled with the widest instruction set the CPU has (pulp's runtime dispatch,
+        // detected once per process): outside it the 6×6 arithmetic is SSE2 only, two
+        // lanes. The same operations in the same order either way, so the same bits (Rust
+        // never fuses a multiply and an add into an FMA unless told to).
+        static ARCH: LazyLock<pulp::Arch> = LazyLock::new(pulp::Arch::new);
+        ARCH.dispatch(ScoreView { prior: self, j })
+    }
+
+    /// [`GaussianPrior6::score_view`]'s arithmetic, inlined into whichever instruction set
+    /// runs it.
+    #[inline(always)]
+    fn score_view_here(&self, j: &Information6) -> Result<ViewScore6, FisherError> {
         let (c, gain_nats) = self.factor_update(j)?;
         // Σ'_rr is the squared norm of row r of S' = S C^{-T}: column i of S' is
         // (s_i - Σ_{m<i} c_im s'_m) / c_ii with s_i column i of S, so the substitution runs
@@ -585,6 +599,22 @@ impl GaussianPrior6 {
         crate::GaussianPrior::from_factor_unchecked(faer::Mat::from_fn(DIM6, DIM6, |r, c| {
             self.factor[(r, c)]
         }))
+    }
+}
+
+/// [`GaussianPrior6::score_view`] as a `pulp` operation, so that its body is compiled
+/// inside the dispatched instruction set's `target_feature` function.
+struct ScoreView<'a> {
+    prior: &'a GaussianPrior6,
+    j: &'a Information6,
+}
+
+impl pulp::WithSimd for ScoreView<'_> {
+    type Output = Result<ViewScore6, FisherError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.prior.score_view_here(self.j)
     }
 }
 
