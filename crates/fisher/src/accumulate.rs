@@ -197,6 +197,7 @@ impl InformationAccumulator {
     }
 }
 
+#[inline(always)]
 fn symmetric_from_upper(upper: &[f64; UNIQUE]) -> Matrix6<f64> {
     let mut m = Matrix6::zeros();
     for (n, &(j, k)) in UPPER.iter().enumerate() {
@@ -412,7 +413,48 @@ fn pinhole_information_occluded(
 /// The [`ViewInformation`] of the kernel's totals (inlined: its ~340-byte result is
 /// then built in place rather than copied out).
 #[inline]
+/// A view's information and tallies from its kernel totals: the lane sums scaled by
+/// $1/\sigma^2$, made symmetric and rotated into the object tangent ($D^\top S D$).
+///
+/// Run under `pulp`'s runtime dispatch like the kernel, so that this per-view 6×6
+/// arithmetic is compiled with AVX2 where the CPU has it instead of two-lane SSE2; Rust
+/// never contracts a multiply and an add into an FMA, so the same operations in the same
+/// order give the same bits on every instruction set.
 fn information_from_totals(
+    view: &PinholeView,
+    points: &ObjectPoints,
+    noise: PixelNoise,
+    totals: &KernelTotals,
+) -> ViewInformation {
+    static ARCH: LazyLock<pulp::Arch> = LazyLock::new(pulp::Arch::new);
+    ARCH.dispatch(FromTotals {
+        view,
+        points,
+        noise,
+        totals,
+    })
+}
+
+/// [`information_from_totals`] as a `pulp` operation.
+struct FromTotals<'a> {
+    view: &'a PinholeView,
+    points: &'a ObjectPoints,
+    noise: PixelNoise,
+    totals: &'a KernelTotals,
+}
+
+impl pulp::WithSimd for FromTotals<'_> {
+    type Output = ViewInformation;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> ViewInformation {
+        information_from_totals_here(self.view, self.points, self.noise, self.totals)
+    }
+}
+
+/// [`information_from_totals`]'s arithmetic, inlined into whichever instruction set runs it.
+#[inline(always)]
+fn information_from_totals_here(
     view: &PinholeView,
     points: &ObjectPoints,
     noise: PixelNoise,
@@ -938,13 +980,29 @@ fn dispatch<H: OcclusionHook>(kernel: PinholeKernel<'_, H>) -> KernelTotals {
 /// give the same information to rounding.
 const WIDE_MIN_POINTS: usize = 400;
 
+/// $R^\top S_{ij} R$ for the 3×3 block $(i, j)$ of `s` (a function, not a closure, so that
+/// it is inlined into the dispatched instruction set: a closure was a call per block).
+#[inline(always)]
+fn congruence_block(
+    rt: &Matrix3<f64>,
+    s: &Matrix6<f64>,
+    r: &Matrix3<f64>,
+    i: usize,
+    j: usize,
+) -> Matrix3<f64> {
+    rt * s.fixed_view::<3, 3>(3 * i, 3 * j) * r
+}
+
 /// $D^\top S D$ with $D = \mathrm{blockdiag}(R, R)$, block by block.
+#[inline(always)]
 fn rotate_congruence(s: &Matrix6<f64>, r_rows: &[[f64; 3]; 3]) -> Matrix6<f64> {
     let r = Matrix3::from_fn(|i, j| r_rows[i][j]);
     let rt = r.transpose();
-    let block =
-        |i: usize, j: usize| -> Matrix3<f64> { rt * s.fixed_view::<3, 3>(3 * i, 3 * j) * r };
-    let (tt, tr, rr) = (block(0, 0), block(0, 1), block(1, 1));
+    let (tt, tr, rr) = (
+        congruence_block(&rt, s, &r, 0, 0),
+        congruence_block(&rt, s, &r, 0, 1),
+        congruence_block(&rt, s, &r, 1, 1),
+    );
     let mut j = Matrix6::zeros();
     j.fixed_view_mut::<3, 3>(0, 0).copy_from(&tt);
     j.fixed_view_mut::<3, 3>(0, 3).copy_from(&tr);
