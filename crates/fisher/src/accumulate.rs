@@ -580,6 +580,15 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
             front: zero,
             framed: zero,
         };
+        // The sums' address escapes (the `black_box`es below are opaque to the
+        // compiler), so they live in memory across each chunk's `black_box` and the
+        // passes' rows, read through the pointer it returns, might alias them: each
+        // pass's ten register sums are added to `sums` when the pass ends. Without
+        // this the compiler kept some sums in registers across the chunk loop, spilled
+        // them at every chunk, and sank pass 1's adds past pass 2, storing and
+        // reloading its ten partial sums (about 15 loads and 14 stores a chunk more
+        // than the 20 read-modify-writes). Same adds in the same order.
+        core::hint::black_box(&mut sums);
         let p = self.points;
         let lanes = |v: S::f64s| SimdLanes::new(simd, v);
         // The view's constants in registers (or as memory operands), once per view.
@@ -839,6 +848,12 @@ fn accumulate<S: pulp::Simd>(simd: S, staged: &[[S::f64s; STAGED]], sums: &mut L
             *acc = fma(*acc, x, y);
         }
     }
+    // Upper-triangle indices (as in UPPER) of the two passes; entry 1, (0, 1), is 0.
+    // Added before pass 2, so its ten sums are free registers there (see `run`).
+    const PASS1: [usize; 10] = [0, 2, 3, 4, 5, 6, 7, 8, 9, 10];
+    for (&n, acc) in PASS1.iter().zip(a) {
+        sums.s[n] = simd.add_f64s(sums.s[n], acc);
+    }
     // Pass 2: entries (j, k), 2 ≤ j ≤ k < 6, with a u and a v term.
     let mut b = [zero; 10];
     for g in staged {
@@ -858,11 +873,6 @@ fn accumulate<S: pulp::Simd>(simd: S, staged: &[[S::f64s; STAGED]], sums: &mut L
         for (acc, (x, y, z, w)) in b.iter_mut().zip(terms) {
             *acc = fma(fma(*acc, x, y), z, w);
         }
-    }
-    // Upper-triangle indices (as in UPPER) of the two passes; entry 1, (0, 1), is 0.
-    const PASS1: [usize; 10] = [0, 2, 3, 4, 5, 6, 7, 8, 9, 10];
-    for (&n, acc) in PASS1.iter().zip(a) {
-        sums.s[n] = simd.add_f64s(sums.s[n], acc);
     }
     for (n, acc) in (11..UNIQUE).zip(b) {
         sums.s[n] = simd.add_f64s(sums.s[n], acc);
