@@ -176,6 +176,34 @@ impl<S: pulp::Simd> SimdLanes<S> {
         self.v
     }
 
+    /// `select(mask, self, 0)` as an `and` of the mask's bits with the lanes: each
+    /// mask lane is all ones or all zeros, so every lane is `self`'s or `+0.0`, the
+    /// same bits as [`Lanes::select`] with zero. On AVX2 the select compiled to a
+    /// `vpcmpgtq` (the mask's sign spread over its lane), a broadcast and a `vpand`;
+    /// this is one `vandpd`.
+    ///
+    /// ```
+    /// use camera::kernel::{Lanes, SimdLanes};
+    /// let simd = pulp::Scalar::new();
+    /// let x = SimdLanes::splat_in(simd, -2.5);
+    /// assert_eq!(x.keep(x.lt(x.splat(0.0))).raw(), -2.5);
+    /// assert_eq!(x.keep(x.gt(x.splat(0.0))).raw().to_bits(), 0.0_f64.to_bits());
+    /// ```
+    #[inline(always)]
+    pub fn keep(self, mask: SimdMask<S>) -> Self {
+        let simd = self.simd;
+        // A mask the size of a register of `u64`s is one of lane masks (AVX2, SSE,
+        // NEON: each lane 0 or all ones); the others (a `bool`, AVX-512's bit mask)
+        // keep the select. The size test is decided at compile time.
+        match bytemuck::try_pod_read_unaligned::<S::u64s>(bytemuck::bytes_of(&mask.m)) {
+            Ok(bits) => {
+                let v = simd.and_u64s(bits, simd.transmute_u64s_f64s(self.v));
+                Self::new(simd, simd.transmute_f64s_u64s(v))
+            }
+            Err(_) => Self::select(mask, self, self.splat(0.0)),
+        }
+    }
+
     /// The lanes, in order (for tests and diagnostics; allocates).
     ///
     /// ```

@@ -790,13 +790,13 @@ fn stage<S: pulp::Simd, H: OcclusionHook>(
     occ: &mut Occ<'_, '_, H>,
     base: usize,
 ) -> Staged<S> {
-    let zero = valid.splat(0.0);
     let pt = view.point(p);
     let in_image = view.in_image(&pt);
-    let front = SimdLanes::select(pt.in_front, valid, zero);
-    let framed = SimdLanes::select(in_image, front, zero);
+    // `keep`: an `and` of the mask bits, the same bits as `select(mask, x, 0)`.
+    let front = valid.keep(pt.in_front);
+    let framed = front.keep(in_image);
     let seen = match n {
-        Some(n) => SimdLanes::select(view.faces_camera(p, n), framed, zero),
+        Some(n) => framed.keep(view.faces_camera(p, n)),
         None => framed,
     };
     // The occlusion hook, for the lanes that passed every other test (compiled out
