@@ -192,9 +192,10 @@ impl<S: pulp::Simd> SimdLanes<S> {
     #[inline(always)]
     pub fn keep(self, mask: SimdMask<S>) -> Self {
         let simd = self.simd;
-        // A mask the size of a register of `u64`s is one of lane masks (AVX2, SSE,
-        // NEON: each lane 0 or all ones); the others (a `bool`, AVX-512's bit mask)
-        // keep the select. The size test is decided at compile time.
+        // A mask the size of a register of `u64`s is a register of pulp's lane masks
+        // (`m64`: 0 or all ones; AVX2's `m64x4`); the others (the scalar `bool`,
+        // AVX-512's bit mask `b8`) keep the select. The size test is decided at
+        // compile time.
         match bytemuck::try_pod_read_unaligned::<S::u64s>(bytemuck::bytes_of(&mask.m)) {
             Ok(bits) => {
                 let v = simd.and_u64s(bits, simd.transmute_u64s_f64s(self.v));
