@@ -259,8 +259,9 @@ impl LocalPool {
 /// optional progress reporting: only views evaluated without an error count as done, and
 /// the final count is reported on success.
 ///
-/// Only the parallel map runs in the pool; the result buffers are allocated on this
-/// thread and filled in place. Run whole inside the pool, the megabyte-sized buffers of a
+/// Without progress reporting only the parallel map runs in the pool; the result buffers
+/// are allocated on this thread and filled in place (with it, the counted collect runs in
+/// the pool). Run whole inside the pool, the megabyte-sized buffers of a
 /// 10 000-view ranking came from a pool worker's allocator arena, and freeing them (when
 /// the caller dropped the ranking) left that arena more free memory than glibc's trim
 /// threshold, which it returned to the system: the next call faulted it in again, a few

@@ -271,24 +271,15 @@ impl ViewProblem {
     pub fn into_ranking(mut self, options: &RankOptions) -> Result<Ranking, NbvError> {
         let pool = options.parallelism.local_pool()?;
         let pool = (!options.parallelism.is_serial()).then_some(&pool);
-        let (evaluations, order) = self.evaluate_in_order(pool, None)?;
-        let mut ranking = self.empty_ranking()?;
+        let evaluated = self.evaluate_in_order(pool, None)?;
         // The ids leave the problem here, in rank order; it is dropped at the end.
         let mut ids = self.take_candidate_ids();
-        let moved = order
+        let moved = evaluated
+            .1
             .iter()
             .map(|&(_, index)| std::mem::take(&mut ids[index]))
             .collect();
-        let candidates = self.candidates();
-        ranking.views = assemble_views(
-            &evaluations,
-            &order,
-            self.lambda(),
-            pool,
-            |index| candidates[index].t_world_camera,
-            RankedIds::<&str>::Moved(moved),
-        );
-        Ok(ranking)
+        self.finish_ranking(&evaluated, pool, RankedIds::<&str>::Moved(moved))
     }
 
     fn rank_reporting(
@@ -299,20 +290,10 @@ impl ViewProblem {
         // Only the parallel steps run in the pool (see `evaluate_all`).
         let pool = options.parallelism.local_pool()?;
         let pool = (!options.parallelism.is_serial()).then_some(&pool);
-        let (evaluations, order) = self.evaluate_in_order(pool, progress)?;
-        let mut ranking = self.empty_ranking()?;
-        let candidates = self.candidates();
+        let evaluated = self.evaluate_in_order(pool, progress)?;
         // Borrowed, not cloned: each id is copied once, into its `RankedView`.
-        let ids: Vec<&str> = candidates.iter().map(|c| c.id.as_str()).collect();
-        ranking.views = assemble_views(
-            &evaluations,
-            &order,
-            self.lambda(),
-            pool,
-            |index| candidates[index].t_world_camera,
-            RankedIds::Copied(&ids),
-        );
-        Ok(ranking)
+        let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
+        self.finish_ranking(&evaluated, pool, RankedIds::Copied(&ids))
     }
 
     /// Every view's evaluation (input order) and the rank order of `(key, index)`.
@@ -338,9 +319,16 @@ impl ViewProblem {
         )
     }
 
-    /// The ranking's header (prior entropy and spread, axes, trade-off), no views yet.
-    fn empty_ranking(&self) -> Result<Ranking, NbvError> {
+    /// The ranking of `evaluated` (from `evaluate_in_order`): the header (prior
+    /// entropy and spread, axes, trade-off) and the views assembled with `ids`.
+    fn finish_ranking<S: AsRef<str> + Sync>(
+        &self,
+        (evaluations, order): &Evaluated,
+        pool: Option<&LocalPool>,
+        ids: RankedIds<'_, S>,
+    ) -> Result<Ranking, NbvError> {
         let belief = self.prepared_belief();
+        let candidates = self.candidates();
         Ok(Ranking {
             // What the gains reduce: the quotient's with a continuous symmetry, the joint
             // (hypothesis, pose) entropy with hypotheses.
@@ -348,7 +336,14 @@ impl ViewProblem {
             prior_std: belief.prior_std(),
             std_axes: belief.std_axes(),
             lambda: self.lambda(),
-            views: Vec::new(),
+            views: assemble_views(
+                evaluations,
+                order,
+                self.lambda(),
+                pool,
+                |index| candidates[index].t_world_camera,
+                ids,
+            ),
         })
     }
 }
