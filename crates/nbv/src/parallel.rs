@@ -152,12 +152,12 @@ impl Parallelism {
     /// assert_eq!(pool.install(rayon::current_num_threads), 2);
     /// // A second step in the same two threads.
     /// assert!(pool.install(|| rayon::current_thread_index().is_some()));
-    /// // A second request for two threads gets the same pool.
+    /// // A second request for two threads gets the same pool: the same worker threads,
+    /// // listed by `broadcast` in their index order.
+    /// let workers = || rayon::broadcast(|_| std::thread::current().id());
     /// let again = Parallelism::threads(2).local_pool()?;
-    /// assert_eq!(
-    ///     pool.install(|| std::thread::current().id()),
-    ///     again.install(|| std::thread::current().id()),
-    /// );
+    /// assert_eq!(pool.install(workers), again.install(workers));
+    /// assert_ne!(pool.install(workers), Parallelism::threads(3).local_pool()?.install(workers));
     /// assert_eq!(Parallelism::Serial.local_pool()?.install(|| 7), 7);
     /// # Ok::<(), nbv::NbvError>(())
     /// ```
