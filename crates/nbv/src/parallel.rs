@@ -259,18 +259,25 @@ impl LocalPool {
 /// optional progress reporting: only views evaluated without an error count as done, and
 /// the final count is reported on success.
 ///
-/// Without progress reporting only the parallel map runs in the pool; the result buffers
-/// are allocated on this thread and filled in place (with it, the counted collect runs in
-/// the pool). Run whole inside the pool, the megabyte-sized buffers of a
-/// 10 000-view ranking came from a pool worker's allocator arena, and freeing them (when
-/// the caller dropped the ranking) left that arena more free memory than glibc's trim
-/// threshold, which it returned to the system: the next call faulted it in again, a few
-/// hundred page faults a call.
+/// Without progress reporting only the parallel map runs in the pool, and it writes the
+/// values straight into one buffer allocated on this thread; a failed view leaves
+/// `placeholder()` in its slot and the error of the lowest failed index is returned
+/// (the serial path's error). With progress reporting the counted collect runs in the
+/// pool.
+///
+/// Both choices keep a call's transient memory small and on the caller's heap. Run whole
+/// inside the pool, the megabyte-sized buffers of a 10 000-view ranking came from a pool
+/// worker's allocator arena, and freeing them left that arena more free memory than
+/// glibc's trim threshold, which it returned to the system: the next call faulted it in
+/// again. Collected as `Result`s and then copied out, the same ranking needed a second
+/// buffer of 1.4 MB, enough to push the caller's heap over the threshold at the end of
+/// each call (about 1300 page faults, ~1.3 ms, a call: `docs/python.md`).
 pub(crate) fn evaluate_all<T, F>(
     n: usize,
     pool: Option<&LocalPool>,
     progress: Option<&ProgressCounter<'_>>,
     eval: F,
+    placeholder: fn() -> T,
 ) -> Result<Vec<T>, NbvError>
 where
     T: Send,
@@ -281,11 +288,30 @@ where
     // writes, and on a fresh heap faults in, new pages.
     let values = match (pool, progress) {
         (Some(pool), None) => {
-            let mut all: Vec<Result<T, NbvError>> = Vec::with_capacity(n);
-            pool.install(|| (0..n).into_par_iter().map(&eval).collect_into_vec(&mut all));
-            let mut values = Vec::with_capacity(n);
-            for value in all {
-                values.push(value?);
+            let first_error: Mutex<Option<(usize, NbvError)>> = Mutex::new(None);
+            let mut values: Vec<T> = Vec::with_capacity(n);
+            pool.install(|| {
+                (0..n)
+                    .into_par_iter()
+                    .map(|index| {
+                        eval(index).unwrap_or_else(|error| {
+                            // A panic elsewhere cannot leave the slot half-written (it is
+                            // one assignment), so a poisoned lock is safe to use.
+                            let mut slot =
+                                first_error.lock().unwrap_or_else(PoisonError::into_inner);
+                            if slot.as_ref().is_none_or(|(at, _)| index < *at) {
+                                *slot = Some((index, error));
+                            }
+                            placeholder()
+                        })
+                    })
+                    .collect_into_vec(&mut values)
+            });
+            let first_error = first_error
+                .into_inner()
+                .unwrap_or_else(PoisonError::into_inner);
+            if let Some((_, error)) = first_error {
+                return Err(error);
             }
             values
         }
@@ -370,6 +396,32 @@ mod tests {
         let before = get(&mut cache, 2, 7);
         assert!(get(&mut cache, 2, 8) > before);
         assert_eq!(cache.pools.len(), 1);
+    }
+
+    /// With several failing views the parallel path returns the lowest index's error, as
+    /// the serial path does, and the values of a run without errors in input order.
+    #[test]
+    fn the_parallel_path_returns_the_first_error_in_input_order() {
+        let eval = |index: usize| {
+            if index % 7 == 3 {
+                Err(NbvError::ScoreOverflow {
+                    id: index.to_string(),
+                    lambda: 1.0,
+                    cost: 0.0,
+                })
+            } else {
+                Ok(index * index)
+            }
+        };
+        let pool = Parallelism::threads(2).local_pool().expect("two threads");
+        for runs in 0..20 {
+            let serial = evaluate_all(1000, None, None, eval, || 0).unwrap_err();
+            let parallel = evaluate_all(1000, Some(&pool), None, eval, || 0).unwrap_err();
+            assert_eq!(serial.to_string(), parallel.to_string(), "run {runs}");
+            assert!(matches!(parallel, NbvError::ScoreOverflow { ref id, .. } if id == "3"));
+        }
+        let squares = evaluate_all(1000, Some(&pool), None, |i| Ok(i * i), || 0).unwrap();
+        assert_eq!(squares, (0..1000).map(|i| i * i).collect::<Vec<_>>());
     }
 
     /// The shared pools run on their own threads and come back the same.

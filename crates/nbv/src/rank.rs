@@ -269,17 +269,10 @@ impl ViewProblem {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn into_ranking(mut self, options: &RankOptions) -> Result<Ranking, NbvError> {
-        let pool = options.parallelism.local_pool()?;
-        let pool = (!options.parallelism.is_serial()).then_some(&pool);
-        let evaluated = self.evaluate_in_order(pool, None)?;
-        // The ids leave the problem here, in rank order; it is dropped at the end.
-        let mut ids = self.take_candidate_ids();
-        let moved = evaluated
-            .1
-            .iter()
-            .map(|&(_, index)| std::mem::take(&mut ids[index]))
-            .collect();
-        self.finish_ranking(&evaluated, pool, RankedIds::<&str>::Moved(moved))
+        // The ids leave the problem here, each into its view; the problem is dropped at
+        // the end.
+        let ids = self.take_candidate_ids();
+        self.rank_with_ids(options, None, RankedIds::<&str>::Moved(ids))
     }
 
     fn rank_reporting(
@@ -287,48 +280,38 @@ impl ViewProblem {
         options: &RankOptions,
         progress: Option<&ProgressCounter<'_>>,
     ) -> Result<Ranking, NbvError> {
+        // Borrowed, not cloned: each id is copied once, into its `RankedView`.
+        let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
+        self.rank_with_ids(options, progress, RankedIds::Copied(&ids))
+    }
+
+    /// The ranking, each view's id taken from `ids`: the header (prior entropy and
+    /// spread, axes, trade-off) and the views ([`rank_views`]).
+    fn rank_with_ids<S: AsRef<str> + Sync>(
+        &self,
+        options: &RankOptions,
+        progress: Option<&ProgressCounter<'_>>,
+        ids: RankedIds<'_, S>,
+    ) -> Result<Ranking, NbvError> {
         // Only the parallel steps run in the pool (see `evaluate_all`).
         let pool = options.parallelism.local_pool()?;
         let pool = (!options.parallelism.is_serial()).then_some(&pool);
-        let evaluated = self.evaluate_in_order(pool, progress)?;
-        // Borrowed, not cloned: each id is copied once, into its `RankedView`.
-        let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
-        self.finish_ranking(&evaluated, pool, RankedIds::Copied(&ids))
-    }
-
-    /// Every view's evaluation (input order) and the rank order of `(key, index)`.
-    fn evaluate_in_order(
-        &self,
-        pool: Option<&LocalPool>,
-        progress: Option<&ProgressCounter<'_>>,
-    ) -> Result<Evaluated, NbvError> {
-        let ids: Vec<&str> = self.candidates().iter().map(|c| c.id.as_str()).collect();
         let scorer = self.scorer();
         let belief = self.prepared_belief();
         let current = self.current_view();
         let hypotheses = self.prepared_hypotheses();
-        evaluate_in_order(
-            &ids,
+        let candidates = self.candidates();
+        let views = rank_views(
+            ids,
             self.lambda(),
             pool,
             progress,
+            |index| candidates[index].t_world_camera,
             |index| match hypotheses {
                 None => scorer.evaluate(belief, index, current),
                 Some(h) => h.evaluate(scorer, index, current),
             },
-        )
-    }
-
-    /// The ranking of `evaluated` (from `evaluate_in_order`): the header (prior
-    /// entropy and spread, axes, trade-off) and the views assembled with `ids`.
-    fn finish_ranking<S: AsRef<str> + Sync>(
-        &self,
-        (evaluations, order): &Evaluated,
-        pool: Option<&LocalPool>,
-        ids: RankedIds<'_, S>,
-    ) -> Result<Ranking, NbvError> {
-        let belief = self.prepared_belief();
-        let candidates = self.candidates();
+        )?;
         Ok(Ranking {
             // What the gains reduce: the quotient's with a continuous symmetry, the joint
             // (hypothesis, pose) entropy with hypotheses.
@@ -336,149 +319,150 @@ impl ViewProblem {
             prior_std: belief.prior_std(),
             std_axes: belief.std_axes(),
             lambda: self.lambda(),
-            views: assemble_views(
-                evaluations,
-                order,
-                self.lambda(),
-                pool,
-                |index| candidates[index].t_world_camera,
-                ids,
-            ),
+            views,
         })
     }
 }
 
-/// Evaluates views `0..ids.len()` with `eval` (serially, or in `pool`), collects them in
-/// input order, and sorts `(key, index)` pairs into rank order. With `progress`, each
-/// worker counts its views and reports once per chunk; without it the loops are exactly
-/// the plain ones.
-///
-/// With 10 000 views the serial tail (copying ids, sorting the results) was several
-/// percent of the whole ranking and capped the two-thread speed-up: now only keys
-/// are sorted, and with a pool the results are assembled on it ([`assemble_views`]).
-pub(crate) fn evaluate_in_order<S, F>(
-    ids: &[S],
-    lambda: f64,
-    pool: Option<&LocalPool>,
-    progress: Option<&ProgressCounter<'_>>,
-    eval: F,
-) -> Result<Evaluated, NbvError>
-where
-    S: AsRef<str> + Sync,
-    F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
-{
-    let evaluations = evaluate_all(ids.len(), pool, progress, eval)?;
-    // Sort (key, index) pairs, not the ~150-byte results: moving those dominated
-    // the sort. One serial sort for both paths (10 000 keys take well under a
-    // millisecond), so the order cannot depend on the thread count.
-    //
-    // The key is the score's `f64::total_cmp` order as an integer, negated so that the
-    // best score sorts first: comparing two keys is one integer compare, where
-    // `total_cmp` transforms both bit patterns on every comparison (~100 instructions a
-    // view over the sort). The order is exactly `ranking_order`'s.
-    let mut order: Vec<(i64, usize)> = Vec::with_capacity(evaluations.len());
-    for (index, e) in evaluations.iter().enumerate() {
-        let score = e.score(lambda);
-        if !score.is_finite() {
-            return Err(NbvError::ScoreOverflow {
-                id: ids[index].as_ref().to_string(),
-                lambda,
-                cost: e.cost,
-            });
-        }
-        order.push((descending_key(score), index));
-    }
-    // Unstable is exact here: the ids are distinct (checked when the problem is
-    // built), so (score, id) is a strict total order and every sort gives the same
-    // order; pdqsort needs no scratch buffer and fewer moves than the stable sort.
-    order.sort_unstable_by(|&(ka, a), &(kb, b)| {
-        ka.cmp(&kb)
-            .then_with(|| ids[a].as_ref().cmp(ids[b].as_ref()))
-    });
-    Ok((evaluations, order))
-}
-
-/// Every view's evaluation in input order, and the rank order as `(key, index)` pairs
-/// (`descending_key` of the score).
-pub(crate) type Evaluated = (Vec<ViewEvaluation>, Vec<(i64, usize)>);
-
 /// Where the ranked views' ids come from: copied from the candidates' (input order), or
-/// moved out of them already in rank order.
+/// moved out of them (input order).
 pub(crate) enum RankedIds<'a, S> {
     Copied(&'a [S]),
     Moved(Vec<String>),
 }
 
-/// The ranked views in rank order (`order` from [`evaluate_in_order`]), assembled in `pool`
-/// when there is one, into a buffer this thread allocated (as in `evaluate_all`);
-/// `pose_of(i)` is view `i`'s camera pose.
-pub(crate) fn assemble_views<S>(
-    evaluations: &[ViewEvaluation],
-    order: &[(i64, usize)],
+impl<S> RankedIds<'_, S> {
+    fn len(&self) -> usize {
+        match self {
+            Self::Copied(ids) => ids.len(),
+            Self::Moved(ids) => ids.len(),
+        }
+    }
+}
+
+/// Evaluates views `0..ids.len()` with `eval` (serially, or in `pool`) straight into
+/// their [`RankedView`]s, in input order, then puts them in rank order: score
+/// descending, ties to the smaller id. `pose_of(i)` is view `i`'s camera pose. With
+/// `progress`, each worker counts its views and reports once per chunk; without it the
+/// loops are exactly the plain ones.
+///
+/// Each view is built once, where it is evaluated, and the ranking's only large buffer is
+/// the one it returns: collecting the evaluations first and copying them into the
+/// views in rank order needed a second buffer of 1.5 MB for 10 000 views, and freeing it
+/// at the end of every call pushed the heap over glibc's trim threshold (the next call
+/// faulted the memory in again, ~1300 page faults; `docs/python.md`). Only `(key,
+/// index)` pairs are sorted, and the views are then moved into that order in place, one
+/// cycle of the permutation at a time, so each view moves at most once.
+pub(crate) fn rank_views<S, F>(
+    ids: RankedIds<'_, S>,
     lambda: f64,
     pool: Option<&LocalPool>,
+    progress: Option<&ProgressCounter<'_>>,
     pose_of: impl Fn(usize) -> Se3 + Sync,
-    ids: RankedIds<'_, S>,
-) -> Vec<RankedView>
+    eval: F,
+) -> Result<Vec<RankedView>, NbvError>
 where
     S: AsRef<str> + Sync,
+    F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
 {
-    use rayon::prelude::*;
-    let view = |position: usize, &(_, index): &(i64, usize), id: String| {
-        let e = &evaluations[index];
-        // The same bits as the score the key was made from.
-        let score = e.score(lambda);
-        RankedView {
-            id,
-            rank: position + 1,
+    let copied = match &ids {
+        RankedIds::Copied(ids) => Some(*ids),
+        RankedIds::Moved(_) => None,
+    };
+    let view = |index: usize| {
+        let e = eval(index)?;
+        Ok(RankedView {
+            // Moved ids are put in below, serially (`String::new` does not allocate).
+            id: copied.map_or_else(String::new, |ids| ids[index].as_ref().to_string()),
+            rank: 0,
             index,
             gain_nats: e.gain_nats,
             cost: e.cost,
-            score,
+            score: e.score(lambda),
             seen: e.seen,
             hidden: e.hidden,
             posterior_std: e.posterior_std,
             t_world_camera: pose_of(index),
             not_seen: e.not_seen,
             hypothesis_mi: e.hypothesis_mi,
-        }
+        })
     };
-    let mut views = Vec::with_capacity(order.len());
-    match (ids, pool) {
-        (RankedIds::Copied(ids), Some(pool)) => pool.install(|| {
-            order
-                .par_iter()
-                .enumerate()
-                .map(|(p, key)| view(p, key, ids[key.1].as_ref().to_string()))
-                .collect_into_vec(&mut views)
-        }),
-        (RankedIds::Copied(ids), None) => views.extend(
-            order
-                .iter()
-                .enumerate()
-                .map(|(p, key)| view(p, key, ids[key.1].as_ref().to_string())),
-        ),
-        (RankedIds::Moved(moved), Some(pool)) => pool.install(|| {
-            order
-                .par_iter()
-                .zip(moved)
-                .enumerate()
-                .map(|(p, (key, id))| view(p, key, id))
-                .collect_into_vec(&mut views)
-        }),
-        (RankedIds::Moved(moved), None) => views.extend(
-            order
-                .iter()
-                .zip(moved)
-                .enumerate()
-                .map(|(p, (key, id))| view(p, key, id)),
-        ),
+    let mut views = evaluate_all(ids.len(), pool, progress, view, unranked_view)?;
+    if let RankedIds::Moved(moved) = ids {
+        for (view, id) in views.iter_mut().zip(moved) {
+            view.id = id;
+        }
     }
-    views
+    // The key is the score's `f64::total_cmp` order as an integer, negated so that the
+    // best score sorts first: comparing two keys is one integer compare, where
+    // `total_cmp` transforms both bit patterns on every comparison (~100 instructions a
+    // view over the sort). The order is exactly `ranking_order`'s.
+    let mut order: Vec<(i64, usize)> = Vec::with_capacity(views.len());
+    for (index, view) in views.iter().enumerate() {
+        if !view.score.is_finite() {
+            return Err(NbvError::ScoreOverflow {
+                id: view.id.clone(),
+                lambda,
+                cost: view.cost,
+            });
+        }
+        order.push((descending_key(view.score), index));
+    }
+    // Sort (key, index) pairs, not the ~250-byte views: moving those dominated the sort.
+    // One serial sort for both paths (10 000 keys take well under a millisecond), so the
+    // order cannot depend on the thread count. Unstable is exact here: the ids are
+    // distinct (checked when the problem is built), so (score, id) is a strict total
+    // order and every sort gives the same order; pdqsort needs no scratch buffer.
+    order.sort_unstable_by(|&(ka, a), &(kb, b)| {
+        ka.cmp(&kb).then_with(|| views[a].id.cmp(&views[b].id))
+    });
+    let mut source: Vec<usize> = order.into_iter().map(|(_, index)| index).collect();
+    permute_in_place(&mut views, &mut source);
+    for (position, view) in views.iter_mut().enumerate() {
+        view.rank = position + 1;
+    }
+    Ok(views)
 }
 
-/// [`evaluate_in_order`] then [`assemble_views`] with copied ids: the whole ranking of
-/// `eval`'s views; `poses[i]` is view `i`'s camera pose.
+/// What a failed view's slot holds until `evaluate_all` returns the error.
+fn unranked_view() -> RankedView {
+    RankedView {
+        id: String::new(),
+        rank: 0,
+        index: 0,
+        gain_nats: 0.0,
+        cost: 0.0,
+        score: 0.0,
+        seen: 0,
+        hidden: 0,
+        posterior_std: [0.0; DIM],
+        t_world_camera: Se3::identity(),
+        not_seen: None,
+        hypothesis_mi: None,
+    }
+}
+
+/// Reorders `items` so that position `p` holds what was at `source[p]` (`source` a
+/// permutation of `0..items.len()`), in place: each cycle of the permutation is followed
+/// once, with one swap per element moved. `source` is left as the identity.
+fn permute_in_place<T>(items: &mut [T], source: &mut [usize]) {
+    debug_assert_eq!(items.len(), source.len());
+    for start in 0..items.len() {
+        // Invariant: every position already filled has `source[p] == p`, so a cycle met
+        // again ends at once.
+        let mut at = start;
+        while source[at] != start {
+            let from = source[at];
+            items.swap(at, from);
+            source[at] = at;
+            at = from;
+        }
+        source[at] = at;
+    }
+}
+
+/// [`rank_views`] with copied ids: the whole ranking of `eval`'s views; `poses[i]` is
+/// view `i`'s camera pose.
 #[cfg(test)]
 fn rank_evaluations<S, F>(
     ids: &[S],
@@ -492,15 +476,14 @@ where
     S: AsRef<str> + Sync,
     F: Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync,
 {
-    let (evaluations, order) = evaluate_in_order(ids, lambda, pool, progress, eval)?;
-    Ok(assemble_views(
-        &evaluations,
-        &order,
+    rank_views(
+        RankedIds::Copied(ids),
         lambda,
         pool,
+        progress,
         |index| poses[index],
-        RankedIds::Copied(ids),
-    ))
+        eval,
+    )
 }
 
 /// An integer whose ascending order is `score`'s descending [`f64::total_cmp`] order:
@@ -594,6 +577,69 @@ mod tests {
         let pool = Parallelism::threads(2).local_pool().unwrap();
         let parallel = rank_evaluations(&ids, &poses, 0.3, Some(&pool), None, f).unwrap();
         assert_eq!(serial, parallel);
+    }
+
+    /// The in-place permutation equals building the reordered vector, on every
+    /// permutation of 5 elements and on a long pseudo-random one.
+    #[test]
+    fn permute_in_place_equals_the_copying_reorder() {
+        fn check(source: &[usize]) {
+            let items: Vec<String> = (0..source.len()).map(|i| format!("x{i}")).collect();
+            let want: Vec<String> = source.iter().map(|&i| items[i].clone()).collect();
+            let mut got = items;
+            let mut scratch = source.to_vec();
+            permute_in_place(&mut got, &mut scratch);
+            assert_eq!(got, want, "{source:?}");
+            assert!(scratch.iter().enumerate().all(|(p, &s)| p == s));
+        }
+        let mut all = vec![Vec::new()];
+        for n in 1..=5 {
+            all = all
+                .iter()
+                .flat_map(|p: &Vec<usize>| {
+                    (0..n).map(move |at| {
+                        let mut q = p.clone();
+                        q.insert(at, n - 1);
+                        q
+                    })
+                })
+                .collect();
+        }
+        assert_eq!(all.len(), 120);
+        for p in &all {
+            check(p);
+        }
+        // A multiplicative scramble of 0..1000 (7 is coprime with 1000).
+        check(&(0..1000).map(|i| (i * 7 + 3) % 1000).collect::<Vec<_>>());
+    }
+
+    /// Moved ids give the same views as copied ones, serially and in a pool.
+    #[test]
+    fn moved_ids_rank_as_copied_ids() {
+        let ids: Vec<String> = (0..300)
+            .map(|i| format!("v{:03}", (i * 17) % 300))
+            .collect();
+        let f = |i: usize| Ok(eval(((i * 31) % 7) as f64, (i % 5) as f64));
+        let poses: Vec<Se3> = (0..300)
+            .map(|i| Se3::from_translation(pose_belief::Vector3::new(i as f64, 0.0, 0.0)))
+            .collect();
+        let pool = Parallelism::threads(2).local_pool().unwrap();
+        let copied = rank_evaluations(&ids, &poses, 0.5, None, None, f).unwrap();
+        for pool in [None, Some(&pool)] {
+            let moved = rank_views(
+                RankedIds::<&str>::Moved(ids.clone()),
+                0.5,
+                pool,
+                None,
+                |i| poses[i],
+                f,
+            )
+            .unwrap();
+            assert_eq!(moved, copied);
+        }
+        assert!(copied.iter().enumerate().all(|(p, v)| v.rank == p + 1));
+        assert!(copied.iter().all(|v| v.t_world_camera == poses[v.index]));
+        assert!(copied.iter().all(|v| v.id == ids[v.index]));
     }
 
     #[test]

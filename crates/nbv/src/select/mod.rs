@@ -458,10 +458,17 @@ impl ViewProblem {
                 cost: self.cost(index)?,
             })
         };
+        // What a failed view's slot holds until the error is returned.
+        let placeholder = || InformationTerm {
+            id: String::new(),
+            information: Matrix6::zeros(),
+            cost: 0.0,
+        };
         let terms: Vec<InformationTerm> = if parallelism.is_serial() {
-            evaluate_all(n, None, progress, term)?
+            evaluate_all(n, None, progress, term, placeholder)?
         } else {
-            evaluate_all(n, Some(&parallelism.local_pool()?), progress, term)?
+            let pool = parallelism.local_pool()?;
+            evaluate_all(n, Some(&pool), progress, term, placeholder)?
         };
         let quotient = self.scorer().symmetry_quotient();
         let mut problem = InformationProblem::new(
