@@ -10,6 +10,7 @@ use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArray
 use pose_belief::Se3;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::{PyList, PyString};
 
 /// One axis of an expected array shape: a fixed length, or any length (named in messages).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,6 +76,24 @@ pub(crate) fn read(
     name: &str,
     dims: &[Dim],
 ) -> PyResult<(Vec<f64>, Vec<usize>)> {
+    with_values(obj, name, dims, |data, shape| {
+        (data.to_vec(), shape.to_vec())
+    })
+}
+
+/// Checks `obj` (the argument `name`) as [`read`] does and calls `f` with its entries in
+/// row-major order and its shape: borrowed from the array when it is C-contiguous (what
+/// numpy makes by default), so a large input is not copied; copied otherwise.
+///
+/// `f` runs with the GIL held, which is what makes the borrow sound: no Python code can
+/// write to the array meanwhile. It may hand the slice to other threads (a rayon pool)
+/// as long as it waits for them, since they touch no Python object.
+pub(crate) fn with_values<R>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    dims: &[Dim],
+    f: impl FnOnce(&[f64], &[usize]) -> R,
+) -> PyResult<R> {
     let expected = shape_text(dims);
     let Ok(array) = obj.cast::<PyArrayDyn<f64>>() else {
         let got = match obj.cast::<PyUntypedArray>() {
@@ -103,28 +122,50 @@ pub(crate) fn read(
     let readonly = array
         .try_readonly()
         .map_err(|e| value_error(format!("{name}: cannot read the array: {e}")))?;
-    // A C-contiguous array (what numpy makes by default) is one copy; any other layout
-    // (Fortran order, strided views) is walked in logical order, which costs about 40
-    // instructions an entry. `as_slice` alone is not the test: it also accepts a
-    // Fortran-contiguous array, whose memory order is not the logical order.
+    // A C-contiguous array is borrowed; any other layout (Fortran order, strided views)
+    // is walked in logical order, which costs about 40 instructions an entry. `as_slice`
+    // alone is not the test: it also accepts a Fortran-contiguous array, whose memory
+    // order is not the logical order.
     let contiguous = if array.is_c_contiguous() {
         readonly.as_slice().ok()
     } else {
         None
     };
-    let data: Vec<f64> = match contiguous {
-        Some(slice) => slice.to_vec(),
-        None => readonly.as_array().iter().copied().collect(),
+    let copied: Vec<f64>;
+    let data: &[f64] = match contiguous {
+        Some(slice) => slice,
+        None => {
+            copied = readonly.as_array().iter().copied().collect();
+            &copied
+        }
     };
     // The branch-free test first (it vectorises); the position only on failure.
     if !data.iter().fold(true, |ok, v| ok & v.is_finite())
-        && let Some((at, value)) = first_non_finite(&data, &shape)
+        && let Some((at, value)) = first_non_finite(data, &shape)
     {
         return Err(value_error(format!(
             "{name}: entry {at} is {value}; every entry must be finite"
         )));
     }
-    Ok((data, shape))
+    Ok(f(data, &shape))
+}
+
+/// The argument `ids` as strings. A list of `str` (what callers pass, `Scene.ids`
+/// included) is read item by item with no iterator protocol; any other sequence of `str`
+/// goes through pyo3's extraction, which also gives the `TypeError` for anything else.
+pub(crate) fn read_ids(obj: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
+    if let Ok(list) = obj.cast::<PyList>() {
+        let mut ids = Vec::with_capacity(list.len());
+        for item in list.iter() {
+            match item.cast::<PyString>() {
+                Ok(text) => ids.push(text.to_str()?.to_owned()),
+                // Not a str: pyo3's own extraction says so, in its words.
+                Err(_) => return obj.extract(),
+            }
+        }
+        return Ok(ids);
+    }
+    obj.extract()
 }
 
 /// A 4×4 homogeneous transform `T_a_b` (rotation orthonormal within the pose crate's

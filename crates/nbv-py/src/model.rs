@@ -13,8 +13,8 @@ use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use crate::arrays::{
-    Dim, matrix6_array, pose_array, pose_from_row_major, read, read_matrix6, read_points,
-    read_pose, read_vectors, vector_array,
+    Dim, matrix6_array, pose_array, pose_from_row_major, read, read_ids, read_matrix6, read_points,
+    read_pose, read_vectors, vector_array, with_values,
 };
 use crate::errors::{arg_error, nbv_error, numerical};
 use crate::results::Ranking;
@@ -355,7 +355,7 @@ pub(crate) fn rank(
     candidates: &Bound<'_, PyAny>,
     sigma_px: f64,
     normals: Option<&Bound<'_, PyAny>>,
-    ids: Option<Vec<String>>,
+    ids: Option<&Bound<'_, PyAny>>,
     lam: f64,
     current_view: Option<&Bound<'_, PyAny>>,
     threads: Option<usize>,
@@ -364,24 +364,7 @@ pub(crate) fn rank(
 ) -> PyResult<Ranking> {
     let threads = check_threads(threads)?;
     let points = object_points(points, normals)?;
-    // Only the copy needs the GIL; the 4×4s are checked and converted (about half of
-    // what building the problem costs) in the ranking's own pool, below.
-    let (pose_data, _) = read(
-        candidates,
-        "candidates",
-        &[Dim::Any("K"), Dim::Fixed(4), Dim::Fixed(4)],
-    )?;
-    let k = pose_data.len() / 16;
-    let ids = match ids {
-        Some(ids) if ids.len() != k => {
-            return Err(arg_error(
-                "ids",
-                format!("expected {k} ids (one per candidate), got {}", ids.len()),
-            ));
-        }
-        Some(ids) => ids,
-        None => default_ids(k),
-    };
+    let ids = ids.map(read_ids).transpose()?;
     let current_view = current_view
         .map(|t| read_pose(t, "current_view"))
         .transpose()?;
@@ -390,18 +373,37 @@ pub(crate) fn rank(
     let camera = camera.camera;
     let belief = belief.belief;
     let parallelism = Parallelism::from_count(threads);
+    // One pool for the conversion and the ranking (nbv keeps one pool per size, so the
+    // ranking's `local_pool` is this one). Only the parallel steps run in it: the problem
+    // is built and dropped on this thread, and the ranking allocates its buffers here
+    // too, so that a pool worker allocates no more than in `Scene.rank`. Built and
+    // dropped on a worker, the problem pushed the worker's allocator arena past glibc's
+    // trim threshold, which handed the memory back to the system on every call.
+    let pool = parallelism.local_pool().map_err(nbv_error)?;
+    // The 4×4s are converted straight from the caller's array, with the GIL held (about
+    // half of what building the problem costs, ~1 ms for 10 000 poses on one thread, and
+    // in the pool on more): a copy of it was 1.3 MB more on the heap each call, enough to
+    // push the heap over glibc's trim threshold when the call's memory was freed.
+    let candidates = with_values(
+        candidates,
+        "candidates",
+        &[Dim::Any("K"), Dim::Fixed(4), Dim::Fixed(4)],
+        |pose_data, _| {
+            let k = pose_data.len() / 16;
+            let ids = match ids {
+                Some(ids) if ids.len() != k => {
+                    return Err(arg_error(
+                        "ids",
+                        format!("expected {k} ids (one per candidate), got {}", ids.len()),
+                    ));
+                }
+                Some(ids) => ids,
+                None => default_ids(k),
+            };
+            candidates_from_row_major(ids, pose_data, &pool, parallelism)
+        },
+    )??;
     let ranking = py.detach(move || {
-        // One pool for the conversion and the ranking (nbv keeps one pool per size, so
-        // the ranking's `local_pool` is this one). Only the parallel steps run in it: the
-        // problem is built and dropped on this thread, and the ranking allocates its
-        // buffers here too, so that a pool worker allocates no more than in `Scene.rank`.
-        // Built and dropped on a worker, the problem (and the conversion's scratch) pushed
-        // the worker's allocator arena past glibc's trim threshold, which handed the memory
-        // back to the system on every call; the next call's ranking then paid ~1200 page
-        // faults (~2.4 ms, 2 threads) to get it back.
-        let pool = parallelism.local_pool().map_err(nbv_error)?;
-        let candidates = candidates_from_row_major(ids, &pose_data, &pool, parallelism)?;
-        drop(pose_data);
         let problem = ViewProblem::try_new(candidates, camera, noise, belief, points)
             .and_then(|p| p.with_current_view(current_view))
             .and_then(|p| p.with_lambda(lam))
