@@ -329,23 +329,30 @@ impl Se3 {
     /// assert!(Se3::try_from_homogeneous(&m).is_err());
     /// ```
     pub fn try_from_homogeneous(m: &Matrix4<f64>) -> Result<Self, PoseError> {
-        if !m.iter().all(|v| v.is_finite()) {
+        // Every test branch-free first, the details only on failure: a pipeline converts
+        // thousands of these per call (`nbv.rank`'s candidates).
+        if !m.iter().fold(true, |ok, v| ok & v.is_finite()) {
             return Err(PoseError::NonFinite {
                 what: "homogeneous matrix",
             });
         }
-        let expected = [0.0, 0.0, 0.0, 1.0];
-        for (col, want) in expected.iter().enumerate() {
-            let got = m[(3, col)];
-            if (got - want).abs() > HOMOGENEOUS_ROW_TOLERANCE {
-                return Err(PoseError::NotHomogeneous {
-                    reason: format!("entry (3, {col}) is {got}, expected {want}"),
-                });
-            }
+        const EXPECTED: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
+        let off = |col: usize| (m[(3, col)] - EXPECTED[col]).abs() > HOMOGENEOUS_ROW_TOLERANCE;
+        if off(0) | off(1) | off(2) | off(3)
+            && let Some(col) = (0..4).find(|&col| off(col))
+        {
+            return Err(PoseError::NotHomogeneous {
+                reason: format!(
+                    "entry (3, {col}) is {}, expected {}",
+                    m[(3, col)],
+                    EXPECTED[col]
+                ),
+            });
         }
         let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into_owned();
         let t: Vector3<f64> = m.fixed_view::<3, 1>(0, 3).into_owned();
-        Ok(Self::from_parts(So3::try_from_matrix(&r)?, t))
+        let rotation = So3::from_finite_matrix_within(&r, crate::STRICT_UNIT_TOLERANCE)?;
+        Ok(Self::from_parts(rotation, t))
     }
 
     /// The 4x4 homogeneous matrix `[[R, t], [0, 1]]`.

@@ -117,7 +117,8 @@ fn check_finite_quaternion(q: &Quaternion<f64>) -> Result<(), PoseError> {
 }
 
 fn check_finite_matrix(m: &Matrix3<f64>) -> Result<(), PoseError> {
-    if m.iter().all(|c| c.is_finite()) {
+    // Branch-free (it vectorises); which entry failed is not reported.
+    if m.iter().fold(true, |ok, c| ok & c.is_finite()) {
         Ok(())
     } else {
         Err(PoseError::NonFinite {
@@ -246,17 +247,30 @@ impl So3 {
     /// ```
     pub fn try_from_matrix_within(m: &Matrix3<f64>, tolerance: f64) -> Result<Self, PoseError> {
         check_finite_matrix(m)?;
+        Self::from_finite_matrix_within(m, tolerance)
+    }
+
+    /// [`So3::try_from_matrix_within`] for a matrix already known to be finite (the
+    /// caller checked it, as [`crate::Se3::try_from_homogeneous`] checks all 16 entries
+    /// at once).
+    pub(crate) fn from_finite_matrix_within(
+        m: &Matrix3<f64>,
+        tolerance: f64,
+    ) -> Result<Self, PoseError> {
         let gram = m.transpose() * m - Matrix3::identity();
-        let mut worst = (0.0_f64, 0, 0);
-        for i in 0..3 {
-            for j in 0..3 {
-                let e = gram[(i, j)].abs();
-                if e > worst.0 {
-                    worst = (e, i, j);
+        // The largest deviation, branch-free; where it is only on failure. `max` skips a
+        // NaN (an overflowed product of huge entries), as the search below does.
+        let largest = gram.iter().fold(0.0_f64, |worst, e| worst.max(e.abs()));
+        if largest > tolerance {
+            let mut worst = (0.0_f64, 0, 0);
+            for i in 0..3 {
+                for j in 0..3 {
+                    let e = gram[(i, j)].abs();
+                    if e > worst.0 {
+                        worst = (e, i, j);
+                    }
                 }
             }
-        }
-        if worst.0 > tolerance {
             return Err(PoseError::NotARotation {
                 reason: format!(
                     "entry ({}, {}) of RᵀR − I is {:e}, more than the tolerance {:e}",

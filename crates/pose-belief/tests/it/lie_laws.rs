@@ -304,6 +304,67 @@ fn matrix_constructors_validate() {
     assert!(Se3::try_from_homogeneous(&h).is_err());
 }
 
+/// Each failure of `Se3::try_from_homogeneous` names what failed, in the words the
+/// scene and Python errors quote: the first bad bottom-row entry, the worst entry of
+/// RᵀR − I, a reflection, a non-finite entry anywhere (the rotation block included).
+#[test]
+fn homogeneous_errors_name_the_failure() {
+    let good = Se3::from_rotation(So3::exp(&Vector3::new(0.1, 0.2, 0.3))).to_homogeneous();
+    let message = |h: &pose_belief::Matrix4<f64>| match Se3::try_from_homogeneous(h) {
+        Ok(_) => panic!("accepted {h}"),
+        Err(e) => e.to_string(),
+    };
+    let mut h = good;
+    h[(3, 1)] = 0.5;
+    h[(3, 2)] = -0.25;
+    assert!(
+        message(&h).contains("entry (3, 1) is 0.5, expected 0"),
+        "{}",
+        message(&h)
+    );
+    let mut h = good;
+    h[(3, 3)] = 1.0 + 1e-9;
+    assert!(
+        message(&h).contains("entry (3, 3) is 1.000000001, expected 1"),
+        "{}",
+        message(&h)
+    );
+    // A uniform scale of 1.01: every diagonal entry of RᵀR − I is 1.01² − 1 = 0.0201 (to
+    // rounding); the first largest is reported.
+    let mut h = good;
+    for i in 0..3 {
+        for j in 0..3 {
+            h[(i, j)] *= 1.01;
+        }
+    }
+    let text = message(&h);
+    assert!(text.contains("of RᵀR − I is 2.00999999999"), "{text}");
+    assert!(
+        text.ends_with("e-2, more than the tolerance 1e-10"),
+        "{text}"
+    );
+    assert!(
+        text.starts_with("matrix is not a rotation: entry ("),
+        "{text}"
+    );
+    // A reflection passes the Gram test and fails the determinant.
+    let mut h = good;
+    for j in 0..3 {
+        h[(0, j)] = -h[(0, j)];
+    }
+    let text = message(&h);
+    assert!(
+        text.contains("determinant is -0.99999") && text.ends_with("(a reflection?)"),
+        "{text}"
+    );
+    let mut h = good;
+    h[(1, 2)] = f64::NAN;
+    assert!(matches!(
+        Se3::try_from_homogeneous(&h),
+        Err(pose_belief::PoseError::NonFinite { .. })
+    ));
+}
+
 #[test]
 fn defaults_are_identity() {
     assert_eq!(Se3::default(), Se3::identity());
