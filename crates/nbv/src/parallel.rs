@@ -317,8 +317,12 @@ where
         }
         (None, None) => {
             let mut values = Vec::with_capacity(n);
-            for index in 0..n {
-                values.push(eval(index)?);
+            let mut failed = None;
+            values.extend(
+                (0..n).map_while(|index| eval(index).map_err(|error| failed = Some(error)).ok()),
+            );
+            if let Some(error) = failed {
+                return Err(error);
             }
             values
         }
