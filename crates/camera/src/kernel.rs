@@ -445,6 +445,17 @@ pub struct PinholePoint<T: Lanes = f64> {
     pub uv: [T; 2],
 }
 
+/// The depth half of a [`PinholePoint`] ([`PinholeLanes::depth`]).
+#[derive(Debug, Clone, Copy)]
+pub struct PinholeDepth<T: Lanes = f64> {
+    /// $q_z$, the third entry of $q = R_{co} p_o$.
+    pub q_z: T,
+    /// Whether the depth $z_c = q_z + t_z$ is beyond `near_m`.
+    pub in_front: T::Mask,
+    /// $1 / z_c$ when in front, else 1.
+    pub inv_depth: T,
+}
+
 /// The two rows of the reduced Jacobian $G$ of one pinhole point, scaled by a weight.
 ///
 /// Structural zeros: `u[1] == 0` and `v[0] == 0` always (the pinhole
@@ -707,15 +718,61 @@ impl<T: Lanes> PinholeLanes<T> {
     /// ```
     #[inline(always)]
     pub fn point(&self, p_object: [T; 3]) -> PinholePoint<T> {
+        self.point_at(p_object, self.depth(p_object))
+    }
+
+    /// The first half of [`point`](Self::point): the depth row $q_z$, the depth, the
+    /// near-plane test and $1 / z_c$, the long-latency part (it ends in a divide). A
+    /// kernel can start the next point's depth before it finishes this one's
+    /// [`point_at`](Self::point_at); `point_at(p, depth(p))` is exactly `point(p)`.
+    ///
+    /// ```
+    /// # use camera::{Camera, PinholeIntrinsics, ViewProjector};
+    /// # use pose_belief::Se3;
+    /// let camera = Camera::pinhole(PinholeIntrinsics::try_new(500.0, 500.0, 320.0, 240.0, 640, 480)?, 0.1)?;
+    /// let view = ViewProjector::try_new(&camera, &Se3::identity(), &Se3::identity())?;
+    /// if let Some(v) = view.pinhole_view() {
+    ///     let lanes = v.lanes(0.0_f64);
+    ///     let d = lanes.depth([0.2, -0.1, 2.0]);
+    ///     assert!(d.in_front);
+    ///     assert_eq!(d.inv_depth, 0.5);
+    ///     assert_eq!(lanes.point_at([0.2, -0.1, 2.0], d).uv, lanes.point([0.2, -0.1, 2.0]).uv);
+    /// }
+    /// # Ok::<(), camera::CameraError>(())
+    /// ```
+    #[inline(always)]
+    pub fn depth(&self, p_object: [T; 3]) -> PinholeDepth<T> {
         let r = &self.r;
         let [x, y, z] = p_object;
-        let row = |i: usize| z.mul_add(r[i][2], y.mul_add(r[i][1], x * r[i][0]));
-        let q = [row(0), row(1), row(2)];
-        let t = &self.t;
-        let depth_m = q[2] + t[2];
+        let q_z = z.mul_add(r[2][2], y.mul_add(r[2][1], x * r[2][0]));
+        let depth_m = q_z + self.t[2];
         let in_front = depth_m.gt(self.near_m);
         // A select, not a branch: lanes behind `near` get a harmless depth of 1.
         let inv_depth = self.one / T::select(in_front, depth_m, self.one);
+        PinholeDepth {
+            q_z,
+            in_front,
+            inv_depth,
+        }
+    }
+
+    /// The rest of [`point`](Self::point) from its [`depth`](Self::depth) `d`
+    /// (which must be `self.depth(p_object)`).
+    #[inline(always)]
+    pub fn point_at(&self, p_object: [T; 3], d: PinholeDepth<T>) -> PinholePoint<T> {
+        let r = &self.r;
+        let [x, y, z] = p_object;
+        let row = |i: usize| z.mul_add(r[i][2], y.mul_add(r[i][1], x * r[i][0]));
+        let q = [row(0), row(1), d.q_z];
+        let t = &self.t;
+        let PinholeDepth {
+            in_front,
+            inv_depth,
+            ..
+        } = d;
+        // The same add as in `depth` (for the field; a kernel that does not read it
+        // does not compute it).
+        let depth_m = d.q_z + t[2];
         let normalized = [(q[0] + t[0]) * inv_depth, (q[1] + t[1]) * inv_depth];
         let uv = [
             normalized[0].mul_add(self.fx, self.cx),

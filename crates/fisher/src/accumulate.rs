@@ -48,7 +48,7 @@
 //! # Ok::<(), camera::CameraError>(())
 //! ```
 
-use camera::kernel::{Lanes, PinholeLanes, PinholeView, SimdLanes};
+use camera::kernel::{Lanes, PinholeDepth, PinholeLanes, PinholeView, SimdLanes};
 use camera::{ObjectPoints, PixelNoise, ViewProjector, Visibility};
 use nalgebra::{Matrix2, Matrix2x6, Matrix3, Matrix6, Point3};
 use std::sync::LazyLock;
@@ -663,6 +663,8 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
             // staging loop below overwrites every entry before `accumulate` reads it.
             let mut staged: CacheAligned<[Staged<S>; CHUNK_BLOCKS]> =
                 CacheAligned([[zero; STAGED]; CHUNK_BLOCKS]);
+            let lanes3 = |[x, y, z]: [S::f64s; 3]| [lanes(x), lanes(y), lanes(z)];
+            let mut depths = CacheAligned([view.depth(lanes3([zero; 3])); CHUNK_BLOCKS]);
             let chunks = xc.iter().zip(yc).zip(zc).zip(nxc).zip(nyc).zip(nzc);
             for (((((x, y), z), nx), ny), nz) in chunks {
                 let mut occ = Occ {
@@ -677,14 +679,25 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
                 // units). Rolled, each register's staging is one block with its
                 // constants as memory operands and its rows stored straight into
                 // `staged`. Same operations in the same order, so the same bits.
-                for (i, slot) in staged.0.iter_mut().enumerate() {
+                //
+                // The chunk's depths (depth row, near test, 1/z) come first, in a loop of
+                // their own: each register's projection was one dependency chain ending in
+                // the divide, and with the divides done ahead the staging loop does not
+                // wait on them. Zen 1, quiet, `nbv bench` 10 000 × 1000, 6 interleaved
+                // rounds: 1.8 % less time on 1 thread (session 11), though 2.7 more
+                // instructions per point (the depth buffer's stores and loads).
+                for (i, d) in depths.0.iter_mut().enumerate() {
+                    *d = view.depth(lanes3([x[i], y[i], z[i]]));
+                }
+                for (i, (slot, &d)) in staged.0.iter_mut().zip(&depths.0).enumerate() {
                     let block = Block {
                         p: [x[i], y[i], z[i]],
                         n: [nx[i], ny[i], nz[i]],
                     };
-                    *slot = stage_block::<S, H, NORMALS>(
+                    *slot = stage_block_at::<S, H, NORMALS>(
                         &view,
                         block,
+                        d,
                         all,
                         &mut sums,
                         &mut occ,
@@ -739,7 +752,10 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
                 hook: &mut hook,
                 hidden: &mut hidden,
             };
-            let staged = CacheAligned([stage(&view, pts, n, valid, &mut sums, &mut occ, base)]);
+            let depth = view.depth(pts);
+            let staged = CacheAligned([stage(
+                &view, pts, depth, n, valid, &mut sums, &mut occ, base,
+            )]);
             accumulate(simd, &staged.0, &mut sums);
         }
         let seen = simd.reduce_sum_f64s(sums.seen);
@@ -808,7 +824,31 @@ fn stage_block<S: pulp::Simd, H: OcclusionHook, const NORMALS: bool>(
         ]
     };
     let n = if NORMALS { Some(lanes(block.n)) } else { None };
-    stage(view, lanes(block.p), n, all, sums, occ, base)
+    let p = lanes(block.p);
+    stage(view, p, view.depth(p), n, all, sums, occ, base)
+}
+
+/// [`stage_block`] with the register's [`PinholeLanes::depth`] already computed.
+#[inline(always)]
+fn stage_block_at<S: pulp::Simd, H: OcclusionHook, const NORMALS: bool>(
+    view: &PinholeLanes<SimdLanes<S>>,
+    block: Block<S::f64s>,
+    depth: PinholeDepth<SimdLanes<S>>,
+    all: SimdLanes<S>,
+    sums: &mut LaneSums<S>,
+    occ: &mut Occ<'_, '_, H>,
+    base: usize,
+) -> Staged<S> {
+    let simd = all.simd();
+    let lanes = |[x, y, z]: [S::f64s; 3]| {
+        [
+            SimdLanes::new(simd, x),
+            SimdLanes::new(simd, y),
+            SimdLanes::new(simd, z),
+        ]
+    };
+    let n = if NORMALS { Some(lanes(block.n)) } else { None };
+    stage(view, lanes(block.p), depth, n, all, sums, occ, base)
 }
 
 /// What [`stage`] needs for the occlusion hook: the point columns, the hook and the
@@ -823,16 +863,18 @@ struct Occ<'p, 'h, H> {
 /// weighted nonzero reduced-row entries (weight 0 for unseen lanes). `valid` is 1
 /// in lanes that hold a point and 0 in padding.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn stage<S: pulp::Simd, H: OcclusionHook>(
     view: &PinholeLanes<SimdLanes<S>>,
     p: [SimdLanes<S>; 3],
+    depth: PinholeDepth<SimdLanes<S>>,
     n: Option<[SimdLanes<S>; 3]>,
     valid: SimdLanes<S>,
     sums: &mut LaneSums<S>,
     occ: &mut Occ<'_, '_, H>,
     base: usize,
 ) -> Staged<S> {
-    let pt = view.point(p);
+    let pt = view.point_at(p, depth);
     let in_image = view.in_image(&pt);
     // `keep`: an `and` of the mask bits, the same bits as `select(mask, x, 0)`.
     let front = valid.keep(pt.in_front);
