@@ -667,7 +667,7 @@ impl ViewScorer {
         let candidate = self
             .candidates()
             .get(index)
-            .ok_or(NbvError::IndexOutOfRange {
+            .ok_or_else(|| NbvError::IndexOutOfRange {
                 index,
                 len: self.candidates().len(),
             })?;
@@ -931,10 +931,13 @@ impl PreparedHypotheses {
                 base = Some(e);
             }
         }
-        let base = base.ok_or(NbvError::IndexOutOfRange {
-            index: dominant,
-            len: self.prepared.len(),
-        })?;
+        // A match, not `ok_or`: that builds (and drops) the error on every view.
+        let Some(base) = base else {
+            return Err(NbvError::IndexOutOfRange {
+                index: dominant,
+                len: self.prepared.len(),
+            });
+        };
         Ok(ViewEvaluation {
             gain_nats: gain,
             hypothesis_mi: Some(mi),

@@ -243,10 +243,12 @@ impl InformationProblem {
         let mut seen = vec![false; self.len()];
         let mut total = Matrix6::zeros();
         for &index in indices {
-            let flag = seen.get_mut(index).ok_or(NbvError::IndexOutOfRange {
-                index,
-                len: self.len(),
-            })?;
+            let flag = seen
+                .get_mut(index)
+                .ok_or_else(|| NbvError::IndexOutOfRange {
+                    index,
+                    len: self.len(),
+                })?;
             if !*flag {
                 *flag = true;
                 total += self.information[index].matrix();
@@ -277,10 +279,12 @@ impl InformationProblem {
         let mut seen = vec![false; self.len()];
         let mut total = 0.0;
         for &index in indices {
-            let flag = seen.get_mut(index).ok_or(NbvError::IndexOutOfRange {
-                index,
-                len: self.len(),
-            })?;
+            let flag = seen
+                .get_mut(index)
+                .ok_or_else(|| NbvError::IndexOutOfRange {
+                    index,
+                    len: self.len(),
+                })?;
             if !*flag {
                 *flag = true;
                 total += self.costs[index];
@@ -322,7 +326,7 @@ impl InformationProblem {
                 self.costs
                     .get(to)
                     .copied()
-                    .ok_or(NbvError::IndexOutOfRange {
+                    .ok_or_else(|| NbvError::IndexOutOfRange {
                         index: to,
                         len: self.len(),
                     })
@@ -560,7 +564,7 @@ impl ViewProblem {
                 &self
                     .candidates()
                     .get(index)
-                    .ok_or(NbvError::IndexOutOfRange {
+                    .ok_or_else(|| NbvError::IndexOutOfRange {
                         index,
                         len: self.candidates().len(),
                     })?
