@@ -816,16 +816,8 @@ fn stage_block<S: pulp::Simd, H: OcclusionHook, const NORMALS: bool>(
     base: usize,
 ) -> Staged<S> {
     let simd = all.simd();
-    let lanes = |[x, y, z]: [S::f64s; 3]| {
-        [
-            SimdLanes::new(simd, x),
-            SimdLanes::new(simd, y),
-            SimdLanes::new(simd, z),
-        ]
-    };
-    let n = if NORMALS { Some(lanes(block.n)) } else { None };
-    let p = lanes(block.p);
-    stage(view, p, view.depth(p), n, all, sums, occ, base)
+    let depth = view.depth(block.p.map(|v| SimdLanes::new(simd, v)));
+    stage_block_at::<S, H, NORMALS>(view, block, depth, all, sums, occ, base)
 }
 
 /// [`stage_block`] with the register's [`PinholeLanes::depth`] already computed.
