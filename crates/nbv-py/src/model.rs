@@ -339,7 +339,8 @@ fn noise(sigma_px: f64) -> PyResult<PixelNoise> {
 ///   and per radian (the scene format's defaults); ``threads``: 1 to 256, ``None`` for
 ///   every core (the result does not depend on it).
 ///
-/// Runs without the GIL.
+/// The ranking runs without the GIL; the candidate poses are read and converted with it
+/// held (they are borrowed from the array, not copied: about 1 ms for 10 000).
 #[pyfunction]
 #[pyo3(signature = (
     camera, belief, points, candidates, sigma_px=1.0, normals=None, ids=None, lam=0.0,
