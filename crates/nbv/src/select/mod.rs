@@ -240,20 +240,10 @@ impl InformationProblem {
     /// approx::assert_relative_eq!(p.set_gain_nats(&[0, 1]).unwrap(), 3.0 * 3f64.ln(), epsilon = 1e-12);
     /// ```
     pub fn set_gain_nats(&self, indices: &[usize]) -> Result<f64, NbvError> {
-        let mut seen = vec![false; self.len()];
         let mut total = Matrix6::zeros();
-        for &index in indices {
-            let flag = seen
-                .get_mut(index)
-                .ok_or_else(|| NbvError::IndexOutOfRange {
-                    index,
-                    len: self.len(),
-                })?;
-            if !*flag {
-                *flag = true;
-                total += self.information[index].matrix();
-            }
-        }
+        let seen = self.mark_distinct(indices, |index| {
+            total += self.information[index].matrix();
+        })?;
         let total = validated_information("set", 0, &total)?;
         self.prior.gain_nats(&total, || {
             let ids: Vec<&str> = (0..self.len())
@@ -276,8 +266,20 @@ impl InformationProblem {
     /// approx::assert_relative_eq!(p.set_cost(&[0, 1, 1]).unwrap(), 3.0);
     /// ```
     pub fn set_cost(&self, indices: &[usize]) -> Result<f64, NbvError> {
-        let mut seen = vec![false; self.len()];
         let mut total = 0.0;
+        self.mark_distinct(indices, |index| total += self.costs[index])?;
+        Ok(total)
+    }
+
+    /// Which candidates `indices` names, as one flag per candidate, calling `first` with
+    /// each index the first time it appears (in the order given); an index out of range
+    /// is an error.
+    fn mark_distinct(
+        &self,
+        indices: &[usize],
+        mut first: impl FnMut(usize),
+    ) -> Result<Vec<bool>, NbvError> {
+        let mut seen = vec![false; self.len()];
         for &index in indices {
             let flag = seen
                 .get_mut(index)
@@ -287,10 +289,10 @@ impl InformationProblem {
                 })?;
             if !*flag {
                 *flag = true;
-                total += self.costs[index];
+                first(index);
             }
         }
-        Ok(total)
+        Ok(seen)
     }
 
     /// Selects up to `options.k` views; see [`SelectionAlgorithm`].
