@@ -633,6 +633,7 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
         core::hint::black_box(&mut sums);
         let p = self.points;
         let lanes = |v: S::f64s| SimdLanes::new(simd, v);
+        let lanes3 = |[x, y, z]: [S::f64s; 3]| [lanes(x), lanes(y), lanes(z)];
         // The view's constants in registers (or as memory operands), once per view.
         let view = self.view.lanes(lanes(zero));
         let all = lanes(zero).splat(1.0);
@@ -663,7 +664,6 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
             // staging loop below overwrites every entry before `accumulate` reads it.
             let mut staged: CacheAligned<[Staged<S>; CHUNK_BLOCKS]> =
                 CacheAligned([[zero; STAGED]; CHUNK_BLOCKS]);
-            let lanes3 = |[x, y, z]: [S::f64s; 3]| [lanes(x), lanes(y), lanes(z)];
             let mut depths = CacheAligned([view.depth(lanes3([zero; 3])); CHUNK_BLOCKS]);
             let chunks = xc.iter().zip(yc).zip(zc).zip(nxc).zip(nyc).zip(nzc);
             for (((((x, y), z), nx), ny), nz) in chunks {
@@ -694,7 +694,7 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
                         p: [x[i], y[i], z[i]],
                         n: [nx[i], ny[i], nz[i]],
                     };
-                    *slot = stage_block_at::<S, H, NORMALS>(
+                    *slot = stage_block::<S, H, NORMALS>(
                         &view,
                         block,
                         d,
@@ -733,8 +733,9 @@ impl<H: OcclusionHook> PinholeKernel<'_, H> {
                 hook: &mut hook,
                 hidden: &mut hidden,
             };
+            let depth = view.depth(lanes3(block.p));
             let staged = CacheAligned([stage_block::<S, H, NORMALS>(
-                &view, block, all, &mut sums, &mut occ, base,
+                &view, block, depth, all, &mut sums, &mut occ, base,
             )]);
             accumulate(simd, &staged.0, &mut sums);
             base += step;
@@ -805,24 +806,11 @@ struct Block<V> {
     n: [V; 3],
 }
 
-/// [`stage`] of a whole register, with (`NORMALS`) or without its normals.
+/// [`stage`] of a whole register, with (`NORMALS`) or without its normals, from the
+/// register's [`PinholeLanes::depth`] (computed ahead, so that the divides are off the
+/// staging loop's chain).
 #[inline(always)]
 fn stage_block<S: pulp::Simd, H: OcclusionHook, const NORMALS: bool>(
-    view: &PinholeLanes<SimdLanes<S>>,
-    block: Block<S::f64s>,
-    all: SimdLanes<S>,
-    sums: &mut LaneSums<S>,
-    occ: &mut Occ<'_, '_, H>,
-    base: usize,
-) -> Staged<S> {
-    let simd = all.simd();
-    let depth = view.depth(block.p.map(|v| SimdLanes::new(simd, v)));
-    stage_block_at::<S, H, NORMALS>(view, block, depth, all, sums, occ, base)
-}
-
-/// [`stage_block`] with the register's [`PinholeLanes::depth`] already computed.
-#[inline(always)]
-fn stage_block_at<S: pulp::Simd, H: OcclusionHook, const NORMALS: bool>(
     view: &PinholeLanes<SimdLanes<S>>,
     block: Block<S::f64s>,
     depth: PinholeDepth<SimdLanes<S>>,
