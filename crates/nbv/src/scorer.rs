@@ -20,7 +20,7 @@ use std::fmt;
 use std::sync::Arc;
 
 use camera::{Camera, ObjectPoints, PixelNoise, ViewProjector};
-use fisher::accumulate::{view_information, view_information_occluded};
+use fisher::accumulate::{ViewInformation, view_information, view_information_occluded};
 use fisher::symmetry::{ObjectSymmetries, SymmetryQuotient};
 use mesh::{OcclusionScene, SupportedPoints};
 use nalgebra::{Matrix6, Point3};
@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 use crate::NbvError;
 use crate::cost::{CostModel, WeightedMotionCost};
 use crate::prior::{PreparedCovariance, kernel_information};
-use crate::symmetric::{reported_std, scoring_covariance, scoring_information};
+use crate::symmetric::{quotient_information, reported_std, scoring_covariance};
 
 /// Tangent dimension of SE(3).
 const DIM: usize = 6;
@@ -767,19 +767,31 @@ impl ViewScorer {
     /// approx::assert_relative_eq!(j[(0, 0)], 250.0 * 250.0 / 4.0, max_relative = 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    // Inlined into `evaluate`: as a call, its 330-byte Result is copied out per view.
-    #[inline]
     pub fn information(
         &self,
         index: usize,
         t_world_object: &Se3,
     ) -> Result<(Matrix6<f64>, usize, NotSeen), NbvError> {
         let candidate = self.candidate(index)?;
+        let info = self.view_information(candidate, index, t_world_object)?;
+        Ok((info.information, info.seen, not_seen(&info)))
+    }
+
+    /// [`ViewScorer::information`]'s kernel result for `candidate` (index `index`), left
+    /// where it was built: `evaluate` reads J from it by reference. Inlined: as a call,
+    /// its 340-byte `Result` was copied out per view.
+    #[inline(always)]
+    fn view_information(
+        &self,
+        candidate: &Candidate,
+        index: usize,
+        t_world_object: &Se3,
+    ) -> Result<ViewInformation, NbvError> {
         let view = ViewProjector::try_new(&self.camera, &candidate.t_world_camera, t_world_object)
             .map_err(|e| NbvError::NonFinitePose {
                 what: format!("candidates[{index}].t_world_camera: {e}"),
             })?;
-        let info = match &self.occlusion {
+        Ok(match &self.occlusion {
             None => view_information(&view, &self.points, self.noise),
             Some(occlusion) => {
                 let c_world = Point3::from(*candidate.t_world_camera.translation());
@@ -791,15 +803,7 @@ impl ViewScorer {
                         .is_some()
                 })
             }
-        };
-        let tally = NotSeen {
-            behind_near: info.behind_near,
-            outside_lens_domain: info.outside_lens_domain,
-            outside_image: info.outside_image,
-            back_facing: info.back_facing,
-            occluded: info.hidden,
-        };
-        Ok((info.information, info.seen, tally))
+        })
     }
 
     /// Evaluates candidate `index` under `belief` with the camera at `current`.
@@ -833,27 +837,37 @@ impl ViewScorer {
         if belief.quotient != self.symmetry {
             return Err(NbvError::SymmetryMismatch);
         }
-        let (j, seen, tally) = self.information(index, &belief.mean)?;
+        let candidate = self.candidate(index)?;
+        let info = self.view_information(candidate, index, &belief.mean)?;
         let cost = self.cost(index, current)?;
+        let (seen, hidden) = (info.seen, info.hidden);
         if seen == 0 {
             return Ok(ViewEvaluation {
                 gain_nats: 0.0,
                 cost,
                 seen,
-                hidden: tally.occluded,
+                hidden,
                 posterior_std: belief.prior_std(),
-                not_seen: Some(tally),
+                not_seen: Some(not_seen(&info)),
                 hypothesis_mi: None,
             });
         }
-        let id = &self.candidates[index].id;
-        let j = kernel_information(id, index, &j)?;
-        // The symmetry hook: J_v into the quotient (the identity without a symmetry).
-        let j = scoring_information(self.symmetry.as_ref(), id, index, j)?;
+        let id = &candidate.id;
+        let j = kernel_information(id, index, &info.information)?;
+        // The symmetry hook: J_v into the quotient. Without a symmetry the kernel's J is
+        // scored where it is (moving it through the hook cost two 288-byte copies).
+        let quotient_j;
+        let j = match self.symmetry.as_ref() {
+            None => &j,
+            Some(q) => {
+                quotient_j = quotient_information(q, id, index, &j)?;
+                &quotient_j
+            }
+        };
         let (gain_nats, posterior_std) =
             belief
                 .prior
-                .score_view(&j)
+                .score_view(j)
                 .map_err(|source| NbvError::GainNotComputable {
                     view: format!("candidate {id:?} (index {index})"),
                     source,
@@ -869,7 +883,7 @@ impl ViewScorer {
             gain_nats,
             cost,
             seen,
-            hidden: tally.occluded,
+            hidden,
             posterior_std: reported_std(self.symmetry.as_ref(), posterior_std),
             not_seen: None,
             hypothesis_mi: None,
@@ -899,6 +913,17 @@ impl ViewScorer {
         score_b
             .total_cmp(&score_a)
             .then_with(|| self.id_rank[a].cmp(&self.id_rank[b]))
+    }
+}
+
+/// The tally of a view's points not seen, by reason, from its kernel result.
+fn not_seen(info: &ViewInformation) -> NotSeen {
+    NotSeen {
+        behind_near: info.behind_near,
+        outside_lens_domain: info.outside_lens_domain,
+        outside_image: info.outside_image,
+        back_facing: info.back_facing,
+        occluded: info.hidden,
     }
 }
 

@@ -30,21 +30,15 @@ pub(crate) fn scoring_covariance(
     }
 }
 
-/// The information the gain sees: `information` itself, or the padded efficient
-/// information $\operatorname{blockdiag}(I_v, 0)$, validated again (it is PSD in exact
-/// arithmetic; the check catches overflow).
-// Inlined: the common no-symmetry case is a move, which as a call is two 288-byte
-// `memcpy`s of the Result.
-#[inline]
-pub(crate) fn scoring_information(
-    quotient: Option<&SymmetryQuotient>,
+/// The information the gain sees with a quotient: the padded efficient information
+/// $\operatorname{blockdiag}(I_v, 0)$, validated again (it is PSD in exact arithmetic; the
+/// check catches overflow). Without a quotient the scorer uses the kernel's J as it is.
+pub(crate) fn quotient_information(
+    q: &SymmetryQuotient,
     id: &str,
     index: usize,
-    information: Information6,
+    information: &Information6,
 ) -> Result<Information6, NbvError> {
-    let Some(q) = quotient else {
-        return Ok(information);
-    };
     let invalid = |source| NbvError::InvalidInformation {
         id: id.to_string(),
         index,
