@@ -50,7 +50,7 @@
 
 use camera::kernel::{Lanes, PinholeDepth, PinholeLanes, PinholeView, SimdLanes};
 use camera::{ObjectPoints, PixelNoise, ViewProjector, Visibility};
-use nalgebra::{Matrix2, Matrix2x6, Matrix3, Matrix6, Point3};
+use nalgebra::{Matrix2, Matrix2x6, Matrix6, Point3};
 use std::sync::LazyLock;
 
 /// Number of unique entries of a symmetric 6x6 matrix.
@@ -461,13 +461,12 @@ fn information_from_totals_here(
     totals: &KernelTotals,
 ) -> ViewInformation {
     let upper = totals.upper.map(|u| u * noise.inverse_variance());
-    let reduced = symmetric_from_upper(&upper);
     // The counts are sums of 0/1 weights, exact integers in f64.
     let seen = totals.seen as usize;
     let behind_near = totals.behind as usize;
     let outside_image = totals.outside as usize;
     ViewInformation {
-        information: rotate_congruence(&reduced, &view.r_camera_object()),
+        information: rotate_congruence(&upper, &view.r_camera_object()),
         seen,
         behind_near,
         outside_lens_domain: 0,
@@ -1012,36 +1011,61 @@ fn dispatch<H: OcclusionHook>(kernel: PinholeKernel<'_, H>) -> KernelTotals {
 /// give the same information to rounding.
 const WIDE_MIN_POINTS: usize = 400;
 
-/// $R^\top S_{ij} R$ for the 3×3 block $(i, j)$ of `s` (a function, not a closure, so that
-/// it is inlined into the dispatched instruction set: a closure was a call per block).
+/// $R^\top S_{ij} R$ for the 3×3 block $(i, j)$ of the symmetric `s` (rows of the
+/// matrix), as `[row][column]`: $P = R^\top S_{ij}$, then $P R$, each entry summed
+/// left to right over the inner index (the order of nalgebra's `Matrix3` product, which
+/// this replaced: the same bits, without its generic column loops and copies).
 #[inline(always)]
-fn congruence_block(
-    rt: &Matrix3<f64>,
-    s: &Matrix6<f64>,
-    r: &Matrix3<f64>,
-    i: usize,
-    j: usize,
-) -> Matrix3<f64> {
-    rt * s.fixed_view::<3, 3>(3 * i, 3 * j) * r
+fn congruence_block(upper: &[f64; UNIQUE], r: &[[f64; 3]; 3], i: usize, j: usize) -> [[f64; 3]; 3] {
+    let s_ij = |b: usize, c: usize| upper[UPPER_INDEX[3 * i + b][3 * j + c]];
+    let mut p = [[0.0; 3]; 3];
+    for (a, row) in p.iter_mut().enumerate() {
+        for (c, out) in row.iter_mut().enumerate() {
+            *out = r[0][a] * s_ij(0, c) + r[1][a] * s_ij(1, c) + r[2][a] * s_ij(2, c);
+        }
+    }
+    let mut n = [[0.0; 3]; 3];
+    for (out_row, p_row) in n.iter_mut().zip(&p) {
+        for (d, out) in out_row.iter_mut().enumerate() {
+            *out = p_row[0] * r[0][d] + p_row[1] * r[1][d] + p_row[2] * r[2][d];
+        }
+    }
+    n
 }
 
-/// $D^\top S D$ with $D = \mathrm{blockdiag}(R, R)$, block by block.
+/// Where entry $(j, k)$ of a symmetric 6×6 matrix is in its `UPPER`-ordered unique
+/// entries (read straight from them: filling a 6×6 first cost ~300 instructions a view).
+const UPPER_INDEX: [[usize; 6]; 6] = {
+    let mut out = [[0; 6]; 6];
+    let mut n = 0;
+    while n < UNIQUE {
+        let (j, k) = UPPER[n];
+        out[j][k] = n;
+        out[k][j] = n;
+        n += 1;
+    }
+    out
+};
+
+/// $D^\top S D$ with $D = \mathrm{blockdiag}(R, R)$, block by block, from the 21 unique
+/// entries of the symmetric $S$ (`UPPER` order); `r` is $R$'s rows.
 #[inline(always)]
-fn rotate_congruence(s: &Matrix6<f64>, r_rows: &[[f64; 3]; 3]) -> Matrix6<f64> {
-    let r = Matrix3::from_fn(|i, j| r_rows[i][j]);
-    let rt = r.transpose();
+fn rotate_congruence(upper: &[f64; UNIQUE], r: &[[f64; 3]; 3]) -> Matrix6<f64> {
     let (tt, tr, rr) = (
-        congruence_block(&rt, s, &r, 0, 0),
-        congruence_block(&rt, s, &r, 0, 1),
-        congruence_block(&rt, s, &r, 1, 1),
+        congruence_block(upper, r, 0, 0),
+        congruence_block(upper, r, 0, 1),
+        congruence_block(upper, r, 1, 1),
     );
-    let mut j = Matrix6::zeros();
-    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&tt);
-    j.fixed_view_mut::<3, 3>(0, 3).copy_from(&tr);
-    j.fixed_view_mut::<3, 3>(3, 0).copy_from(&tr.transpose());
-    j.fixed_view_mut::<3, 3>(3, 3).copy_from(&rr);
-    // Exact symmetry (the diagonal blocks are symmetric up to rounding).
-    (j + j.transpose()) * 0.5
+    // The assembled D^T S D: its lower-left block is tr's transpose.
+    let j = |x: usize, y: usize| match (x < 3, y < 3) {
+        (true, true) => tt[x][y],
+        (true, false) => tr[x][y - 3],
+        (false, true) => tr[y][x - 3],
+        (false, false) => rr[x - 3][y - 3],
+    };
+    // Exact symmetry (the diagonal blocks are symmetric up to rounding): the midpoint of
+    // each entry and its mirror, which leaves the off-diagonal blocks as they are.
+    Matrix6::from_fn(|x, y| (j(x, y) + j(y, x)) * 0.5)
 }
 
 #[cfg(test)]
