@@ -124,7 +124,8 @@ struct RankArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
-    /// Print only the best N views.
+    /// Print only the best N views (the others are scored but not ranked among
+    /// themselves, which is faster; the N printed are the full ranking's first N).
     #[arg(long, value_name = "N")]
     top: Option<usize>,
     /// Trade-off instead of the scene's (score = gain − lambda · cost, nats per unit cost).
@@ -187,6 +188,10 @@ struct BenchArgs {
     /// Timed repetitions; the median is reported.
     #[arg(long, value_name = "R", default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
     repeat: u32,
+    /// Time `nbv rank --top N`'s ranking (only the best N views ranked) instead of the
+    /// full ranking.
+    #[arg(long, value_name = "N")]
+    top: Option<usize>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,

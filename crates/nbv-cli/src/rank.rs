@@ -126,7 +126,16 @@ fn to_json(ranking: &Ranking, top: usize) -> Result<String, CliError> {
 /// The text table; with `occluded` (the scene can hide points: a mesh with
 /// self-occlusion, or occluders) a `hidden` column follows `seen`, so that tables of
 /// scenes without occlusion stay as they were.
-fn to_table(name: &str, ranking: &Ranking, top: usize, occluded: bool) -> String {
+/// The header counts `problem`'s candidates and the id column is as wide as its longest
+/// id, so that `--top N`'s table (whose ranking holds only the best N) has the lines of the
+/// full table's first N.
+fn to_table(
+    name: &str,
+    problem: &ViewProblem,
+    ranking: &Ranking,
+    top: usize,
+    occluded: bool,
+) -> String {
     let (prior_t, prior_r) = max_std_mm_mrad(&ranking.prior_std);
     // Modulo a sphere's symmetry (axes through one point) no rotation is left to report.
     let has_rotation = ranking.std_axes[3..].iter().any(Option::is_some);
@@ -139,15 +148,15 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, occluded: bool) -> String
     };
     let mut out = format!(
         "{name}: {} views, lambda {}, prior entropy {:.3} nats, prior max std {prior_t:.2} mm / {} mrad\n",
-        ranking.views.len(),
+        problem.candidates().len(),
         ranking.lambda,
         ranking.prior_entropy_nats,
         rotation(prior_r, 2, 0),
     );
-    let id_width = ranking
-        .views
+    let id_width = problem
+        .candidates()
         .iter()
-        .map(|v| v.id.chars().count())
+        .map(|c| c.id.chars().count())
         .max()
         .unwrap_or(2)
         .max(2);
@@ -158,7 +167,7 @@ fn to_table(name: &str, ranking: &Ranking, top: usize, occluded: bool) -> String
     };
     // With competing hypotheses, one more column: the lower bound on what the view tells
     // about which is true (the part of `gain` that is not the weighted Gaussian gain).
-    let hypotheses = ranking.views.iter().any(|v| v.hypothesis_mi.is_some());
+    let hypotheses = problem.hypotheses().is_some();
     out.push_str(&format!(
         "{:>4}  {:<id_width$}  {:>10}  {:>8}  {:>10}  {:>6}{hidden_header}  {:>11}  {:>12}{}\n",
         "rank",
@@ -212,11 +221,18 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
     let (name, scene, problem) = load_problem_with_lambda(&args.scene, args.lambda)?;
     let parsed = Instant::now();
     let options = RankOptions::with_threads(threads(args.threads));
+    // With `--top N` only the best N are ranked (the same N views, bit for bit).
     let ranking = with_progress(
         "ranking",
         &problem,
-        || problem.rank(&options),
-        |progress| problem.rank_with_progress(&options, progress),
+        || match args.top {
+            Some(n) => problem.rank_top(n, &options),
+            None => problem.rank(&options),
+        },
+        |progress| match args.top {
+            Some(n) => problem.rank_top_with_progress(n, &options, progress),
+            None => problem.rank_with_progress(&options, progress),
+        },
     )
     .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
     let ranked = Instant::now();
@@ -224,7 +240,13 @@ pub(crate) fn rank(args: &RankArgs) -> Result<(), CliError> {
     let top = args.top.unwrap_or(usize::MAX);
     let text = match args.format {
         Format::Json => to_json(&ranking, top)?,
-        Format::Table => to_table(&name, &ranking, top, problem.occlusion().is_some()),
+        Format::Table => to_table(
+            &name,
+            &problem,
+            &ranking,
+            top,
+            problem.occlusion().is_some(),
+        ),
     };
     write_stdout(&text)?;
     if args.timings {
@@ -381,9 +403,11 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
     let mut seconds = Vec::with_capacity(args.repeat as usize);
     for _ in 0..args.repeat {
         let start = Instant::now();
-        let ranking = problem
-            .rank(&options)
-            .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
+        let ranking = match args.top {
+            Some(n) => problem.rank_top(n, &options),
+            None => problem.rank(&options),
+        }
+        .map_err(|e| CliError::new(name.clone(), scene.explain(e)))?;
         seconds.push(start.elapsed().as_secs_f64());
         std::hint::black_box(ranking);
         bar.inc(1);
@@ -406,11 +430,14 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), CliError> {
     let text = match args.format {
         Format::Json => json_text(&doc)?,
         Format::Table => format!(
-            "{name}: {} views × {} points, {} threads, {} repeats\nmedian {:.6} s, min {:.6} s, {:.2} ns per view·point\n",
+            "{name}: {} views × {} points, {} threads, {} repeats{}\nmedian {:.6} s, min {:.6} s, {:.2} ns per view·point\n",
             doc.view_count,
             doc.point_count,
             doc.threads,
             doc.repeat,
+            args.top
+                .map(|n| format!(", best {n} ranked"))
+                .unwrap_or_default(),
             doc.median_time,
             doc.min_time,
             doc.time_per_view_point * NS_PER_S,

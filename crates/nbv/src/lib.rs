@@ -28,7 +28,9 @@
 //! - [`problem`]: [`problem::ViewProblem`], a scorer with a belief, a current
 //!   view and `lambda`, validated once;
 //! - [`rank`]: every candidate scored and sorted, with the posterior standard
-//!   deviation per axis and the reason when a view sees nothing;
+//!   deviation per axis and the reason when a view sees nothing; for "which view
+//!   next?", [`problem::ViewProblem::rank_top`] ranks only the best `n` (the same views,
+//!   bit for bit, without building and sorting the rest);
 //! - [`select`]: greedy, lazy greedy and distorted greedy selection of `k`
 //!   views, each with data-dependent upper bounds (certificates), and greedy
 //!   selection along the path that visits them ([`select::path`]: cheapest insertion);
@@ -80,6 +82,7 @@ pub mod rank;
 pub mod scorer;
 pub mod select;
 mod symmetric;
+mod top;
 pub mod viewpoints;
 
 pub use error::NbvError;

@@ -296,10 +296,6 @@ impl ViewProblem {
         // Only the parallel steps run in the pool (see `evaluate_all`).
         let pool = options.parallelism.local_pool()?;
         let pool = (!options.parallelism.is_serial()).then_some(&pool);
-        let scorer = self.scorer();
-        let belief = self.prepared_belief();
-        let current = self.current_view();
-        let hypotheses = self.prepared_hypotheses();
         let candidates = self.candidates();
         let views = rank_views(
             ids,
@@ -307,11 +303,29 @@ impl ViewProblem {
             pool,
             progress,
             |index| candidates[index].t_world_camera,
-            |index| match hypotheses {
-                None => scorer.evaluate(belief, index, current),
-                Some(h) => h.evaluate(scorer, index, current),
-            },
+            self.view_evaluator(),
         )?;
+        self.ranking_of(views)
+    }
+
+    /// The one per-view evaluation of a ranking: the scorer's, or the hypotheses' when
+    /// there are competing pose hypotheses.
+    pub(crate) fn view_evaluator(
+        &self,
+    ) -> impl Fn(usize) -> Result<ViewEvaluation, NbvError> + Sync + '_ {
+        let scorer = self.scorer();
+        let belief = self.prepared_belief();
+        let current = self.current_view();
+        let hypotheses = self.prepared_hypotheses();
+        move |index| match hypotheses {
+            None => scorer.evaluate(belief, index, current),
+            Some(h) => h.evaluate(scorer, index, current),
+        }
+    }
+
+    /// The ranking of `views` (in rank order) under its header.
+    pub(crate) fn ranking_of(&self, views: Vec<RankedView>) -> Result<Ranking, NbvError> {
+        let belief = self.prepared_belief();
         Ok(Ranking {
             // What the gains reduce: the quotient's with a continuous symmetry, the joint
             // (hypothesis, pose) entropy with hypotheses.
@@ -489,7 +503,7 @@ where
 /// An integer whose ascending order is `score`'s descending [`f64::total_cmp`] order:
 /// `total_cmp`'s own transform of the bits, then a bitwise not (which reverses the order
 /// of every `i64`).
-fn descending_key(score: f64) -> i64 {
+pub(crate) fn descending_key(score: f64) -> i64 {
     let bits = score.to_bits() as i64;
     // As in `f64::total_cmp`: flip the magnitude bits of negative numbers, so that the
     // signed integers order like the floats (-0 just below +0).

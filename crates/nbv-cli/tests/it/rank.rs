@@ -73,6 +73,53 @@ fn rank_top_threads_and_stdin_agree() {
     assert_eq!(top["views"][4], full["views"][4]);
 }
 
+/// `--top N` ranks only the best N views: its JSON views and its table lines are the full
+/// ranking's first N (the header still counts every view, the id column is as wide), on a
+/// scene with hypotheses too, serially and on two threads.
+#[test]
+fn rank_top_prints_the_full_rankings_first_lines() {
+    let hypotheses = super::common::repo_root()
+        .join("examples/scenes/hypotheses/box-two-poses.json")
+        .to_string_lossy()
+        .into_owned();
+    for scene in [demo(), hypotheses] {
+        let full_json: Value = ok_json(&["rank", &scene, "--format", "json"]);
+        let full_table = run(&["rank", &scene]);
+        assert!(full_table.status.success());
+        let full_table = String::from_utf8(full_table.stdout).expect("utf-8");
+        let full_lines: Vec<&str> = full_table.lines().collect();
+        for threads in ["1", "2"] {
+            for n in [0usize, 1, 3] {
+                let n_arg = n.to_string();
+                let top: Value = ok_json(&[
+                    "rank",
+                    &scene,
+                    "--format",
+                    "json",
+                    "--top",
+                    &n_arg,
+                    "--threads",
+                    threads,
+                ]);
+                let views = full_json["views"].as_array().expect("views");
+                assert_eq!(top["views"].as_array().expect("views")[..], views[..n]);
+                assert_eq!(top["prior_entropy"], full_json["prior_entropy"]);
+                let table = run(&["rank", &scene, "--top", &n_arg, "--threads", threads]);
+                assert!(table.status.success());
+                let table = String::from_utf8(table.stdout).expect("utf-8");
+                let lines: Vec<&str> = table.lines().collect();
+                // The header, the column names, N views, and any footnote lines after.
+                assert_eq!(lines[..2 + n], full_lines[..2 + n], "{scene} --top {n}");
+                assert_eq!(
+                    lines[2 + n..],
+                    full_lines[full_lines.len() - (lines.len() - 2 - n)..],
+                    "{scene} --top {n}: the footnotes"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn rank_table_is_for_people() {
     let out = run(&["rank", &demo()]);

@@ -10,6 +10,7 @@ mod hypotheses;
 mod occlusion;
 mod rank_golden;
 mod rank_properties;
+mod rank_top;
 mod select_greedy;
 mod select_path;
 mod symmetry_gain;
