@@ -467,12 +467,21 @@ fn permute_in_place<T>(items: &mut [T], source: &mut [usize]) {
         let mut at = start;
         while source[at] != start {
             let from = source[at];
-            items.swap(at, from);
+            swap_distinct(items, at, from);
             source[at] = at;
             at = from;
         }
         source[at] = at;
     }
+}
+
+/// Swaps `items[a]` and `items[b]`, `a != b`, through `swap_with_slice` (the
+/// non-overlapping swap, chunk by chunk in registers): `slice::swap` must allow `a == b`
+/// and went through a temporary, three `memcpy` calls per swap of 256-byte views.
+fn swap_distinct<T>(items: &mut [T], a: usize, b: usize) {
+    let (low, high) = (a.min(b), a.max(b));
+    let (head, tail) = items.split_at_mut(high);
+    head[low..=low].swap_with_slice(&mut tail[..1]);
 }
 
 /// [`rank_views`] with copied ids: the whole ranking of `eval`'s views; `poses[i]` is
