@@ -337,7 +337,9 @@ fn noise(sigma_px: f64) -> PyResult<PixelNoise> {
 ///   ``current_view``: the camera's pose now (4, 4), from which costs are charged
 ///   (``None``: every cost 0); ``translation_weight``, ``rotation_weight``: cost per metre
 ///   and per radian (the scene format's defaults); ``threads``: 1 to 256, ``None`` for
-///   every core (the result does not depend on it).
+///   every core (the result does not depend on it); ``top``: keep only the best ``top``
+///   views (every candidate is scored, only those ranked: the full ranking's first
+///   ``top`` exactly, faster when a pipeline asks which view is next).
 ///
 /// The ranking runs without the GIL; the candidate poses are read and converted with it
 /// held (they are borrowed from the array, not copied: about 1 ms for 10 000).
@@ -345,7 +347,7 @@ fn noise(sigma_px: f64) -> PyResult<PixelNoise> {
 #[pyo3(signature = (
     camera, belief, points, candidates, sigma_px=1.0, normals=None, ids=None, lam=0.0,
     current_view=None, threads=None, translation_weight=DEFAULT_TRANSLATION_WEIGHT,
-    rotation_weight=DEFAULT_ROTATION_WEIGHT,
+    rotation_weight=DEFAULT_ROTATION_WEIGHT, top=None,
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn rank(
@@ -362,6 +364,7 @@ pub(crate) fn rank(
     threads: Option<usize>,
     translation_weight: f64,
     rotation_weight: f64,
+    top: Option<usize>,
 ) -> PyResult<Ranking> {
     let threads = check_threads(threads)?;
     let points = object_points(points, normals)?;
@@ -410,10 +413,14 @@ pub(crate) fn rank(
             .and_then(|p| p.with_lambda(lam))
             .map(|p| p.with_cost_model(cost))
             .map_err(nbv_error)?;
-        // Built for this call only: its ids move into the ranking.
-        problem
-            .into_ranking(&RankOptions::new(parallelism))
-            .map_err(nbv_error)
+        let options = RankOptions::new(parallelism);
+        match top {
+            // Only the best `n` views' ids are copied.
+            Some(n) => problem.rank_top(n, &options),
+            // Built for this call only: its ids move into the ranking.
+            None => problem.into_ranking(&options),
+        }
+        .map_err(nbv_error)
     });
     Ok(Ranking { ranking: ranking? })
 }

@@ -84,16 +84,27 @@ impl Scene {
     /// Ranks every candidate view (``nbv rank``): a :class:`Ranking`, best score first,
     /// with the numbers and order of ``nbv rank --format json``. ``lam`` replaces the
     /// scene's trade-off (``--lambda``); ``threads`` is 1 to 256 or ``None`` for every core
-    /// (the result does not depend on it). Runs without the GIL.
-    #[pyo3(signature = (threads=None, lam=None))]
-    fn rank(&self, py: Python<'_>, threads: Option<usize>, lam: Option<f64>) -> PyResult<Ranking> {
+    /// (the result does not depend on it); ``top=n`` keeps only the best ``n`` views
+    /// (``--top``: every view is scored, only those ``n`` ranked, which is faster; they are
+    /// the full ranking's first ``n`` exactly). Runs without the GIL.
+    #[pyo3(signature = (threads=None, lam=None, top=None))]
+    fn rank(
+        &self,
+        py: Python<'_>,
+        threads: Option<usize>,
+        lam: Option<f64>,
+        top: Option<usize>,
+    ) -> PyResult<Ranking> {
         let threads = check_threads(threads)?;
         let problem = self.problem_with(lam)?;
         let scene = &self.scene;
         let ranking = py.detach(|| {
-            problem
-                .rank(&RankOptions::with_threads(threads))
-                .map_err(|e| scene.explain(e))
+            let options = RankOptions::with_threads(threads);
+            match top {
+                Some(n) => problem.rank_top(n, &options),
+                None => problem.rank(&options),
+            }
+            .map_err(|e| scene.explain(e))
         });
         Ok(Ranking {
             ranking: ranking.map_err(scene_error)?,

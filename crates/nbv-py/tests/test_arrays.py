@@ -55,6 +55,10 @@ def test_array_ranking_equals_the_scene_ranking(path):
     args["normals"] = padded[:, ::2]
     assert not args["normals"].flags.c_contiguous
     assert nbv.rank(**args, threads=1).to_json() == from_arrays.to_json()
+    # Only the best two: the full ranking's first two, bit for bit.
+    for threads in (1, 2):
+        best = nbv.rank(**scene_arrays(scene), threads=threads, top=2)
+        assert best.to_json() == from_arrays.to_json(top=2)
 
 
 def pinhole():

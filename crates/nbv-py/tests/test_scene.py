@@ -17,6 +17,10 @@ def test_ranking_text_equals_the_cli(path, cli):
     ranking = nbv.Scene.from_file(path).rank()
     assert ranking.to_json() == cli("rank", path, "--format", "json")
     assert ranking.to_json(top=3) == cli("rank", path, "--format", "json", "--top", "3")
+    # Ranking only the best three gives the same document.
+    best = nbv.Scene.from_file(path).rank(top=3)
+    assert len(best) == min(3, len(ranking))
+    assert best.to_json() == cli("rank", path, "--format", "json", "--top", "3")
 
 
 @pytest.mark.parametrize("path", SCENES, ids=lambda p: p.name)

@@ -160,7 +160,9 @@ class Scene:
     @staticmethod
     def from_json(text: str, base_dir: Optional[Union[str, PathLike[str]]] = None) -> Scene: ...
     def to_json(self) -> str: ...
-    def rank(self, threads: Optional[int] = None, lam: Optional[float] = None) -> Ranking: ...
+    def rank(
+        self, threads: Optional[int] = None, lam: Optional[float] = None, top: Optional[int] = None
+    ) -> Ranking: ...
     def select(
         self,
         k: int,
@@ -234,6 +236,7 @@ def rank(
     threads: Optional[int] = None,
     translation_weight: float = 1.0,
     rotation_weight: float = 0.0,
+    top: Optional[int] = None,
 ) -> Ranking:
     """points (N, 3), candidates (K, 4, 4) T_world_camera, normals (N, 3)."""
 
