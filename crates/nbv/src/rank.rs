@@ -275,7 +275,7 @@ impl ViewProblem {
         self.rank_with_ids(options, None, RankedIds::<&str>::Moved(ids))
     }
 
-    fn rank_reporting(
+    pub(crate) fn rank_reporting(
         &self,
         options: &RankOptions,
         progress: Option<&ProgressCounter<'_>>,

@@ -85,8 +85,12 @@ impl ViewProblem {
         options: &RankOptions,
         progress: Option<&ProgressCounter<'_>>,
     ) -> Result<Ranking, NbvError> {
-        let pool = options.parallelism.local_pool()?;
         let candidates = self.candidates();
+        if n >= candidates.len() {
+            // Every view is kept: the full ranking is that, and sorts only keys.
+            return self.rank_reporting(options, progress);
+        }
+        let pool = options.parallelism.local_pool()?;
         let ids: Vec<&str> = candidates.iter().map(|c| c.id.as_str()).collect();
         let lambda = self.lambda();
         let eval = self.view_evaluator();
@@ -124,10 +128,11 @@ impl ViewProblem {
                     .reduce(fresh, Best::merge)
             })
         };
+        let views = best.into_views(|index| candidates[index].t_world_camera)?;
+        // As `rank`: the final count is reported on success only.
         if let Some(counter) = progress {
             counter.finish();
         }
-        let views = best.into_views(|index| candidates[index].t_world_camera)?;
         self.ranking_of(views)
     }
 }

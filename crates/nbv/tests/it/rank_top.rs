@@ -129,6 +129,17 @@ fn top_returns_the_full_rankings_errors() {
                 .unwrap_err();
             assert!(matches!(error, NbvError::NonFiniteCost { .. }));
             assert_eq!(error.to_string(), expected, "n = {n}, {threads} threads");
+            // As `rank_with_progress`: a failing run never reports every view scored.
+            let reports = std::sync::Mutex::new(Vec::new());
+            let options = RankOptions::with_threads(Some(threads));
+            let record = |p: nbv::progress::Progress| reports.lock().unwrap().push(p.done);
+            assert!(
+                failing
+                    .rank_top_with_progress(n, &options, &record)
+                    .is_err()
+            );
+            let reports = reports.into_inner().unwrap();
+            assert!(reports.iter().all(|&done| done < 200), "{reports:?}");
         }
     }
     // Finite costs whose lambda-weighted sum overflows: the first such view in input
