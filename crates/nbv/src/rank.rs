@@ -384,22 +384,9 @@ where
         RankedIds::Moved(_) => None,
     };
     let view = |index: usize| {
-        let e = eval(index)?;
-        Ok(RankedView {
-            // Moved ids are put in below, serially (`String::new` does not allocate).
-            id: copied.map_or_else(String::new, |ids| ids[index].as_ref().to_string()),
-            rank: 0,
-            index,
-            gain_nats: e.gain_nats,
-            cost: e.cost,
-            score: e.score(lambda),
-            seen: e.seen,
-            hidden: e.hidden,
-            posterior_std: e.posterior_std,
-            t_world_camera: pose_of(index),
-            not_seen: e.not_seen,
-            hypothesis_mi: e.hypothesis_mi,
-        })
+        // Moved ids are put in below, serially (`String::new` does not allocate).
+        let id = copied.map_or_else(String::new, |ids| ids[index].as_ref().to_string());
+        Ok(ranked_view(id, index, lambda, pose_of(index), eval(index)?))
     };
     let mut views = evaluate_all(ids.len(), pool, progress, view, unranked_view)?;
     if let RankedIds::Moved(moved) = ids {
@@ -436,6 +423,32 @@ where
         view.rank = position + 1;
     }
     Ok(views)
+}
+
+/// View `index`'s entry in a ranking from its evaluation, with rank 0 (set once the
+/// order is known): the one place a [`RankedView`] is made from a [`ViewEvaluation`],
+/// for the full ranking and for `rank_top`.
+pub(crate) fn ranked_view(
+    id: String,
+    index: usize,
+    lambda: f64,
+    t_world_camera: Se3,
+    e: ViewEvaluation,
+) -> RankedView {
+    RankedView {
+        id,
+        rank: 0,
+        index,
+        gain_nats: e.gain_nats,
+        cost: e.cost,
+        score: e.score(lambda),
+        seen: e.seen,
+        hidden: e.hidden,
+        posterior_std: e.posterior_std,
+        t_world_camera,
+        not_seen: e.not_seen,
+        hypothesis_mi: e.hypothesis_mi,
+    }
 }
 
 /// What a failed view's slot holds until `evaluate_all` returns the error.

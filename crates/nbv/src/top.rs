@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use crate::NbvError;
 use crate::problem::ViewProblem;
 use crate::progress::{Progress, ProgressCounter};
-use crate::rank::{RankOptions, RankedView, Ranking, descending_key};
+use crate::rank::{RankOptions, RankedView, Ranking, descending_key, ranked_view};
 use crate::scorer::ViewEvaluation;
 
 /// The smallest buffer a worker keeps before it first selects (so that `n = 1` does not
@@ -293,22 +293,15 @@ impl<'a> Best<'a> {
         Ok(kept
             .into_iter()
             .enumerate()
-            .map(|(position, k)| {
-                let e = k.evaluation;
-                RankedView {
-                    id: self.ids[k.index].to_string(),
-                    rank: position + 1,
-                    index: k.index,
-                    gain_nats: e.gain_nats,
-                    cost: e.cost,
-                    score: e.score(self.lambda),
-                    seen: e.seen,
-                    hidden: e.hidden,
-                    posterior_std: e.posterior_std,
-                    t_world_camera: pose_of(k.index),
-                    not_seen: e.not_seen,
-                    hypothesis_mi: e.hypothesis_mi,
-                }
+            .map(|(position, k)| RankedView {
+                rank: position + 1,
+                ..ranked_view(
+                    self.ids[k.index].to_string(),
+                    k.index,
+                    self.lambda,
+                    pose_of(k.index),
+                    k.evaluation,
+                )
             })
             .collect())
     }
